@@ -1,0 +1,228 @@
+"""``privnav/RoomLoop-v0``: drive a closed taped loop in an indoor room from a camera hash."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections import deque
+from collections.abc import Mapping
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import NDArray
+
+from privnav.envs.rewards import REWARDS
+from privnav.hashes import ImageHash, make_hash, rgb_to_grey
+from privnav.sim import BicycleModel, CarState, RoomSim, SceneConfig, make_scene
+
+
+@dataclasses.dataclass(frozen=True)
+class RoomLoopConfig:
+    """Task settings of :class:`RoomLoopEnv` (the room itself is a ``SceneConfig``)."""
+
+    hash: str | None = None
+    """Hash spec of the camera, or None for the raw grey frame (baseline)."""
+    preset: str = "default"
+    """Room preset (see ``privnav.sim.PRESETS``)."""
+    scene: Mapping[str, Any] | None = None
+    """Overrides of the preset, nested by dataclass (``{"camera": {"width_px": 64}}``)."""
+    max_cte_m: float = 0.4
+    """Leaving the centreline by more than this ends the episode [m]."""
+    reward: str = "donkey"
+    """Reward name: ``donkey`` (eq. 5.4) or ``progress``."""
+    max_steps: int = 1000
+    """Time limit [steps] (at 15 Hz: 66.7 s)."""
+    start_heading_noise_deg: float = 5.0
+    """Random starts: heading uniform within ± this of the track direction [deg]."""
+    start_lateral_noise_m: float = 0.05
+    """Random starts: offset uniform within ± this of the centreline [m]."""
+    trail_length: int = 450
+    """Positions kept for the top-down view's trail."""
+
+    def __post_init__(self) -> None:
+        if self.reward not in REWARDS:
+            raise ValueError(
+                f"RoomLoopEnv: unknown reward {self.reward!r}; valid rewards: {', '.join(REWARDS)}"
+            )
+        if not self.max_cte_m > 0:
+            raise ValueError(f"RoomLoopEnv: max_cte_m must be > 0; got {self.max_cte_m!r}")
+        if isinstance(self.max_steps, bool) or not isinstance(self.max_steps, int) or self.max_steps < 1:
+            raise ValueError(f"RoomLoopEnv: max_steps must be an int >= 1; got {self.max_steps!r}")
+        if self.start_heading_noise_deg < 0 or self.start_lateral_noise_m < 0:
+            raise ValueError(
+                "RoomLoopEnv: start noise must be >= 0; got "
+                f"start_heading_noise_deg={self.start_heading_noise_deg!r}, "
+                f"start_lateral_noise_m={self.start_lateral_noise_m!r}"
+            )
+
+
+class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
+    """A 1/10-scale car follows a taped closed loop in a furnished room, seeing only a hash.
+
+    ## Action Space
+    ``Box([-1, 0], [1, 1], float32)``: steering (−1 sharpest left, +1 sharpest right) and
+    throttle (0 stopped, 1 full speed), as gym-donkeycar. One action per camera frame (15 Hz).
+
+    ## Observation Space
+    ``hash=None``: the grey camera frame ``uint8 (1, H, W)`` (default 120×160). With a hash spec:
+    ``h.encode(frame)``, ``uint8 (C, L, L)``; the frame itself never leaves the env.
+
+    ## Rewards
+    ``donkey`` (default): :func:`~privnav.envs.rewards.donkey_reward` on the car's forward speed
+    (eq. 5.4); ``progress``: the same on its speed along the loop.
+
+    ## Starting State
+    A random point of the loop (arc-length fraction uniform in [0, 1)), heading ±5° and offset
+    ±5 cm; ``reset(options={"start": s})`` starts exactly on the centreline at fraction ``s``.
+
+    ## Episode End
+    Terminated when ``|cte| > max_cte_m`` or the car touches a wall or furniture; truncated after
+    ``max_steps`` steps.
+
+    ## Info
+    ``cte`` (m, positive left of the centreline), ``pos`` (x, y m), ``yaw`` (rad), ``speed``,
+    ``forward_vel`` and ``track_vel`` (m/s), ``hit`` (name touched or "none"), ``s`` (arc length
+    m), ``progress`` (signed fraction of the loop since the start), ``laps`` (whole forward laps).
+
+    ## Arguments
+    The fields of :class:`RoomLoopConfig`, plus ``render_mode`` (``"rgb_array"``: a top-down view
+    of the room with the car's trail — never the camera's view) and ``debug_view`` (allow
+    :meth:`debug_camera_frame`, which returns raw pixels; off by default).
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 15}
+
+    def __init__(self, render_mode: str | None = None, debug_view: bool = False, **kwargs: Any) -> None:
+        fields = {f.name for f in dataclasses.fields(RoomLoopConfig)}
+        unknown = sorted(set(kwargs) - fields)
+        if unknown:
+            raise TypeError(
+                f"RoomLoopEnv: unknown argument(s) {', '.join(unknown)}; valid: "
+                f"{', '.join(sorted(fields | {'render_mode', 'debug_view'}))}"
+            )
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"RoomLoopEnv: render_mode must be None or one of {self.metadata['render_modes']}; "
+                f"got {render_mode!r}"
+            )
+        self.config = RoomLoopConfig(**kwargs)
+        self.render_mode = render_mode
+        self.debug_view = debug_view
+        self.scene_config: SceneConfig = make_scene(self.config.preset, self.config.scene)
+        self.sim = RoomSim(self.scene_config)
+        self.track = self.sim.track
+        self.car = BicycleModel(self.scene_config.car)
+        self.dt_s = 1.0 / self.scene_config.camera.fps
+        self.hash: ImageHash = make_hash(self.config.hash)
+        self._reward_fn = REWARDS[self.config.reward]
+        cam = self.scene_config.camera
+        self.observation_space = self.hash.observation_space(cam.height_px, cam.width_px)
+        self.action_space = spaces.Box(
+            np.array([-1.0, 0.0], np.float32), np.array([1.0, 1.0], np.float32), dtype=np.float32
+        )
+        self._state = CarState(0.0, 0.0, 0.0)
+        self._s_m = 0.0
+        self._progress_m = 0.0
+        self._steps = 0
+        self._trail: deque[tuple[float, float]] = deque(maxlen=self.config.trail_length)
+
+    # -- the camera: the only place raw pixels exist --------------------------------------------
+    def _observe(self) -> NDArray[np.uint8]:
+        grey = rgb_to_grey(self.sim.render_camera())
+        return self.hash.encode(grey)
+
+    def debug_camera_frame(self) -> NDArray[np.uint8]:
+        """The raw grey camera frame ``(H, W)``. Only with ``debug_view=True``: it breaks privacy."""
+        if not self.debug_view:
+            raise PermissionError(
+                "RoomLoopEnv: raw camera frames are private; create the env with debug_view=True "
+                "to look at them"
+            )
+        return rgb_to_grey(self.sim.render_camera())
+
+    # -- the Gymnasium API ------------------------------------------------------------------
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[NDArray[np.uint8], dict[str, Any]]:
+        super().reset(seed=seed)
+        options = dict(options or {})
+        start = options.pop("start", None)
+        if options:
+            raise ValueError(f"RoomLoopEnv.reset: unknown option(s) {sorted(options)}; valid: ['start']")
+        if start is None:
+            fraction = float(self.np_random.uniform(0.0, 1.0))
+            offset = float(self.np_random.uniform(-1, 1)) * self.config.start_lateral_noise_m
+            heading_noise = math.radians(self.config.start_heading_noise_deg)
+            heading_noise *= float(self.np_random.uniform(-1, 1))
+        else:
+            if isinstance(start, bool) or not isinstance(start, int | float) or not 0.0 <= start < 1.0:
+                raise ValueError(f"RoomLoopEnv.reset: options['start'] must be in [0, 1); got {start!r}")
+            fraction, offset, heading_noise = float(start), 0.0, 0.0
+        x, y, heading = self.track.pose_at(fraction * self.track.length_m, offset)
+        self._state = CarState(x, y, heading + heading_noise)
+        self.sim.set_car_pose(x, y, self._state.yaw_rad)
+        self._s_m = self.track.project(x, y).s_m
+        self._progress_m = 0.0
+        self._steps = 0
+        self._trail.clear()
+        self._trail.append((x, y))
+        projection = self.track.project(x, y)
+        return self._observe(), self._info(projection.cte_m, "none", 0.0)
+
+    def step(
+        self, action: NDArray[np.float32]
+    ) -> tuple[NDArray[np.uint8], float, bool, bool, dict[str, Any]]:
+        steering, throttle = (float(a) for a in np.asarray(action, dtype=np.float64).reshape(2))
+        # act and simulate
+        self._state = self.car.step(self._state, steering, throttle, self.dt_s)
+        state = self._state
+        self.sim.set_car_pose(state.x_m, state.y_m, state.yaw_rad)
+        touching = self.sim.touching()
+        hit = touching[0] if touching else "none"
+        projection = self.track.project(state.x_m, state.y_m)
+        delta_m = self.track.progress_delta(self._s_m, projection.s_m)
+        self._s_m = projection.s_m
+        self._progress_m += delta_m
+        self._steps += 1
+        self._trail.append((state.x_m, state.y_m))
+        # observe
+        observation = self._observe()
+        # reward, terminated, truncated, info
+        track_vel = delta_m / self.dt_s
+        info = self._info(projection.cte_m, hit, track_vel)
+        terminated = abs(projection.cte_m) > self.config.max_cte_m or hit != "none"
+        truncated = self._steps >= self.config.max_steps
+        speed_arg = info["forward_vel"] if self.config.reward == "donkey" else track_vel
+        reward = self._reward_fn(projection.cte_m, self.config.max_cte_m, speed_arg, hit, terminated)
+        return observation, float(reward), terminated, truncated, info
+
+    def _info(self, cte: float, hit: str, track_vel: float) -> dict[str, Any]:
+        state = self._state
+        progress = self._progress_m / self.track.length_m
+        return {
+            "cte": float(cte),
+            "pos": (float(state.x_m), float(state.y_m)),
+            "yaw": float(state.yaw_rad),
+            "speed": float(state.speed_mps),
+            "forward_vel": float(state.speed_mps * math.cos(math.atan(0.5 * math.tan(state.steer_rad)))),
+            "track_vel": float(track_vel),
+            "hit": hit,
+            "s": float(self._s_m),
+            "progress": float(progress),
+            "laps": max(0, math.floor(progress)),
+        }
+
+    def render(self) -> NDArray[np.uint8] | None:  # type: ignore[override]
+        """Top-down view ``(480, 640, 3)`` with the trail; never the car camera's frame."""
+        if self.render_mode != "rgb_array":
+            return None
+        return self.sim.render_top(np.array(self._trail))
+
+    def close(self) -> None:
+        self.sim.close()
+        super().close()

@@ -1,0 +1,190 @@
+"""The sensor interface every hash implements, grey conversion and the raw-image baseline."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from abc import ABC, abstractmethod
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from gymnasium import spaces
+
+# ITU-R BT.601 luma weights, as the thesis code (cv2.COLOR_RGB2GRAY) uses them.
+_LUMA_601 = (299, 587, 114)
+
+
+def _describe(image: Any) -> str:
+    return f"shape {getattr(image, 'shape', '?')} and dtype {getattr(image, 'dtype', type(image))}"
+
+
+def _check_uint8(component: str, images: Any) -> NDArray[np.uint8]:
+    if not isinstance(images, np.ndarray):
+        raise TypeError(f"{component}: image must be a numpy uint8 array; got {type(images).__name__}")
+    if images.dtype != np.uint8:
+        raise TypeError(
+            f"{component}: image dtype must be uint8 (8-bit intensities 0..255); got {images.dtype}"
+        )
+    if images.size == 0:
+        raise ValueError(f"{component}: image must not be empty; got shape {images.shape}")
+    return images
+
+
+def rgb_to_grey(rgb: NDArray[np.uint8]) -> NDArray[np.uint8]:
+    """Convert ``(..., 3)`` uint8 RGB to uint8 grey with ITU-R 601 weights, rounded to nearest.
+
+    Integer arithmetic (weights ×1000) so the result is exact and platform-independent.
+
+    >>> rgb_to_grey(np.array([[[255, 255, 255], [255, 0, 0]]], dtype=np.uint8)).tolist()
+    [[255, 76]]
+    """
+    wide = rgb.astype(np.uint32)
+    grey = wide[..., 0] * _LUMA_601[0] + wide[..., 1] * _LUMA_601[1] + wide[..., 2] * _LUMA_601[2]
+    grey += 500
+    grey //= 1000
+    return grey.astype(np.uint8)
+
+
+def to_grey(image: Any, component: str = "ImageHash") -> NDArray[np.uint8]:
+    """Return one uint8 grey image ``(H, W)`` from ``(H, W)``, ``(H, W, 1)`` or ``(H, W, 3)``.
+
+    Raises:
+        TypeError: the image is not a uint8 numpy array.
+        ValueError: the shape is not one of the accepted ones, or the image is empty.
+    """
+    image = _check_uint8(component, image)
+    if image.ndim == 2:
+        return image
+    if image.ndim == 3 and image.shape[2] == 1:
+        return image[:, :, 0]
+    if image.ndim == 3 and image.shape[2] == 3:
+        return rgb_to_grey(image)
+    raise ValueError(
+        f"{component}: image must have shape (H, W), (H, W, 1) or (H, W, 3); got {_describe(image)}"
+    )
+
+
+def to_grey_batch(images: Any, component: str = "ImageHash") -> NDArray[np.uint8]:
+    """Return a uint8 grey batch ``(B, H, W)`` from ``(B, H, W)``, ``(B, H, W, 1)`` or ``(B, H, W, 3)``."""
+    images = _check_uint8(component, images)
+    if images.ndim == 3:
+        return images
+    if images.ndim == 4 and images.shape[3] == 1:
+        return images[..., 0]
+    if images.ndim == 4 and images.shape[3] == 3:
+        return rgb_to_grey(images)
+    raise ValueError(
+        f"{component}: image batch must have shape (B, H, W), (B, H, W, 1) or (B, H, W, 3); "
+        f"got {_describe(images)}"
+    )
+
+
+class ImageHash(ABC):
+    """What the simulated camera hands to the digital side: an encoding of one grey frame.
+
+    Subclasses are frozen dataclasses whose fields are the spec keys; ``spec`` is the canonical
+    ``name:key=value,...`` string and round-trips through :func:`privnav.hashes.make_hash`.
+    """
+
+    name: ClassVar[str]
+
+    @property
+    def spec(self) -> str:
+        """Canonical spec string: the name and every key in field order."""
+        fields = [f for f in dataclasses.fields(self) if f.init]  # type: ignore[arg-type]
+        if not fields:
+            return self.name
+        return self.name + ":" + ",".join(f"{f.name}={getattr(self, f.name)}" for f in fields)
+
+    @property
+    def is_private(self) -> bool:
+        """True when the output is a histogram, False for the raw-image baseline."""
+        return True
+
+    @abstractmethod
+    def output_shape(self, height: int, width: int) -> tuple[int, int, int]:
+        """Shape ``(C, H', W')`` of :meth:`encode` for a ``height × width`` frame."""
+
+    @abstractmethod
+    def encode_batch(self, greys: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        """Encode a batch ``(B, H, W)`` (or RGB) to uint8 ``(B, C, H', W')``."""
+
+    def encode(self, grey: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        """Encode one frame to the uint8 channel-first CNN observation ``(C, H', W')``."""
+        return self.encode_batch(to_grey(grey, type(self).__name__)[None])[0]
+
+    def observation_space(self, height: int, width: int) -> spaces.Box:
+        """The Gymnasium ``Box`` of :meth:`encode` for frames of ``height × width`` pixels."""
+        from gymnasium import spaces
+
+        return spaces.Box(0, 255, self.output_shape(height, width), dtype=np.uint8)
+
+    def __str__(self) -> str:
+        return self.spec
+
+
+def _area_matrix(n_in: int, n_out: int) -> NDArray[np.float32]:
+    """``(n_out, n_in)`` matrix that averages the input cells each output cell covers."""
+    edges = np.linspace(0.0, n_in, n_out + 1)
+    matrix = np.zeros((n_out, n_in), dtype=np.float64)
+    for i in range(n_out):
+        lo, hi = edges[i], edges[i + 1]
+        for j in range(math.floor(lo), min(math.ceil(hi), n_in)):
+            matrix[i, j] = min(hi, j + 1) - max(lo, j)
+        matrix[i] /= hi - lo
+    return matrix.astype(np.float32)
+
+
+@dataclasses.dataclass(frozen=True)
+class RawImage(ImageHash):
+    """The non-private baseline: the grey frame itself, optionally area-resized.
+
+    Input: uint8 grey ``(H, W)`` (RGB converted with ITU-R 601). Output: uint8 ``(1, height,
+    width)``. Keeps everything; a reference, not a hash.
+
+    Args:
+        height: output height in pixels; 0 keeps the frame's height.
+        width: output width in pixels; 0 keeps the frame's width.
+
+    >>> frame = np.kron([[10, 20], [30, 40]], np.ones((2, 2))).astype(np.uint8)
+    >>> RawImage(height=2, width=2).encode(frame).tolist()
+    [[[10, 20], [30, 40]]]
+    """
+
+    name: ClassVar[str] = "none"
+    height: int = 0
+    width: int = 0
+    _matrices: dict[tuple[int, int], tuple[NDArray[np.float32], NDArray[np.float32]]] = (
+        dataclasses.field(default_factory=dict, init=False, repr=False, compare=False)
+    )
+
+    def __post_init__(self) -> None:
+        for key in ("height", "width"):
+            value = getattr(self, key)
+            if not isinstance(value, int) or value < 0:
+                raise ValueError(f"RawImage: {key} must be an int >= 0 (0 = unchanged); got {value!r}")
+
+    @property
+    def is_private(self) -> bool:
+        return False
+
+    def output_shape(self, height: int, width: int) -> tuple[int, int, int]:
+        return (1, self.height or height, self.width or width)
+
+    def encode_batch(self, greys: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        greys = to_grey_batch(greys, "RawImage")
+        _, height, width = greys.shape
+        _, out_h, out_w = self.output_shape(height, width)
+        if (out_h, out_w) == (height, width):
+            return greys[:, None].copy()
+        if (height, width) not in self._matrices:
+            self._matrices[(height, width)] = (
+                _area_matrix(height, out_h),
+                _area_matrix(width, out_w).T.copy(),
+            )
+        rows, cols = self._matrices[(height, width)]
+        resized = rows @ greys.astype(np.float32) @ cols
+        return np.clip(np.rint(resized), 0, 255).astype(np.uint8)[:, None]

@@ -1,0 +1,230 @@
+"""The analogue stage shared by every hash: feature extrema → binned (min, max) 2-D histogram."""
+
+from __future__ import annotations
+
+import dataclasses
+from abc import abstractmethod
+from typing import ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from privnav.hashes.base import ImageHash, to_grey, to_grey_batch
+
+Extrema = tuple[NDArray[np.uint8], NDArray[np.uint8]]
+"""Per-feature minimum and maximum, each ``(B, n_features)`` uint8."""
+
+REGION_CHOICES = (1, 2, 4)
+
+
+def region_slices(height: int, width: int, regions: int) -> list[tuple[slice, slice]]:
+    """Row and column slices of each region, in channel order.
+
+    ``regions=2``: left ``[:, :W//2]`` then right ``[:, W//2:]``; ``regions=4``: top-left,
+    top-right, bottom-left, bottom-right, split at ``H//2`` and ``W//2``.
+    """
+    all_rows, all_cols = slice(0, height), slice(0, width)
+    top, bottom = slice(0, height // 2), slice(height // 2, height)
+    left, right = slice(0, width // 2), slice(width // 2, width)
+    if regions == 1:
+        return [(all_rows, all_cols)]
+    if regions == 2:
+        return [(all_rows, left), (all_rows, right)]
+    if regions == 4:
+        return [(top, left), (top, right), (bottom, left), (bottom, right)]
+    raise ValueError(f"regions must be one of {REGION_CHOICES}; got {regions!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class HistogramHash(ImageHash):
+    """Base of every privacy-preserving hash: ``C`` channels of ``L × L`` (min, max) counts.
+
+    For each feature (a fixed set of pixels) of channel ``c`` the camera measures the minimum
+    and maximum intensity, bins both (``value // bin``) and adds one to
+    ``counts[c, min // bin, max // bin]``; ``L = 256 // bin``. Where a feature was is lost.
+
+    Args:
+        bin: bin size in intensity levels; must divide 256 (1, 2, 4, ..., 256).
+        regions: 1 (whole frame), 2 (left/right halves) or 4 (quadrants); one channel per region
+            (and per direction, for the multi-channel line hash).
+    """
+
+    bin: int = 4
+    regions: int = 1
+
+    def __post_init__(self) -> None:
+        component = type(self).__name__
+        for key in (f.name for f in dataclasses.fields(self) if f.init):
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise TypeError(f"{component}: {key} must be an int; got {value!r}")
+        if self.bin < 1 or 256 % self.bin:
+            raise ValueError(
+                f"{component}: bin must divide 256 (1, 2, 4, 8, 16, 32, 64, 128 or 256); "
+                f"got bin={self.bin}"
+            )
+        if self.regions not in REGION_CHOICES:
+            raise ValueError(
+                f"{component}: regions must be one of {REGION_CHOICES}; got regions={self.regions}"
+            )
+
+    @property
+    def levels(self) -> int:
+        """Histogram side ``L = 256 // bin``."""
+        return 256 // self.bin
+
+    # -- what a subclass provides -------------------------------------------------------------
+    @abstractmethod
+    def channel_feature_counts(self, height: int, width: int) -> list[int]:
+        """Number of features in each channel for a ``height × width`` frame.
+
+        Raises:
+            ValueError: the features do not fit the frame or its regions.
+        """
+
+    @abstractmethod
+    def channel_extrema(self, greys: NDArray[np.uint8]) -> list[Extrema]:
+        """Per channel, the (min, max) of every feature of a grey batch ``(B, H, W)``."""
+
+    # -- the shared histogram ----------------------------------------------------------------
+    def output_shape(self, height: int, width: int) -> tuple[int, int, int]:
+        return (len(self.channel_feature_counts(height, width)), self.levels, self.levels)
+
+    def counts(self, grey: NDArray[np.uint8]) -> NDArray[np.int64]:
+        """Histogram of one frame.
+
+        Args:
+            grey: uint8 ``(H, W)``; ``(H, W, 1)`` and RGB ``(H, W, 3)`` are converted to grey.
+
+        Returns:
+            int64 ``(C, L, L)``; ``counts[c, i, j]`` is the number of features of channel ``c``
+            whose minimum falls in bin ``i`` and maximum in bin ``j`` (so ``i <= j``).
+        """
+        return self.counts_batch(to_grey(grey, type(self).__name__)[None])[0]
+
+    def counts_batch(self, greys: NDArray[np.uint8]) -> NDArray[np.int64]:
+        """Histograms of a batch ``(B, H, W)`` (or ``(B, H, W, 3)``) → int64 ``(B, C, L, L)``."""
+        greys = to_grey_batch(greys, type(self).__name__)
+        batch, height, width = greys.shape
+        self.channel_feature_counts(height, width)  # validates the shape with a clear message
+        extrema = self.channel_extrema(np.ascontiguousarray(greys))
+        channels, levels = len(extrema), self.levels
+        cells = levels * levels
+        n_total = sum(mn.shape[1] for mn, _ in extrema)
+        index_dtype = np.int32 if batch * channels * cells < 2**31 else np.int64
+        index = np.empty((batch, n_total), dtype=index_dtype)
+        shift = self.bin.bit_length() - 1  # bin is a power of two: value // bin == value >> shift
+        start = 0
+        for channel, (mn, mx) in enumerate(extrema):
+            part = index[:, start : start + mn.shape[1]]
+            np.multiply(mn >> shift, index_dtype(levels), out=part)
+            part += mx >> shift
+            part += channel * cells
+            start += mn.shape[1]
+        index += (np.arange(batch, dtype=index_dtype) * (channels * cells))[:, None]
+        counts = np.bincount(index.ravel(), minlength=batch * channels * cells)
+        return counts.reshape(batch, channels, levels, levels)
+
+    def encode_batch(self, greys: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        """uint8 CNN observation ``(B, C, L, L)``: ``round(255 · log(1 + n) / log(1 + N_c))``.
+
+        ``n`` is the count of a cell and ``N_c`` the number of features of channel ``c`` (the
+        largest count a cell can reach), so the scaling is monotonic, maps 0 → 0 and a full cell
+        → 255, and never wraps; the log keeps single features visible next to crowded cells.
+        """
+        greys = to_grey_batch(greys, type(self).__name__)
+        counts = self.counts_batch(greys)
+        n_features = np.asarray(self.channel_feature_counts(*greys.shape[1:]), dtype=np.float32)
+        scale = (255.0 / np.log1p(n_features))[None, :, None, None]
+        encoded = np.log1p(counts.astype(np.float32)) * scale
+        return np.rint(encoded, out=encoded).astype(np.uint8)
+
+
+def running_extrema(views: list[NDArray[np.uint8]]) -> Extrema:
+    """Elementwise min and max over equally shaped views, in place, one pass per view.
+
+    Faster than ``reshape(...).min(axis)`` over a short axis, which numpy reduces slowly.
+    """
+    mn = views[0].copy()
+    mx = views[0].copy()
+    for view in views[1:]:
+        np.minimum(mn, view, out=mn)
+        np.maximum(mx, view, out=mx)
+    return mn, mx
+
+
+@dataclasses.dataclass(frozen=True)
+class TiledHash(HistogramHash):
+    """A hash whose features tile each region without overlap (patches, line segments).
+
+    Features run left to right, top to bottom; pixels at the end of a row or column that do not
+    fill a whole segment or patch are ignored.
+
+    Args:
+        segment: ``k``, the line length or patch side in pixels; must fit every region.
+    """
+
+    segment: int = 16
+    directions: ClassVar[tuple[str, ...]]
+    """Feature kinds per region, in channel order: "h" (k×1 along rows), "v" (along columns) or
+    "patch" (k×k)."""
+
+    def _check_fits(self, height: int, width: int) -> None:
+        component = type(self).__name__
+        if self.segment < 1:
+            raise ValueError(f"{component}: segment must be >= 1 pixel; got segment={self.segment}")
+        slices = region_slices(height, width, self.regions)
+        region_h = min(r.stop - r.start for r, _ in slices)
+        region_w = min(c.stop - c.start for _, c in slices)
+        if region_h == 0 or region_w == 0:
+            raise ValueError(
+                f"{component}: a {height}x{width} frame cannot be split into regions={self.regions}"
+            )
+        along_rows = any(d in ("h", "patch") for d in self.directions)
+        along_cols = any(d in ("v", "patch") for d in self.directions)
+        if along_rows and self.segment > region_w:
+            raise ValueError(
+                f"{component}: segment={self.segment} does not fit a region {region_w} pixels wide"
+            )
+        if along_cols and self.segment > region_h:
+            raise ValueError(
+                f"{component}: segment={self.segment} does not fit a region {region_h} pixels high"
+            )
+
+    def channel_feature_counts(self, height: int, width: int) -> list[int]:
+        self._check_fits(height, width)
+        k = self.segment
+        counts = []
+        for rows, cols in region_slices(height, width, self.regions):
+            region_h, region_w = rows.stop - rows.start, cols.stop - cols.start
+            for direction in self.directions:
+                if direction == "h":
+                    counts.append(region_h * (region_w // k))
+                elif direction == "v":
+                    counts.append((region_h // k) * region_w)
+                else:
+                    counts.append((region_h // k) * (region_w // k))
+        return counts
+
+    def channel_extrema(self, greys: NDArray[np.uint8]) -> list[Extrema]:
+        batch, height, width = greys.shape
+        k = self.segment
+        extrema = []
+        for rows, cols in region_slices(height, width, self.regions):
+            region = greys[:, rows, cols]
+            n_cols = region.shape[2] // k
+            n_rows = region.shape[1] // k
+            for direction in self.directions:
+                if direction == "h":
+                    mn, mx = running_extrema([region[:, :, j : n_cols * k : k] for j in range(k)])
+                elif direction == "v":
+                    mn, mx = running_extrema([region[:, j : n_rows * k : k, :] for j in range(k)])
+                else:
+                    # A k×k block's extremum is the extremum over columns of the column extrema.
+                    col_mn, col_mx = running_extrema(
+                        [region[:, j : n_rows * k : k, : n_cols * k] for j in range(k)]
+                    )
+                    mn = running_extrema([col_mn[:, :, j::k] for j in range(k)])[0]
+                    mx = running_extrema([col_mx[:, :, j::k] for j in range(k)])[1]
+                extrema.append((mn.reshape(batch, -1), mx.reshape(batch, -1)))
+        return extrema

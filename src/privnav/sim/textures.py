@@ -1,0 +1,154 @@
+"""Procedural textures (numpy only, no downloads): floors with the taped track, walls, posters.
+
+``richness`` in [0, 1] scales every pattern: 0 gives flat colours (the uniform scene the thesis
+blamed for its weak hash results), 1 gives planks, wallpaper, posters and noise.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from privnav.sim.track import Track
+
+RGB = NDArray[np.uint8]
+
+TAPE_EDGE_RGB = (245, 245, 245)
+TAPE_CENTRE_RGB = (250, 205, 30)
+CENTRE_DASH_M = 0.15
+"""Length of each dash of the centre line, and of each gap [m]."""
+
+
+def value_noise(rng: np.random.Generator, shape: tuple[int, int], cells: int) -> NDArray[np.float32]:
+    """Smooth noise in [0, 1]: a random ``cells × cells`` grid, bilinearly interpolated."""
+    grid = rng.random((cells + 1, cells + 1)).astype(np.float32)
+    rows = np.linspace(0, cells, shape[0], dtype=np.float32)
+    cols = np.linspace(0, cells, shape[1], dtype=np.float32)
+    r0 = np.minimum(rows.astype(int), cells - 1)
+    c0 = np.minimum(cols.astype(int), cells - 1)
+    fr = (rows - r0)[:, None]
+    fc = (cols - c0)[None, :]
+    top = grid[r0][:, c0] * (1 - fc) + grid[r0][:, c0 + 1] * fc
+    bottom = grid[r0 + 1][:, c0] * (1 - fc) + grid[r0 + 1][:, c0 + 1] * fc
+    return top * (1 - fr) + bottom * fr
+
+
+def _shade(base: tuple[int, int, int], factor: NDArray[np.float32]) -> RGB:
+    out = np.asarray(base, np.float32)[None, None, :] * factor[..., None]
+    return np.clip(out, 0, 255).astype(np.uint8)
+
+
+def floor_texture(
+    rng: np.random.Generator,
+    track: Track,
+    size_m: tuple[float, float],
+    px_per_m: float,
+    richness: float,
+) -> RGB:
+    """Floor of ``size_m = (x, y)`` metres, centred on the origin, with the track taped on it.
+
+    Row 0 of the returned ``(rows, cols, 3)`` image is the floor's +y edge and column 0 its −x
+    edge (as seen from above, north up); :func:`floor_pixel` maps metres to pixels.
+    """
+    cols, rows = round(size_m[0] * px_per_m), round(size_m[1] * px_per_m)
+    base = (150, 118, 84)  # wooden floor
+    shade = np.ones((rows, cols), np.float32)
+    if richness > 0:
+        plank_px = max(2, round(0.18 * px_per_m))
+        plank = (np.arange(rows) // plank_px)[:, None]
+        offsets = rng.random(plank.max() + 1)
+        plank_tone = 0.85 + 0.3 * rng.random(plank.max() + 1)
+        grain = value_noise(rng, (rows, cols), 64)
+        seam = (np.arange(rows) % plank_px == 0)[:, None] | (
+            ((np.arange(cols)[None, :] / px_per_m + offsets[plank] * 1.2) % 1.2) < 0.008
+        )
+        pattern = plank_tone[plank] * (0.85 + 0.3 * grain) * np.where(seam, 0.55, 1.0)
+        shade = (1 - richness) + richness * pattern.astype(np.float32)
+    image = _shade(base, shade)
+    half = track.half_width_m
+    tape_px = track.config.tape_width_m * px_per_m / 2
+    for offset in (-half, half):
+        _paint_curve(image, track.offset_curve(offset), size_m, px_per_m, tape_px, TAPE_EDGE_RGB)
+    dashes = (track.s_m % (2 * CENTRE_DASH_M)) < CENTRE_DASH_M
+    _paint_curve(image, track.points[dashes], size_m, px_per_m, tape_px, TAPE_CENTRE_RGB)
+    return image
+
+
+def floor_pixel(
+    xy_m: NDArray[np.float64], size_m: tuple[float, float], px_per_m: float
+) -> NDArray[np.float64]:
+    """``(N, 2)`` world ``(x, y)`` [m] → ``(N, 2)`` floor-texture ``(row, col)`` [px]."""
+    col = (xy_m[:, 0] + size_m[0] / 2) * px_per_m
+    row = (size_m[1] / 2 - xy_m[:, 1]) * px_per_m
+    return np.stack([row, col], 1)
+
+
+def _paint_curve(
+    image: RGB,
+    points_m: NDArray[np.float64],
+    size_m: tuple[float, float],
+    px_per_m: float,
+    radius_px: float,
+    rgb: tuple[int, int, int],
+) -> None:
+    # Densify to half-pixel spacing, then stamp a disc at every sample.
+    closed = np.vstack([points_m, points_m[:1]])
+    steps = np.linalg.norm(np.diff(closed, axis=0), axis=1)
+    keep = steps < 0.05  # dashes: do not join the gaps
+    samples = [points_m]
+    n_sub = max(1, int(np.ceil(np.max(steps[keep], initial=0.0) * px_per_m * 2)))
+    for k in range(1, n_sub):
+        t = k / n_sub
+        samples.append((closed[:-1] * (1 - t) + closed[1:] * t)[keep])
+    pixels = floor_pixel(np.vstack(samples), size_m, px_per_m)
+    r = int(np.ceil(radius_px))
+    dr, dc = np.mgrid[-r : r + 1, -r : r + 1]
+    disc = dr**2 + dc**2 <= radius_px**2 + 0.25
+    rows = (np.rint(pixels[:, 0])[:, None] + dr[disc][None, :]).astype(int).ravel()
+    cols = (np.rint(pixels[:, 1])[:, None] + dc[disc][None, :]).astype(int).ravel()
+    inside = (rows >= 0) & (rows < image.shape[0]) & (cols >= 0) & (cols < image.shape[1])
+    image[rows[inside], cols[inside]] = rgb
+
+
+def wall_texture(
+    rng: np.random.Generator, size_px: tuple[int, int], richness: float, base: tuple[int, int, int]
+) -> RGB:
+    """A wall ``(rows, cols, 3)``: wallpaper stripes, a skirting board and framed posters.
+
+    Row 0 is the top of the wall.
+    """
+    rows, cols = size_px
+    shade = np.ones((rows, cols), np.float32)
+    image = _shade(base, shade)
+    if richness <= 0:
+        return image
+    stripe = 0.92 + 0.08 * np.sign(np.sin(np.arange(cols) * 2 * np.pi / rng.uniform(12, 40)))
+    noise = value_noise(rng, (rows, cols), 24)
+    shade = (1 - richness) + richness * (stripe[None, :] * (0.9 + 0.2 * noise)).astype(np.float32)
+    image = _shade(base, shade)
+    skirting = max(1, rows // 14)
+    image[-skirting:] = (int(235 * richness + base[0] * (1 - richness)),) * 3
+    n_posters = int(round(richness * rng.integers(3, 7)))
+    for _ in range(n_posters):
+        h = int(rng.uniform(0.18, 0.38) * rows)
+        w = int(min(rng.uniform(0.6, 1.4) * h, cols / 4))
+        top = int(rng.uniform(0.12, 0.55) * rows)
+        left = int(rng.uniform(0, cols - w))
+        frame = max(1, h // 16)
+        image[top : top + h, left : left + w] = (30, 30, 30)
+        inner = image[top + frame : top + h - frame, left + frame : left + w - frame]
+        colour = rng.integers(20, 256, 3)
+        kind = rng.integers(3)
+        ih, iw = inner.shape[:2]
+        if kind == 0:  # horizontal colour bands
+            bands = rng.integers(20, 256, (rng.integers(2, 5), 3))
+            inner[:] = bands[(np.arange(ih) * len(bands) // max(ih, 1))][:, None, :]
+        elif kind == 1:  # a disc on a plain field
+            inner[:] = colour
+            yy, xx = np.mgrid[0:ih, 0:iw]
+            disc = (yy - ih / 2) ** 2 + (xx - iw / 2) ** 2 < (0.35 * min(ih, iw)) ** 2
+            inner[disc] = 255 - colour
+        else:  # a smooth "landscape"
+            field = value_noise(rng, (ih, iw), 4)
+            inner[:] = (colour[None, None, :] * (0.4 + 0.6 * field[..., None])).astype(np.uint8)
+    return image

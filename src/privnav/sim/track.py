@@ -1,0 +1,134 @@
+"""Track geometry: the taped loop's centreline as a closed curve, and where a car is on it."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+@dataclasses.dataclass(frozen=True)
+class TrackConfig:
+    """A closed loop ``r(θ) = 1 + Σ a_n cos(nθ + φ_n)`` scaled to the room, driven anticlockwise.
+
+    A star-shaped polar curve never crosses itself; harmonics with ``a_n n² > 1 − a_n`` make
+    parts of it concave, so the loop turns right as well as left.
+    """
+
+    scale_x_m: float = 3.0
+    """Half-extent scale along x [m] before harmonics."""
+    scale_y_m: float = 2.3
+    """Half-extent scale along y [m] before harmonics."""
+    harmonics: tuple[tuple[int, float, float], ...] = ((2, 0.10, 0.5), (3, 0.20, 0.3))
+    """(order n, amplitude a_n, phase φ_n [rad]) of each harmonic."""
+    lane_width_m: float = 0.6
+    """Distance between the two edge tapes [m]."""
+    tape_width_m: float = 0.03
+    """Width of each tape line [m]."""
+    spacing_m: float = 0.01
+    """Resolution of the sampled centreline [m]."""
+
+    def __post_init__(self) -> None:
+        for key in ("scale_x_m", "scale_y_m", "lane_width_m", "tape_width_m", "spacing_m"):
+            value = getattr(self, key)
+            if not isinstance(value, int | float) or not value > 0:
+                raise ValueError(f"TrackConfig: {key} must be a number > 0; got {value!r}")
+        if sum(abs(a) for _, a, _ in self.harmonics) >= 1.0:
+            raise ValueError(
+                "TrackConfig: the harmonic amplitudes must sum to < 1 so the loop stays "
+                f"star-shaped (no self-crossing); got harmonics={self.harmonics}"
+            )
+
+
+class Projection(NamedTuple):
+    """Where a point lies relative to the centreline."""
+
+    s_m: float
+    """Arc length of the closest centreline point, in ``[0, length_m)`` [m]."""
+    cte_m: float
+    """Signed cross-track error [m]: positive when the point is left of the driving direction."""
+    heading_rad: float
+    """Direction of travel of the centreline at that point [rad]."""
+
+
+class Track:
+    """The sampled centreline of a :class:`TrackConfig`, with projections and lookups.
+
+    >>> track = Track(TrackConfig())
+    >>> round(track.length_m, 1)
+    18.4
+    >>> x, y, heading = track.pose_at(0.0)
+    >>> abs(track.project(x, y).cte_m) < 1e-9
+    True
+    """
+
+    def __init__(self, config: TrackConfig) -> None:
+        self.config = config
+        theta = np.linspace(0.0, 2 * math.pi, 20000, endpoint=False)
+        radius = np.ones_like(theta)
+        for order, amplitude, phase in config.harmonics:
+            radius += amplitude * np.cos(order * theta + phase)
+        dense = np.stack([config.scale_x_m * radius * np.cos(theta), config.scale_y_m * radius * np.sin(theta)], 1)
+        dense -= 0.5 * (dense.min(axis=0) + dense.max(axis=0))  # centre the loop in the room
+        closed = np.vstack([dense, dense[:1]])
+        cumulative = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
+        self.length_m = float(cumulative[-1])
+        n = max(16, round(self.length_m / config.spacing_m))
+        self.s_m = np.linspace(0.0, self.length_m, n, endpoint=False)
+        self.points = np.stack(
+            [np.interp(self.s_m, cumulative, closed[:, 0]), np.interp(self.s_m, cumulative, closed[:, 1])], 1
+        )
+        step = np.roll(self.points, -1, axis=0) - self.points
+        self._segment_length = np.linalg.norm(step, axis=1)
+        self._tangent = step / self._segment_length[:, None]
+        self.headings = np.arctan2(self._tangent[:, 1], self._tangent[:, 0])
+        turn = np.angle(np.exp(1j * (np.roll(self.headings, -1) - np.roll(self.headings, 1))))
+        self.curvature = turn / (2 * config.spacing_m)
+        """Signed curvature at each sample [1/m]: positive for left turns."""
+
+    @property
+    def half_width_m(self) -> float:
+        return 0.5 * self.config.lane_width_m
+
+    def project(self, x: float, y: float) -> Projection:
+        """Closest point of the centreline to ``(x, y)``, refined onto its two segments."""
+        dx = self.points[:, 0] - x
+        dy = self.points[:, 1] - y
+        i = int(np.argmin(dx * dx + dy * dy))
+        point = np.array([x, y])
+        best_dist2, t, j = math.inf, 0.0, i
+        for candidate in ((i - 1) % len(self.points), i):
+            along = float(
+                np.clip((point - self.points[candidate]) @ self._tangent[candidate], 0.0, self._segment_length[candidate])
+            )
+            dist2 = float(np.sum((point - self.points[candidate] - along * self._tangent[candidate]) ** 2))
+            if dist2 < best_dist2:
+                best_dist2, t, j = dist2, along, candidate
+        tangent = self._tangent[j]
+        rel = point - self.points[j]
+        cte = float(tangent[0] * rel[1] - tangent[1] * rel[0])
+        s = (self.s_m[j] + t) % self.length_m
+        return Projection(s_m=float(s), cte_m=cte, heading_rad=float(self.headings[j]))
+
+    def pose_at(self, s_m: float, offset_m: float = 0.0) -> tuple[float, float, float]:
+        """``(x, y, heading)`` of the centreline at arc length ``s_m``, shifted ``offset_m`` left."""
+        s = s_m % self.length_m
+        j = int(np.searchsorted(self.s_m, s, side="right") - 1)
+        t = s - self.s_m[j]
+        point = self.points[j] + t * self._tangent[j]
+        normal = np.array([-self._tangent[j, 1], self._tangent[j, 0]])
+        point = point + offset_m * normal
+        return float(point[0]), float(point[1]), float(self.headings[j])
+
+    def offset_curve(self, offset_m: float) -> NDArray[np.float64]:
+        """The centreline shifted ``offset_m`` to the left (negative: right), ``(N, 2)`` [m]."""
+        normal = np.stack([-self._tangent[:, 1], self._tangent[:, 0]], 1)
+        return self.points + offset_m * normal
+
+    def progress_delta(self, s_from_m: float, s_to_m: float) -> float:
+        """Signed arc length travelled from ``s_from_m`` to ``s_to_m``, the short way round [m]."""
+        delta = (s_to_m - s_from_m) % self.length_m
+        return delta - self.length_m if delta > 0.5 * self.length_m else delta

@@ -1,0 +1,177 @@
+"""The MuJoCo room: one compiled model, the car placed kinematically, contacts and rendering.
+
+Physics here is only geometry: the car's free joint is written from the bicycle model, then
+``mj_kinematics`` + ``mj_collision`` report what the body touches (a mocap body would make no
+contacts). Rendering uses EGL offscreen with shadows, reflections and multisampling off; the GL
+context is created on the first render, so a ``RoomSim`` can be built in one process and used
+in another (``SubprocVecEnv`` workers).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+from numpy.typing import NDArray  # noqa: E402
+
+from privnav.sim.scene import (  # noqa: E402
+    CAR_BODY,
+    CAR_GEOM,
+    CAR_GEOM_GROUP,
+    CAR_JOINT,
+    FRONT_CAMERA,
+    TOP_CAMERA,
+    WALLS,
+    Obstacle,
+    SceneConfig,
+    build_scene,
+    person_pose,
+)
+from privnav.sim.track import Track  # noqa: E402
+
+TOP_VIEW_SIZE_PX = (480, 640)
+"""(height, width) of the top-down view."""
+
+
+@dataclasses.dataclass(frozen=True)
+class MapGeometry:
+    """The room as 2-D shapes for matplotlib plots (all in metres, world frame)."""
+
+    centreline: NDArray[np.float64]
+    left_edge: NDArray[np.float64]
+    right_edge: NDArray[np.float64]
+    obstacles: dict[str, NDArray[np.float64]]
+    """Footprint outline of each piece of furniture (and the person, if any)."""
+    walls: NDArray[np.float64]
+    """Closed outline of the room, ``(5, 2)``."""
+    track_length_m: float
+    lane_width_m: float
+
+
+def _fast_render_flags(scene: mujoco.MjvScene) -> None:
+    # Measured here: shadows and reflections cost ~20-60x per frame under llvmpipe.
+    for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION, mujoco.mjtRndFlag.mjRND_SKYBOX):
+        scene.flags[flag] = 0
+
+
+class RoomSim:
+    """A room with a car in it: place the car, ask what it touches, render its camera.
+
+    Args:
+        scene: the room description (see :class:`~privnav.sim.scene.SceneConfig`).
+    """
+
+    def __init__(self, scene: SceneConfig) -> None:
+        self.scene = scene
+        self.track = Track(scene.track)
+        built = build_scene(scene, self.track)
+        self.obstacles: list[Obstacle] = built.obstacles
+        self.model = mujoco.MjModel.from_xml_string(built.xml)
+        for name, image in built.textures.items():
+            tex = self.model.texture(name)
+            adr, size = int(tex.adr[0]), int(tex.height[0] * tex.width[0] * tex.nchannel[0])
+            # Row 0 of a 2-D texture maps to the plane's +y edge (checked by tests/sim).
+            self.model.tex_data[adr : adr + size] = np.ascontiguousarray(image).ravel()
+        self.data = mujoco.MjData(self.model)
+        self._qpos = int(self.model.joint(CAR_JOINT).qposadr[0])
+        self._car_geom = self.model.geom(CAR_GEOM).id
+        self._car_z = float(self.model.body(CAR_BODY).pos[2])
+        self._camera_renderer: mujoco.Renderer | None = None
+        self._top_renderer: mujoco.Renderer | None = None
+        self._camera_option = mujoco.MjvOption()
+        self._camera_option.geomgroup[CAR_GEOM_GROUP] = 0  # the lens does not see its own car
+        self.set_car_pose(*self.track.pose_at(0.0))
+
+    # -- the car ------------------------------------------------------------------------------
+    def set_car_pose(self, x_m: float, y_m: float, yaw_rad: float) -> None:
+        """Place the car (centre of the wheelbase) and update geometry and cameras."""
+        q = self.data.qpos
+        q[self._qpos : self._qpos + 3] = (x_m, y_m, self._car_z)
+        q[self._qpos + 3 : self._qpos + 7] = (math.cos(yaw_rad / 2), 0.0, 0.0, math.sin(yaw_rad / 2))
+        mujoco.mj_kinematics(self.model, self.data)
+        mujoco.mj_camlight(self.model, self.data)
+        mujoco.mj_collision(self.model, self.data)
+
+    def touching(self) -> list[str]:
+        """Names of the walls and furniture the car body is in contact with, sorted."""
+        names = set()
+        contacts = self.data.contact
+        for i in range(self.data.ncon):
+            g1, g2 = int(contacts.geom1[i]), int(contacts.geom2[i])
+            if self._car_geom in (g1, g2):
+                other = g2 if g1 == self._car_geom else g1
+                names.add(self.model.geom(other).name or f"geom{other}")
+        return sorted(names)
+
+    # -- rendering ----------------------------------------------------------------------------
+    def render_camera(self) -> NDArray[np.uint8]:
+        """The car camera's RGB frame ``(H, W, 3)`` uint8. Raw pixels: keep them inside the camera."""
+        cam = self.scene.camera
+        if self._camera_renderer is None:
+            self._camera_renderer = mujoco.Renderer(self.model, cam.height_px, cam.width_px)
+            _fast_render_flags(self._camera_renderer.scene)
+        renderer = self._camera_renderer
+        renderer.update_scene(self.data, camera=FRONT_CAMERA, scene_option=self._camera_option)
+        return renderer.render()
+
+    def render_top(self, trail_xy: NDArray[np.float64] | None = None) -> NDArray[np.uint8]:
+        """Top-down RGB view ``(480, 640, 3)`` of the room, the car and its recent trail."""
+        if self._top_renderer is None:
+            self._top_renderer = mujoco.Renderer(self.model, *TOP_VIEW_SIZE_PX)
+            _fast_render_flags(self._top_renderer.scene)
+        renderer = self._top_renderer
+        renderer.update_scene(self.data, camera=TOP_CAMERA)
+        image = renderer.render().copy()
+        if trail_xy is not None and len(trail_xy):
+            rows, cols = self.top_view_pixels(np.asarray(trail_xy, dtype=np.float64))
+            height, width = image.shape[:2]
+            for dr in (-1, 0, 1):
+                for dc in (-1, 0, 1):
+                    r, c = rows + dr, cols + dc
+                    ok = (r >= 0) & (r < height) & (c >= 0) & (c < width)
+                    image[r[ok], c[ok]] = (255, 40, 200)
+        return image
+
+    def top_view_pixels(self, xy_m: NDArray[np.float64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """World ``(N, 2)`` [m] → (rows, cols) in :meth:`render_top` (orthographic camera)."""
+        height, width = TOP_VIEW_SIZE_PX
+        span_m = float(self.model.cam_fovy[self.model.camera(TOP_CAMERA).id])
+        px_per_m = height / span_m
+        cols = np.rint(width / 2 + xy_m[:, 0] * px_per_m).astype(np.int64)
+        rows = np.rint(height / 2 - xy_m[:, 1] * px_per_m).astype(np.int64)
+        return rows, cols
+
+    def map_geometry(self) -> MapGeometry:
+        """The room as 2-D shapes: centreline, lane edges, furniture, walls."""
+        half = self.track.half_width_m
+        hx, hy = self.scene.room_x_m / 2, self.scene.room_y_m / 2
+        obstacles = {o.name: o.footprint() for o in self.obstacles}
+        if self.scene.person:
+            px, py = person_pose(self.scene, self.track)
+            angle = np.linspace(0, 2 * math.pi, 16, endpoint=False)
+            obstacles["person"] = np.stack([px + 0.17 * np.cos(angle), py + 0.17 * np.sin(angle)], 1)
+        return MapGeometry(
+            centreline=self.track.points.copy(),
+            left_edge=self.track.offset_curve(half),
+            right_edge=self.track.offset_curve(-half),
+            obstacles=obstacles,
+            walls=np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy], [-hx, -hy]]),
+            track_length_m=self.track.length_m,
+            lane_width_m=self.scene.track.lane_width_m,
+        )
+
+    @property
+    def wall_names(self) -> tuple[str, ...]:
+        return WALLS
+
+    def close(self) -> None:
+        """Free the GL contexts."""
+        for renderer in (self._camera_renderer, self._top_renderer):
+            if renderer is not None:
+                renderer.close()
+        self._camera_renderer = self._top_renderer = None

@@ -1,0 +1,271 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from privnav.hashes import (
+    HASHES,
+    THESIS_HASHES,
+    HistogramHash,
+    RawImage,
+    TiledHash,
+    make_hash,
+    region_slices,
+    rgb_to_grey,
+)
+
+TILED = ["patch", "hline", "vline", "hvline"]
+ALL_HISTOGRAMS = [*TILED, "random-lines", "random-circles"]
+
+
+def reference_counts(h: TiledHash, grey: np.ndarray) -> np.ndarray:
+    """The obvious loop implementation of the contract in DESIGN.md."""
+    k, levels = h.segment, h.levels
+    channels = []
+    for rows, cols in region_slices(*grey.shape, h.regions):
+        region = grey[rows, cols].astype(int)
+        for direction in h.directions:
+            counts = np.zeros((levels, levels), np.int64)
+            rh, rw = region.shape
+            if direction == "h":
+                features = [region[r, c * k : (c + 1) * k] for r in range(rh) for c in range(rw // k)]
+            elif direction == "v":
+                features = [region[r * k : (r + 1) * k, c] for r in range(rh // k) for c in range(rw)]
+            else:
+                features = [
+                    region[r * k : (r + 1) * k, c * k : (c + 1) * k]
+                    for r in range(rh // k)
+                    for c in range(rw // k)
+                ]
+            for f in features:
+                counts[f.min() // h.bin, f.max() // h.bin] += 1
+            channels.append(counts)
+    return np.stack(channels)
+
+
+images = st.integers(8, 40).flatmap(
+    lambda h: st.integers(8, 40).flatmap(
+        lambda w: arrays(np.uint8, (h, w), elements=st.integers(0, 255))
+    )
+)
+tiled_specs = st.builds(
+    lambda name, k, b, r: f"{name}:segment={k},bin={b},regions={r}",
+    st.sampled_from(TILED),
+    st.integers(1, 4),
+    st.sampled_from([1, 4, 16, 64]),
+    st.sampled_from([1, 2, 4]),
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(image=images, spec=tiled_specs)
+def test_tiled_hashes_match_the_reference_loop(image, spec):
+    h = make_hash(spec)
+    np.testing.assert_array_equal(h.counts(image), reference_counts(h, image))
+
+
+@settings(max_examples=40, deadline=None)
+@given(image=images, name=st.sampled_from(ALL_HISTOGRAMS), b=st.sampled_from([2, 8, 32]))
+def test_counts_per_channel_sum_to_the_number_of_features(image, name, b):
+    h = make_hash(f"{name}:bin={b}" + (",segment=4" if name in TILED else ""))
+    counts = h.counts(image)
+    expected = h.channel_feature_counts(*image.shape)
+    assert counts.sum(axis=(1, 2)).tolist() == expected
+    assert all(n > 0 for n in expected)
+
+
+@settings(max_examples=40, deadline=None)
+@given(image=images, name=st.sampled_from(ALL_HISTOGRAMS))
+def test_no_count_below_the_diagonal_since_min_le_max(image, name):
+    counts = make_hash(name + (":segment=4" if name in TILED else "")).counts(image)
+    assert np.tril(counts, k=-1).sum() == 0
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    batch=st.integers(1, 5).flatmap(
+        lambda b: arrays(np.uint8, (b, 24, 32), elements=st.integers(0, 255))
+    ),
+    name=st.sampled_from(ALL_HISTOGRAMS),
+)
+def test_batch_equals_stacked_singles(batch, name):
+    h = make_hash(name + ":regions=2" + (",segment=4" if name in TILED else ""))
+    singles = np.stack([h.counts(image) for image in batch])
+    np.testing.assert_array_equal(h.counts_batch(batch), singles)
+    np.testing.assert_array_equal(h.encode_batch(batch), np.stack([h.encode(i) for i in batch]))
+
+
+@pytest.mark.parametrize("name", ALL_HISTOGRAMS)
+def test_same_input_gives_same_output_even_from_a_new_hash(name):
+    image = np.random.default_rng(1).integers(0, 256, (60, 80), dtype=np.uint8)
+    first = make_hash(name).counts(image)
+    np.testing.assert_array_equal(make_hash(name).counts(image.copy()), first)
+    np.testing.assert_array_equal(make_hash(name).counts(image), first)
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    image=arrays(np.uint8, (16, 24), elements=st.integers(0, 255)),
+    name=st.sampled_from(["hline", "vline", "hvline", "patch"]),
+    axis=st.sampled_from([0, 1]),
+)
+def test_global_hashes_unchanged_by_flips_that_map_features_onto_features(image, name, axis):
+    # segment 4 divides both 16 and 24: a flip maps every segment/patch onto another one.
+    h = make_hash(f"{name}:segment=4")
+    np.testing.assert_array_equal(h.counts(np.flip(image, axis)), h.counts(image))
+
+
+def test_region_hashes_change_under_a_left_right_flip():
+    image = np.zeros((16, 32), np.uint8)
+    image[:, :16] = np.tile([0, 255], (16, 8))  # stripes on the left only
+    for regions in (2, 4):
+        h = make_hash(f"hvline:segment=4,regions={regions}")
+        flipped, original = h.counts(np.fliplr(image)), h.counts(image)
+        assert not np.array_equal(flipped, original)
+        # ...and the change is exactly the left and right channels swapping.
+        per_region = original.reshape(regions, 2, *original.shape[1:])
+        swap = [1, 0] if regions == 2 else [1, 0, 3, 2]
+        np.testing.assert_array_equal(flipped, per_region[swap].reshape(original.shape))
+    # while the global hash does not see the flip at all
+    np.testing.assert_array_equal(
+        make_hash("hvline:segment=4").counts(np.fliplr(image)), make_hash("hvline:segment=4").counts(image)
+    )
+
+
+def test_encode_never_wraps_when_counts_exceed_255():
+    h = make_hash("hline:segment=16,bin=4")
+    flat = np.full((120, 160), 100, np.uint8)  # all 1200 segments land in one cell
+    assert h.counts(flat).max() == 1200
+    encoded = h.encode(flat)
+    assert encoded.dtype == np.uint8
+    assert encoded[0, 25, 25] == 255
+    assert encoded.sum() == 255
+
+
+def test_encode_is_monotonic_in_the_count():
+    h = make_hash("hline:segment=2,bin=128")
+    image = np.zeros((1, 64), np.uint8)  # 32 segments
+    values = []
+    for n_bright in range(33):
+        image[0, : 2 * n_bright] = 255
+        values.append(int(h.encode(image)[0, 1, 1]))
+    assert values == sorted(values)
+    assert values[0] == 0 and values[-1] == 255 and len(set(values)) > 20
+
+
+def test_rgb_is_converted_with_itu_601_weights():
+    rgb = np.random.default_rng(0).integers(0, 256, (30, 40, 3), dtype=np.uint8)
+    expected = np.rint(rgb @ np.array([0.299, 0.587, 0.114])).astype(np.uint8)
+    assert np.abs(rgb_to_grey(rgb).astype(int) - expected).max() <= 1
+    h = make_hash("hline:segment=4")
+    np.testing.assert_array_equal(h.counts(rgb), h.counts(rgb_to_grey(rgb)))
+    np.testing.assert_array_equal(h.counts(rgb_to_grey(rgb)[..., None]), h.counts(rgb_to_grey(rgb)))
+
+
+@pytest.mark.parametrize("name", [*ALL_HISTOGRAMS, "none"])
+def test_spec_round_trips_through_make_hash(name):
+    h = make_hash(name)
+    assert make_hash(h.spec) == h
+    assert make_hash(h.spec).spec == h.spec
+    assert set(HASHES) >= {name}
+
+
+def test_thesis_specs_build_with_the_thesis_shapes():
+    shapes = {key: make_hash(spec).output_shape(120, 160) for key, spec in THESIS_HASHES.items()}
+    assert shapes["hline"] == (1, 64, 64)
+    assert shapes["hvline"] == (2, 64, 64)
+    assert shapes["hvline-4regions"] == (8, 64, 64)
+    assert shapes["raw"] == (1, 120, 160)
+
+
+def test_raw_image_resizes_by_area_and_keeps_size_by_default():
+    frame = np.random.default_rng(0).integers(0, 256, (120, 160), dtype=np.uint8)
+    np.testing.assert_array_equal(make_hash("none").encode(frame)[0], frame)
+    small = make_hash("none:height=60,width=80").encode(frame)[0]
+    expected = frame.reshape(60, 2, 80, 2).mean(axis=(1, 3))
+    assert np.abs(small - expected).max() <= 0.5 + 1e-3
+    assert not RawImage().is_private and make_hash("hline").is_private
+
+
+def test_random_features_are_fixed_by_seed_and_stay_in_their_region():
+    a = make_hash("random-lines:regions=4,seed=3")
+    b = make_hash("random-lines:regions=4,seed=3")
+    c = make_hash("random-lines:regions=4,seed=4")
+    pa = a.feature_pixels(40, 60)
+    assert all(np.array_equal(x, y) for x, y in zip(pa[0], b.feature_pixels(40, 60)[0], strict=True))
+    assert not all(np.array_equal(x, y) for x, y in zip(pa[0], c.feature_pixels(40, 60)[0], strict=True))
+    for channel, (rows, cols) in zip(pa, region_slices(40, 60, 4), strict=True):
+        for pixels in channel:
+            r, col = np.divmod(pixels, 60)
+            assert r.min() >= rows.start and r.max() < rows.stop
+            assert col.min() >= cols.start and col.max() < cols.stop
+            assert len(pixels) == len(np.unique(pixels)) >= 2
+    circles = make_hash("random-circles:circles=10").feature_pixels(40, 60)[0]
+    assert len(circles) == 10 and all(len(p) >= 4 for p in circles)
+
+
+def test_random_segments_have_the_requested_length():
+    h = make_hash("random-lines:segment=9,lines=50")
+    for pixels in h.feature_pixels(30, 30)[0]:
+        r, c = np.divmod(pixels, 30)
+        # a k-pixel segment spans k - 1 pixel steps end to end, up to rounding
+        assert 8 - 1.5 <= np.hypot(np.ptp(r), np.ptp(c)) <= 8 + 1.5
+
+
+@pytest.mark.parametrize(
+    ("image", "error", "words"),
+    [
+        (np.zeros((8, 8), np.float32), TypeError, ["dtype", "uint8", "float32"]),
+        (np.zeros((8, 8), np.int16), TypeError, ["dtype", "uint8", "int16"]),
+        (np.zeros((8, 8, 4), np.uint8), ValueError, ["(H, W, 3)", "(8, 8, 4)"]),
+        (np.zeros((0, 8), np.uint8), ValueError, ["empty", "(0, 8)"]),
+        ([[1, 2], [3, 4]], TypeError, ["numpy", "list"]),
+    ],
+)
+def test_bad_images_raise_errors_naming_what_was_expected(image, error, words):
+    with pytest.raises(error) as excinfo:
+        make_hash("hline:segment=2").counts(image)
+    for word in words:
+        assert word in str(excinfo.value)
+
+
+@pytest.mark.parametrize(
+    ("spec", "error", "words"),
+    [
+        ("hline:bin=3", ValueError, ["bin", "divide 256", "bin=3"]),
+        ("hline:bin=0", ValueError, ["bin", "bin=0"]),
+        ("hline:regions=3", ValueError, ["regions", "(1, 2, 4)", "regions=3"]),
+        ("hexagon", ValueError, ["unknown hash", "hexagon", "hline", "random-lines"]),
+        ("hline:size=3", ValueError, ["unknown key", "size", "valid keys", "segment"]),
+        ("hline:segment=abc", TypeError, ["segment", "integer", "abc"]),
+        ("hline:segment", ValueError, ["key=value"]),
+        ("random-lines:lines=0", ValueError, ["lines", "lines=0"]),
+        ("none:height=-1", ValueError, ["height", "-1"]),
+    ],
+)
+def test_bad_specs_raise_errors_naming_the_parameter(spec, error, words):
+    with pytest.raises(error) as excinfo:
+        make_hash(spec)
+    for word in words:
+        assert word in str(excinfo.value)
+
+
+def test_a_segment_longer_than_a_region_is_rejected_with_its_size():
+    with pytest.raises(ValueError, match=r"segment=40 does not fit a region 32 pixels wide"):
+        make_hash("hline:segment=40,regions=2").counts(np.zeros((64, 64), np.uint8))
+    with pytest.raises(ValueError, match=r"segment=40 does not fit a region 32 pixels high"):
+        make_hash("vline:segment=40,regions=4").counts(np.zeros((64, 64), np.uint8))
+    # features that do not fill a whole segment are ignored, not an error
+    assert make_hash("hline:segment=5").counts(np.zeros((3, 12), np.uint8)).sum() == 6
+
+
+def test_observation_space_matches_encode():
+    for name in [*ALL_HISTOGRAMS, "none:height=32,width=48"]:
+        h = make_hash(name)
+        space = h.observation_space(120, 160)
+        obs = h.encode(np.random.default_rng(0).integers(0, 256, (120, 160), dtype=np.uint8))
+        assert space.contains(obs), name
+        assert isinstance(h, HistogramHash) or name.startswith("none")
