@@ -44,8 +44,7 @@ class HashObservation(
         space = env.observation_space
         if not isinstance(space, spaces.Box) or space.dtype != np.uint8:
             raise TypeError(
-                "HashObservation: the observation space must be a uint8 Box image; "
-                f"got {space!r}"
+                f"HashObservation: the observation space must be a uint8 Box image; got {space!r}"
             )
         shape = space.shape
         if len(shape) == 2:
@@ -64,7 +63,7 @@ class HashObservation(
             )
         self.hash = image_hash
         self.frame_shape = (height, width)
-        self.observation_space = self.hash.observation_space(height, width)
+        self.observation_space = self.hash.observation_space(height, width)  # type: ignore[assignment]
 
     def observation(self, observation: NDArray[np.uint8]) -> NDArray[np.uint8]:
         frame = np.asarray(observation)

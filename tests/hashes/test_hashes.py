@@ -31,9 +31,13 @@ def reference_counts(h: TiledHash, grey: np.ndarray) -> np.ndarray:
             counts = np.zeros((levels, levels), np.int64)
             rh, rw = region.shape
             if direction == "h":
-                features = [region[r, c * k : (c + 1) * k] for r in range(rh) for c in range(rw // k)]
+                features = [
+                    region[r, c * k : (c + 1) * k] for r in range(rh) for c in range(rw // k)
+                ]
             elif direction == "v":
-                features = [region[r * k : (r + 1) * k, c] for r in range(rh // k) for c in range(rw)]
+                features = [
+                    region[r * k : (r + 1) * k, c] for r in range(rh // k) for c in range(rw)
+                ]
             else:
                 features = [
                     region[r * k : (r + 1) * k, c * k : (c + 1) * k]
@@ -131,7 +135,8 @@ def test_region_hashes_change_under_a_left_right_flip():
         np.testing.assert_array_equal(flipped, per_region[swap].reshape(original.shape))
     # while the global hash does not see the flip at all
     np.testing.assert_array_equal(
-        make_hash("hvline:segment=4").counts(np.fliplr(image)), make_hash("hvline:segment=4").counts(image)
+        make_hash("hvline:segment=4").counts(np.fliplr(image)),
+        make_hash("hvline:segment=4").counts(image),
     )
 
 
@@ -195,8 +200,12 @@ def test_random_features_are_fixed_by_seed_and_stay_in_their_region():
     b = make_hash("random-lines:regions=4,seed=3")
     c = make_hash("random-lines:regions=4,seed=4")
     pa = a.feature_pixels(40, 60)
-    assert all(np.array_equal(x, y) for x, y in zip(pa[0], b.feature_pixels(40, 60)[0], strict=True))
-    assert not all(np.array_equal(x, y) for x, y in zip(pa[0], c.feature_pixels(40, 60)[0], strict=True))
+    assert all(
+        np.array_equal(x, y) for x, y in zip(pa[0], b.feature_pixels(40, 60)[0], strict=True)
+    )
+    assert not all(
+        np.array_equal(x, y) for x, y in zip(pa[0], c.feature_pixels(40, 60)[0], strict=True)
+    )
     for channel, (rows, cols) in zip(pa, region_slices(40, 60, 4), strict=True):
         for pixels in channel:
             r, col = np.divmod(pixels, 60)

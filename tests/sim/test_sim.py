@@ -78,7 +78,9 @@ def test_bicycle_model_turns_the_way_the_steering_says_and_limits_rate():
     for _ in range(15):
         state = model.step(state, steering=-1.0, throttle=1.0, dt_s=1 / 15)
     yaw_rate = 2 * math.sin(math.atan(0.5 * math.tan(math.radians(25)))) / 0.25
-    assert state.yaw_rad == pytest.approx(math.atan2(math.sin(yaw_rate), math.cos(yaw_rate)), abs=1e-6)
+    assert state.yaw_rad == pytest.approx(
+        math.atan2(math.sin(yaw_rate), math.cos(yaw_rate)), abs=1e-6
+    )
 
 
 def test_speed_follows_the_throttle_to_first_order():
@@ -153,8 +155,10 @@ def test_plain_preset_has_flat_walls_and_floor():
     plain = RoomSim(make_scene("plain"))
     for room in (rich, plain):
         room.set_car_pose(*room.track.pose_at(4.0))
+
     def texture_std(room):
         return float(np.std(room.render_camera().astype(float)[:40]))  # upper part: walls
+
     assert texture_std(plain) < texture_std(rich)
     rich.close()
     plain.close()
@@ -164,8 +168,14 @@ def test_plain_preset_has_flat_walls_and_floor():
     ("factory", "words"),
     [
         (lambda: make_scene("castle"), ["unknown preset", "castle", "default", "plain"]),
-        (lambda: make_scene(overrides={"colour": 1}), ["unknown key", "colour", "texture_richness"]),
-        (lambda: make_scene(overrides={"camera": {"width": 9}}), ["SceneConfig.camera", "width_px"]),
+        (
+            lambda: make_scene(overrides={"colour": 1}),
+            ["unknown key", "colour", "texture_richness"],
+        ),
+        (
+            lambda: make_scene(overrides={"camera": {"width": 9}}),
+            ["SceneConfig.camera", "width_px"],
+        ),
         (lambda: CameraConfig(width_px=-4), ["width_px", "-4"]),
         (lambda: CameraConfig(height_px=0), ["height_px", "0"]),
         (lambda: SceneConfig(texture_richness=2.0), ["texture_richness", "[0, 1]", "2.0"]),

@@ -48,7 +48,11 @@ class RoomLoopConfig:
             )
         if not self.max_cte_m > 0:
             raise ValueError(f"RoomLoopEnv: max_cte_m must be > 0; got {self.max_cte_m!r}")
-        if isinstance(self.max_steps, bool) or not isinstance(self.max_steps, int) or self.max_steps < 1:
+        if (
+            isinstance(self.max_steps, bool)
+            or not isinstance(self.max_steps, int)
+            or self.max_steps < 1
+        ):
             raise ValueError(f"RoomLoopEnv: max_steps must be an int >= 1; got {self.max_steps!r}")
         if self.start_heading_noise_deg < 0 or self.start_lateral_noise_m < 0:
             raise ValueError(
@@ -95,9 +99,11 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 15}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 15}  # noqa: RUF012 (Gymnasium API)
 
-    def __init__(self, render_mode: str | None = None, debug_view: bool = False, **kwargs: Any) -> None:
+    def __init__(
+        self, render_mode: str | None = None, debug_view: bool = False, **kwargs: Any
+    ) -> None:
         fields = {f.name for f in dataclasses.fields(RoomLoopConfig)}
         unknown = sorted(set(kwargs) - fields)
         if unknown:
@@ -121,7 +127,7 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         self.hash: ImageHash = make_hash(self.config.hash)
         self._reward_fn = REWARDS[self.config.reward]
         cam = self.scene_config.camera
-        self.observation_space = self.hash.observation_space(cam.height_px, cam.width_px)
+        self.observation_space = self.hash.observation_space(cam.height_px, cam.width_px)  # type: ignore[assignment]
         self.action_space = spaces.Box(
             np.array([-1.0, 0.0], np.float32), np.array([1.0, 1.0], np.float32), dtype=np.float32
         )
@@ -153,15 +159,23 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         options = dict(options or {})
         start = options.pop("start", None)
         if options:
-            raise ValueError(f"RoomLoopEnv.reset: unknown option(s) {sorted(options)}; valid: ['start']")
+            raise ValueError(
+                f"RoomLoopEnv.reset: unknown option(s) {sorted(options)}; valid: ['start']"
+            )
         if start is None:
             fraction = float(self.np_random.uniform(0.0, 1.0))
             offset = float(self.np_random.uniform(-1, 1)) * self.config.start_lateral_noise_m
             heading_noise = math.radians(self.config.start_heading_noise_deg)
             heading_noise *= float(self.np_random.uniform(-1, 1))
         else:
-            if isinstance(start, bool) or not isinstance(start, int | float) or not 0.0 <= start < 1.0:
-                raise ValueError(f"RoomLoopEnv.reset: options['start'] must be in [0, 1); got {start!r}")
+            if (
+                isinstance(start, bool)
+                or not isinstance(start, int | float)
+                or not 0.0 <= start < 1.0
+            ):
+                raise ValueError(
+                    f"RoomLoopEnv.reset: options['start'] must be in [0, 1); got {start!r}"
+                )
             fraction, offset, heading_noise = float(start), 0.0, 0.0
         x, y, heading = self.track.pose_at(fraction * self.track.length_m, offset)
         self._state = CarState(x, y, heading + heading_noise)
@@ -198,7 +212,9 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         terminated = abs(projection.cte_m) > self.config.max_cte_m or hit != "none"
         truncated = self._steps >= self.config.max_steps
         speed_arg = info["forward_vel"] if self.config.reward == "donkey" else track_vel
-        reward = self._reward_fn(projection.cte_m, self.config.max_cte_m, speed_arg, hit, terminated)
+        reward = self._reward_fn(
+            projection.cte_m, self.config.max_cte_m, speed_arg, hit, terminated
+        )
         return observation, float(reward), terminated, truncated, info
 
     def _info(self, cte: float, hit: str, track_vel: float) -> dict[str, Any]:
@@ -209,7 +225,9 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
             "pos": (float(state.x_m), float(state.y_m)),
             "yaw": float(state.yaw_rad),
             "speed": float(state.speed_mps),
-            "forward_vel": float(state.speed_mps * math.cos(math.atan(0.5 * math.tan(state.steer_rad)))),
+            "forward_vel": float(
+                state.speed_mps * math.cos(math.atan(0.5 * math.tan(state.steer_rad)))
+            ),
             "track_vel": float(track_vel),
             "hit": hit,
             "s": float(self._s_m),
@@ -217,7 +235,7 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
             "laps": max(0, math.floor(progress)),
         }
 
-    def render(self) -> NDArray[np.uint8] | None:  # type: ignore[override]
+    def render(self) -> NDArray[np.uint8] | None:
         """Top-down view ``(480, 640, 3)`` with the trail; never the car camera's frame."""
         if self.render_mode != "rgb_array":
             return None

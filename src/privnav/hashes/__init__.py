@@ -127,7 +127,9 @@ def make_hash(spec: str | Mapping[str, Any] | ImageHash | None) -> ImageHash:
         try:
             parsed[key] = int(value) if not isinstance(value, bool) else value
         except (TypeError, ValueError):
-            raise TypeError(f"make_hash: {name} key {key} must be an integer; got {value!r}") from None
+            raise TypeError(
+                f"make_hash: {name} key {key} must be an integer; got {value!r}"
+            ) from None
         if isinstance(value, float) and value != parsed[key]:
             raise TypeError(f"make_hash: {name} key {key} must be an integer; got {value!r}")
     return cls(**parsed)

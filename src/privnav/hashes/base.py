@@ -14,7 +14,7 @@ if TYPE_CHECKING:
     from gymnasium import spaces
 
 # ITU-R BT.601 luma weights, as the thesis code (cv2.COLOR_RGB2GRAY) uses them.
-_LUMA_601 = (299, 587, 114)
+_LUMA_601 = np.array([299.0, 587.0, 114.0], dtype=np.float32)
 
 
 def _describe(image: Any) -> str:
@@ -23,7 +23,9 @@ def _describe(image: Any) -> str:
 
 def _check_uint8(component: str, images: Any) -> NDArray[np.uint8]:
     if not isinstance(images, np.ndarray):
-        raise TypeError(f"{component}: image must be a numpy uint8 array; got {type(images).__name__}")
+        raise TypeError(
+            f"{component}: image must be a numpy uint8 array; got {type(images).__name__}"
+        )
     if images.dtype != np.uint8:
         raise TypeError(
             f"{component}: image dtype must be uint8 (8-bit intensities 0..255); got {images.dtype}"
@@ -36,16 +38,17 @@ def _check_uint8(component: str, images: Any) -> NDArray[np.uint8]:
 def rgb_to_grey(rgb: NDArray[np.uint8]) -> NDArray[np.uint8]:
     """Convert ``(..., 3)`` uint8 RGB to uint8 grey with ITU-R 601 weights, rounded to nearest.
 
-    Integer arithmetic (weights ×1000) so the result is exact and platform-independent.
+    ``(299 R + 587 G + 114 B + 500) // 1000``. Computed in float32, which is exact here: the
+    weighted sum is an integer below 2**24 and the quotient's rounding error (< 2e-5) is far
+    smaller than its distance to the next integer (>= 1e-3); checked over all 2**24 colours.
 
     >>> rgb_to_grey(np.array([[[255, 255, 255], [255, 0, 0]]], dtype=np.uint8)).tolist()
     [[255, 76]]
     """
-    wide = rgb.astype(np.uint32)
-    grey = wide[..., 0] * _LUMA_601[0] + wide[..., 1] * _LUMA_601[1] + wide[..., 2] * _LUMA_601[2]
-    grey += 500
-    grey //= 1000
-    return grey.astype(np.uint8)
+    grey = rgb.astype(np.float32) @ _LUMA_601
+    grey += 500.0
+    grey /= 1000.0
+    return np.floor(grey, out=grey).astype(np.uint8)
 
 
 def to_grey(image: Any, component: str = "ImageHash") -> NDArray[np.uint8]:
@@ -165,7 +168,9 @@ class RawImage(ImageHash):
         for key in ("height", "width"):
             value = getattr(self, key)
             if not isinstance(value, int) or value < 0:
-                raise ValueError(f"RawImage: {key} must be an int >= 0 (0 = unchanged); got {value!r}")
+                raise ValueError(
+                    f"RawImage: {key} must be an int >= 0 (0 = unchanged); got {value!r}"
+                )
 
     @property
     def is_private(self) -> bool:

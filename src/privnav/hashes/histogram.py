@@ -51,6 +51,9 @@ class HistogramHash(ImageHash):
 
     bin: int = 4
     regions: int = 1
+    _feature_counts: dict[tuple[int, int], list[int]] = dataclasses.field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
         component = type(self).__name__
@@ -74,13 +77,20 @@ class HistogramHash(ImageHash):
         return 256 // self.bin
 
     # -- what a subclass provides -------------------------------------------------------------
-    @abstractmethod
     def channel_feature_counts(self, height: int, width: int) -> list[int]:
         """Number of features in each channel for a ``height × width`` frame.
 
         Raises:
             ValueError: the features do not fit the frame or its regions.
         """
+        key = (height, width)
+        if key not in self._feature_counts:
+            self._feature_counts[key] = self._count_features(height, width)
+        return list(self._feature_counts[key])
+
+    @abstractmethod
+    def _count_features(self, height: int, width: int) -> list[int]:
+        """Uncached :meth:`channel_feature_counts`; validates that the features fit."""
 
     @abstractmethod
     def channel_extrema(self, greys: NDArray[np.uint8]) -> list[Extrema]:
@@ -111,7 +121,7 @@ class HistogramHash(ImageHash):
         channels, levels = len(extrema), self.levels
         cells = levels * levels
         n_total = sum(mn.shape[1] for mn, _ in extrema)
-        index_dtype = np.int32 if batch * channels * cells < 2**31 else np.int64
+        index_dtype = np.intp  # bincount works in intp: building it directly saves a cast
         index = np.empty((batch, n_total), dtype=index_dtype)
         shift = self.bin.bit_length() - 1  # bin is a power of two: value // bin == value >> shift
         start = 0
@@ -134,23 +144,37 @@ class HistogramHash(ImageHash):
         """
         greys = to_grey_batch(greys, type(self).__name__)
         counts = self.counts_batch(greys)
-        n_features = np.asarray(self.channel_feature_counts(*greys.shape[1:]), dtype=np.float32)
-        scale = (255.0 / np.log1p(n_features))[None, :, None, None]
+        scale = self._encode_scale(*greys.shape[1:])
         encoded = np.log1p(counts.astype(np.float32)) * scale
         return np.rint(encoded, out=encoded).astype(np.uint8)
 
+    def _encode_scale(self, height: int, width: int) -> NDArray[np.float32]:
+        n_features = np.asarray(self.channel_feature_counts(height, width), dtype=np.float32)
+        scale = (255.0 / np.log1p(n_features)).astype(np.float32)[None, :, None, None]
+        return scale
 
-def running_extrema(views: list[NDArray[np.uint8]]) -> Extrema:
-    """Elementwise min and max over equally shaped views, in place, one pass per view.
 
-    Faster than ``reshape(...).min(axis)`` over a short axis, which numpy reduces slowly.
+def _reduce_cols(x: NDArray[np.uint8], k: int, op: np.ufunc) -> NDArray[np.uint8]:
+    """``op`` over vertical runs of ``k`` pixels: ``(B, H, W)`` → ``(B, H // k, W)``.
+
+    Splitting axis 1 needs no copy, and numpy reduces that middle axis while vectorising over
+    the contiguous last one.
     """
-    mn = views[0].copy()
-    mx = views[0].copy()
-    for view in views[1:]:
-        np.minimum(mn, view, out=mn)
-        np.maximum(mx, view, out=mx)
-    return mn, mx
+    batch, height, width = x.shape
+    m = height // k
+    return op.reduce(x[:, : m * k].reshape(batch, m, k, width), axis=2)
+
+
+def _rows_leading(x: NDArray[np.uint8], k: int) -> NDArray[np.uint8]:
+    """Horizontal runs of ``k`` pixels with the run axis first: ``(B, H, W)`` → ``(k, B, H, W // k)``.
+
+    One contiguous copy; reducing over the leading axis then vectorises across all segments,
+    2-4× faster than ``reshape(..., k).min(-1)`` (a short, slow last-axis reduction) and than
+    transposing the frame.
+    """
+    batch, height, width = x.shape
+    n = width // k
+    return np.ascontiguousarray(np.moveaxis(x[:, :, : n * k].reshape(batch, height, n, k), 3, 0))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -158,7 +182,8 @@ class TiledHash(HistogramHash):
     """A hash whose features tile each region without overlap (patches, line segments).
 
     Features run left to right, top to bottom; pixels at the end of a row or column that do not
-    fill a whole segment or patch are ignored.
+    fill a whole segment or patch are ignored. Vertical segments are reduced in place, horizontal
+    ones after one copy that puts the segment axis first (see ``_rows_leading``).
 
     Args:
         segment: ``k``, the line length or patch side in pixels; must fit every region.
@@ -191,7 +216,7 @@ class TiledHash(HistogramHash):
                 f"{component}: segment={self.segment} does not fit a region {region_h} pixels high"
             )
 
-    def channel_feature_counts(self, height: int, width: int) -> list[int]:
+    def _count_features(self, height: int, width: int) -> list[int]:
         self._check_fits(height, width)
         k = self.segment
         counts = []
@@ -212,19 +237,21 @@ class TiledHash(HistogramHash):
         extrema = []
         for rows, cols in region_slices(height, width, self.regions):
             region = greys[:, rows, cols]
-            n_cols = region.shape[2] // k
-            n_rows = region.shape[1] // k
             for direction in self.directions:
                 if direction == "h":
-                    mn, mx = running_extrema([region[:, :, j : n_cols * k : k] for j in range(k)])
+                    runs = _rows_leading(region, k)
+                    mn, mx = np.minimum.reduce(runs, axis=0), np.maximum.reduce(runs, axis=0)
                 elif direction == "v":
-                    mn, mx = running_extrema([region[:, j : n_rows * k : k, :] for j in range(k)])
-                else:
-                    # A k×k block's extremum is the extremum over columns of the column extrema.
-                    col_mn, col_mx = running_extrema(
-                        [region[:, j : n_rows * k : k, : n_cols * k] for j in range(k)]
+                    mn, mx = (
+                        _reduce_cols(region, k, np.minimum),
+                        _reduce_cols(region, k, np.maximum),
                     )
-                    mn = running_extrema([col_mn[:, :, j::k] for j in range(k)])[0]
-                    mx = running_extrema([col_mx[:, :, j::k] for j in range(k)])[1]
+                else:  # k×k blocks: vertical runs first, then horizontal runs of those
+                    mn = np.minimum.reduce(
+                        _rows_leading(_reduce_cols(region, k, np.minimum), k), axis=0
+                    )
+                    mx = np.maximum.reduce(
+                        _rows_leading(_reduce_cols(region, k, np.maximum), k), axis=0
+                    )
                 extrema.append((mn.reshape(batch, -1), mx.reshape(batch, -1)))
         return extrema

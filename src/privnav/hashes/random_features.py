@@ -72,7 +72,7 @@ class RandomFeatureHash(HistogramHash):
         self._layouts[(height, width)] = layout
         return layout
 
-    def channel_feature_counts(self, height: int, width: int) -> list[int]:
+    def _count_features(self, height: int, width: int) -> list[int]:
         return list(self._layout(height, width).per_channel)
 
     def feature_pixels(self, height: int, width: int) -> list[list[Pixels]]:
@@ -137,7 +137,8 @@ class RandomLinesHash(RandomFeatureHash):
         return max(2, self.segment)
 
     def _draw(self, rng: np.random.Generator, height: int, width: int) -> list[Pixels]:
-        features = []
+        features: list[Pixels] = []
+        ends: tuple[tuple[float, float], tuple[float, float]]
         while len(features) < self.lines:
             if self.segment:
                 angle = rng.uniform(0.0, math.pi)
@@ -145,10 +146,16 @@ class RandomLinesHash(RandomFeatureHash):
                 half_c = 0.5 * (self.segment - 1) * math.cos(angle)
                 centre_r = rng.uniform(abs(half_r), height - 1 - abs(half_r))
                 centre_c = rng.uniform(abs(half_c), width - 1 - abs(half_c))
-                ends = ((centre_r - half_r, centre_c - half_c), (centre_r + half_r, centre_c + half_c))
+                ends = (
+                    (centre_r - half_r, centre_c - half_c),
+                    (centre_r + half_r, centre_c + half_c),
+                )
             else:
-                sides = rng.choice(4, size=2, replace=False)
-                ends = tuple(_point_on_side(rng, int(s), height, width) for s in sides)
+                first, second = rng.choice(4, size=2, replace=False)
+                ends = (
+                    _point_on_side(rng, int(first), height, width),
+                    _point_on_side(rng, int(second), height, width),
+                )
             (r0, c0), (r1, c1) = ends
             n = math.ceil(max(abs(r1 - r0), abs(c1 - c0))) + 1
             t = np.linspace(0.0, 1.0, n)
@@ -158,7 +165,9 @@ class RandomLinesHash(RandomFeatureHash):
         return features
 
 
-def _point_on_side(rng: np.random.Generator, side: int, height: int, width: int) -> tuple[float, float]:
+def _point_on_side(
+    rng: np.random.Generator, side: int, height: int, width: int
+) -> tuple[float, float]:
     u = rng.uniform()
     if side == 0:  # top
         return 0.0, u * (width - 1)
@@ -201,8 +210,12 @@ class RandomCirclesHash(RandomFeatureHash):
             radius = rng.uniform(1.5, max_radius)
             centre_r = rng.uniform(radius, height - 1 - radius)
             centre_c = rng.uniform(radius, width - 1 - radius)
-            angles = np.linspace(0.0, 2 * math.pi, math.ceil(4 * math.pi * radius) + 4, endpoint=False)
+            angles = np.linspace(
+                0.0, 2 * math.pi, math.ceil(4 * math.pi * radius) + 4, endpoint=False
+            )
             features.append(
-                _raster(centre_r + radius * np.sin(angles), centre_c + radius * np.cos(angles), width)
+                _raster(
+                    centre_r + radius * np.sin(angles), centre_c + radius * np.cos(angles), width
+                )
             )
         return features

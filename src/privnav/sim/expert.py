@@ -39,7 +39,9 @@ class PurePursuitDriver:
         self.lookahead_m = lookahead_m
         self.throttle = throttle
 
-    def act(self, pos: tuple[float, float] | NDArray[np.float64], yaw_rad: float) -> NDArray[np.float32]:
+    def act(
+        self, pos: tuple[float, float] | NDArray[np.float64], yaw_rad: float
+    ) -> NDArray[np.float32]:
         """Action ``[steering, throttle]`` in the env's convention (+1 steers right)."""
         half_base = 0.5 * self.car.wheelbase_m
         rear_x = float(pos[0]) - half_base * math.cos(yaw_rad)

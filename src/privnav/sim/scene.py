@@ -80,7 +80,10 @@ class Obstacle:
         """Closed outline on the floor, ``(n, 2)`` [m]."""
         if self.kind == "cylinder":
             angle = np.linspace(0, 2 * math.pi, n, endpoint=False)
-            return np.stack([self.x_m + self.size[0] * np.cos(angle), self.y_m + self.size[0] * np.sin(angle)], 1)
+            return np.stack(
+                [self.x_m + self.size[0] * np.cos(angle), self.y_m + self.size[0] * np.sin(angle)],
+                1,
+            )
         hx, hy = self.size[0], self.size[1]
         corners = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
         c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
@@ -196,7 +199,9 @@ def make_scene(preset: str = "default", overrides: Mapping[str, Any] | None = No
         ValueError: an unknown preset (lists the valid ones), an unknown key, or a bad value.
     """
     if preset not in PRESETS:
-        raise ValueError(f"make_scene: unknown preset {preset!r}; valid presets: {', '.join(PRESETS)}")
+        raise ValueError(
+            f"make_scene: unknown preset {preset!r}; valid presets: {', '.join(PRESETS)}"
+        )
     return _replace_checked(PRESETS[preset], overrides or {}, "SceneConfig")
 
 
@@ -273,7 +278,9 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
     obstacles = place_obstacles(scene, track)
     hx, hy, hz = scene.room_x_m / 2, scene.room_y_m / 2, scene.wall_height_m / 2
     textures = {
-        FLOOR: floor_texture(rng, track, (scene.room_x_m, scene.room_y_m), scene.floor_px_per_m, rich)
+        FLOOR: floor_texture(
+            rng, track, (scene.room_x_m, scene.room_y_m), scene.floor_px_per_m, rich
+        )
     }
     wall_px_per_m = 64
     wall_bases = [(206, 196, 176), (180, 196, 206), (214, 200, 190), (190, 206, 184)]
@@ -291,8 +298,10 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
         f'width="{textures[FLOOR].shape[1]}" height="{textures[FLOOR].shape[0]}"/>',
         f'<material name="{FLOOR}" texture="{FLOOR}" texrepeat="1 1" specular="0" reflectance="0"/>',
     ]
+    # A plane's third size is its rendering grid spacing: 0.1 m drew thousands of quads
+    # (1.44 ms/frame); 10 m draws one (0.72 ms), with no visible difference (no shadows).
     geoms = [
-        f'<geom name="{FLOOR}" type="plane" size="{_f((hx, hy, 0.1))}" material="{FLOOR}" '
+        f'<geom name="{FLOOR}" type="plane" size="{_f((hx, hy, 10.0))}" material="{FLOOR}" '
         'contype="0" conaffinity="0"/>'
     ]
     for (name, centre, normal, half_len), base in zip(walls, wall_bases, strict=True):
@@ -305,7 +314,7 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
         )
         assets.append(f'<material name="{name}" texture="{name}" texrepeat="1 1" specular="0"/>')
         geoms.append(
-            f'<geom name="{name}" type="plane" pos="{_f(centre)}" size="{_f((half_len, hz, 0.1))}" '
+            f'<geom name="{name}" type="plane" pos="{_f(centre)}" size="{_f((half_len, hz, 10.0))}" '
             f'xyaxes="{_f(x_axis)} 0 0 1" material="{name}" contype="0" conaffinity="1"/>'
         )
     for i, obstacle in enumerate(obstacles):
@@ -334,12 +343,6 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
             f'<geom name="{PERSON_GEOM_PREFIX}_head" type="sphere" pos="{_f((px, py, 1.62))}" '
             'size="0.12" rgba="0.9 0.72 0.6 1" contype="0" conaffinity="0"/>',
         ]
-    lights = "\n".join(
-        f'<light pos="{_f((lx, ly, scene.wall_height_m - 0.1))}" dir="0 0 -1" directional="false" '
-        f'castshadow="false" diffuse="0.25 0.25 0.25" specular="0 0 0" attenuation="1 0 0"/>'
-        for lx in (-hx / 2, hx / 2)
-        for ly in (-hy / 2, hy / 2)
-    )
     car, cam = scene.car, scene.camera
     chz = car.height_m / 2
     tilt = math.radians(cam.tilt_deg)
@@ -356,14 +359,14 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
   <visual>
     <global offwidth="1024" offheight="1024"/>
     <quality shadowsize="0" offsamples="0"/>
-    <headlight ambient="0.7 0.7 0.7" diffuse="0.25 0.25 0.25" specular="0 0 0"/>
+    <!-- Only the headlight: each extra light costs ~0.1-0.2 ms/frame under llvmpipe. -->
+    <headlight ambient="0.7 0.7 0.7" diffuse="0.3 0.3 0.3" specular="0 0 0"/>
     <map znear="0.005" zfar="40"/>
   </visual>
   <asset>
     {chr(10).join(assets)}
   </asset>
   <worldbody>
-    {lights}
     {chr(10).join(geoms)}
     <camera name="{TOP_CAMERA}" pos="0 0 8" xyaxes="1 0 0 0 1 0" projection="orthographic" fovy="{top_span_m:.6g}"/>
     <body name="{CAR_BODY}" pos="0 0 {chz + 0.01:.6g}">

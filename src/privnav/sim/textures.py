@@ -19,7 +19,9 @@ CENTRE_DASH_M = 0.15
 """Length of each dash of the centre line, and of each gap [m]."""
 
 
-def value_noise(rng: np.random.Generator, shape: tuple[int, int], cells: int) -> NDArray[np.float32]:
+def value_noise(
+    rng: np.random.Generator, shape: tuple[int, int], cells: int
+) -> NDArray[np.float32]:
     """Smooth noise in [0, 1]: a random ``cells × cells`` grid, bilinearly interpolated."""
     grid = rng.random((cells + 1, cells + 1)).astype(np.float32)
     rows = np.linspace(0, cells, shape[0], dtype=np.float32)
@@ -128,7 +130,7 @@ def wall_texture(
     image = _shade(base, shade)
     skirting = max(1, rows // 14)
     image[-skirting:] = (int(235 * richness + base[0] * (1 - richness)),) * 3
-    n_posters = int(round(richness * rng.integers(3, 7)))
+    n_posters = round(richness * int(rng.integers(3, 7)))
     for _ in range(n_posters):
         h = int(rng.uniform(0.18, 0.38) * rows)
         w = int(min(rng.uniform(0.6, 1.4) * h, cols / 4))

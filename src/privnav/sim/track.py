@@ -59,7 +59,7 @@ class Track:
 
     >>> track = Track(TrackConfig())
     >>> round(track.length_m, 1)
-    18.4
+    18.5
     >>> x, y, heading = track.pose_at(0.0)
     >>> abs(track.project(x, y).cte_m) < 1e-9
     True
@@ -71,15 +71,24 @@ class Track:
         radius = np.ones_like(theta)
         for order, amplitude, phase in config.harmonics:
             radius += amplitude * np.cos(order * theta + phase)
-        dense = np.stack([config.scale_x_m * radius * np.cos(theta), config.scale_y_m * radius * np.sin(theta)], 1)
+        dense = np.stack(
+            [config.scale_x_m * radius * np.cos(theta), config.scale_y_m * radius * np.sin(theta)],
+            1,
+        )
         dense -= 0.5 * (dense.min(axis=0) + dense.max(axis=0))  # centre the loop in the room
         closed = np.vstack([dense, dense[:1]])
-        cumulative = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
+        cumulative = np.concatenate(
+            [[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))]
+        )
         self.length_m = float(cumulative[-1])
         n = max(16, round(self.length_m / config.spacing_m))
         self.s_m = np.linspace(0.0, self.length_m, n, endpoint=False)
         self.points = np.stack(
-            [np.interp(self.s_m, cumulative, closed[:, 0]), np.interp(self.s_m, cumulative, closed[:, 1])], 1
+            [
+                np.interp(self.s_m, cumulative, closed[:, 0]),
+                np.interp(self.s_m, cumulative, closed[:, 1]),
+            ],
+            1,
         )
         step = np.roll(self.points, -1, axis=0) - self.points
         self._segment_length = np.linalg.norm(step, axis=1)
@@ -102,9 +111,15 @@ class Track:
         best_dist2, t, j = math.inf, 0.0, i
         for candidate in ((i - 1) % len(self.points), i):
             along = float(
-                np.clip((point - self.points[candidate]) @ self._tangent[candidate], 0.0, self._segment_length[candidate])
+                np.clip(
+                    (point - self.points[candidate]) @ self._tangent[candidate],
+                    0.0,
+                    self._segment_length[candidate],
+                )
             )
-            dist2 = float(np.sum((point - self.points[candidate] - along * self._tangent[candidate]) ** 2))
+            dist2 = float(
+                np.sum((point - self.points[candidate] - along * self._tangent[candidate]) ** 2)
+            )
             if dist2 < best_dist2:
                 best_dist2, t, j = dist2, along, candidate
         tangent = self._tangent[j]

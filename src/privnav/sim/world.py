@@ -14,12 +14,16 @@ import math
 import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+# llvmpipe: rasterise on the calling thread. Measured here at 120x160: 1.45 ms/frame with 0
+# worker threads, 1.8 ms with 2 (the default on 2 cores), 2.1 ms with 1; and no contention
+# between SubprocVecEnv workers.
+os.environ.setdefault("LP_NUM_THREADS", "0")
 
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-from numpy.typing import NDArray  # noqa: E402
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
 
-from privnav.sim.scene import (  # noqa: E402
+from privnav.sim.scene import (
     CAR_BODY,
     CAR_GEOM,
     CAR_GEOM_GROUP,
@@ -32,7 +36,7 @@ from privnav.sim.scene import (  # noqa: E402
     build_scene,
     person_pose,
 )
-from privnav.sim.track import Track  # noqa: E402
+from privnav.sim.track import Track
 
 TOP_VIEW_SIZE_PX = (480, 640)
 """(height, width) of the top-down view."""
@@ -55,7 +59,11 @@ class MapGeometry:
 
 def _fast_render_flags(scene: mujoco.MjvScene) -> None:
     # Measured here: shadows and reflections cost ~20-60x per frame under llvmpipe.
-    for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION, mujoco.mjtRndFlag.mjRND_SKYBOX):
+    for flag in (
+        mujoco.mjtRndFlag.mjRND_SHADOW,
+        mujoco.mjtRndFlag.mjRND_REFLECTION,
+        mujoco.mjtRndFlag.mjRND_SKYBOX,
+    ):
         scene.flags[flag] = 0
 
 
@@ -92,7 +100,12 @@ class RoomSim:
         """Place the car (centre of the wheelbase) and update geometry and cameras."""
         q = self.data.qpos
         q[self._qpos : self._qpos + 3] = (x_m, y_m, self._car_z)
-        q[self._qpos + 3 : self._qpos + 7] = (math.cos(yaw_rad / 2), 0.0, 0.0, math.sin(yaw_rad / 2))
+        q[self._qpos + 3 : self._qpos + 7] = (
+            math.cos(yaw_rad / 2),
+            0.0,
+            0.0,
+            math.sin(yaw_rad / 2),
+        )
         mujoco.mj_kinematics(self.model, self.data)
         mujoco.mj_camlight(self.model, self.data)
         mujoco.mj_collision(self.model, self.data)
@@ -137,7 +150,9 @@ class RoomSim:
                     image[r[ok], c[ok]] = (255, 40, 200)
         return image
 
-    def top_view_pixels(self, xy_m: NDArray[np.float64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    def top_view_pixels(
+        self, xy_m: NDArray[np.float64]
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
         """World ``(N, 2)`` [m] → (rows, cols) in :meth:`render_top` (orthographic camera)."""
         height, width = TOP_VIEW_SIZE_PX
         span_m = float(self.model.cam_fovy[self.model.camera(TOP_CAMERA).id])
@@ -154,7 +169,9 @@ class RoomSim:
         if self.scene.person:
             px, py = person_pose(self.scene, self.track)
             angle = np.linspace(0, 2 * math.pi, 16, endpoint=False)
-            obstacles["person"] = np.stack([px + 0.17 * np.cos(angle), py + 0.17 * np.sin(angle)], 1)
+            obstacles["person"] = np.stack(
+                [px + 0.17 * np.cos(angle), py + 0.17 * np.sin(angle)], 1
+            )
         return MapGeometry(
             centreline=self.track.points.copy(),
             left_edge=self.track.offset_curve(half),

@@ -1,0 +1,122 @@
+"""Env speed: steps/s (render + car + contacts + hash) in one process and in SubprocVecEnv.
+
+    python benchmarks/env.py [--steps 1500]
+
+The target (issue 3) is >= 500 steps/s on one core at 120×160 with a line hash: 25× Donkey
+Simulator's 20 Hz. Also prints where a step's time goes, measured with the same env.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.vec_env import SubprocVecEnv
+
+import privnav.envs  # noqa: F401
+from privnav.hashes import rgb_to_grey
+
+SIZES = [(64, 64), (120, 160), (256, 256)]
+HASHES = [None, "hline", "hvline:regions=4"]
+
+
+def _make(height: int, width: int, spec: str | None):
+    def factory():
+        return gym.make(
+            "privnav/RoomLoop-v0",
+            hash=spec,
+            scene={"camera": {"height_px": height, "width_px": width}},
+        )
+
+    return factory
+
+
+def single_process(height: int, width: int, spec: str | None, steps: int) -> float:
+    env = _make(height, width, spec)()
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    actions = np.stack([rng.uniform(-0.3, 0.3, steps), rng.uniform(0.3, 0.7, steps)], 1).astype(
+        np.float32
+    )
+    for a in actions[:20]:
+        env.step(a)  # warm-up: GL context, caches
+    start = time.perf_counter()
+    for a in actions:
+        _, _, terminated, truncated, _ = env.step(a)
+        if terminated or truncated:
+            env.reset()
+    elapsed = time.perf_counter() - start
+    env.close()
+    return steps / elapsed
+
+
+def subprocess_envs(
+    height: int, width: int, spec: str | None, steps: int, n_envs: int = 2
+) -> float:
+    venv = SubprocVecEnv([_make(height, width, spec) for _ in range(n_envs)])
+    venv.reset()
+    actions = np.tile(np.array([[0.0, 0.5]], np.float32), (n_envs, 1))
+    for _ in range(20):
+        venv.step(actions)
+    start = time.perf_counter()
+    for _ in range(steps // n_envs):
+        venv.step(actions)
+    elapsed = time.perf_counter() - start
+    venv.close()
+    return (steps // n_envs) * n_envs / elapsed
+
+
+def breakdown(steps: int = 500) -> None:
+    env = _make(120, 160, "hline")().unwrapped
+    env.reset(seed=0)
+    sim, h = env.sim, env.hash
+    parts = {
+        "render (MuJoCo EGL)": 0.0,
+        "grey (ITU-R 601)": 0.0,
+        "hash (hline)": 0.0,
+        "whole step": 0.0,
+    }
+    for i in range(steps):
+        t0 = time.perf_counter()
+        rgb = sim.render_camera()
+        t1 = time.perf_counter()
+        grey = rgb_to_grey(rgb)
+        t2 = time.perf_counter()
+        h.encode(grey)
+        t3 = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(np.array([0.1 * np.sin(i / 20), 0.5], np.float32))
+        t4 = time.perf_counter()
+        if terminated or truncated:
+            env.reset()
+        parts["render (MuJoCo EGL)"] += t1 - t0
+        parts["grey (ITU-R 601)"] += t2 - t1
+        parts["hash (hline)"] += t3 - t2
+        parts["whole step"] += t4 - t3
+    print("\nper-step time at 120x160, hline (µs):")
+    for name, total in parts.items():
+        print(f"  {name:22s} {total / steps * 1e6:8.1f}")
+    env.close()
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--steps", type=int, default=1500, help="timed steps per case (default: 1500)"
+    )
+    args = parser.parse_args()
+    print(f"{'camera':>9s} {'observation':>18s} {'1 process':>10s} {'Subproc x2':>11s}  (steps/s)")
+    for height, width in SIZES:
+        for spec in HASHES:
+            one = single_process(height, width, spec, args.steps)
+            two = subprocess_envs(height, width, spec, args.steps)
+            print(f"{height:>4d}x{width:<4d} {spec or 'raw grey':>18s} {one:10.0f} {two:11.0f}")
+    breakdown()
+
+
+if __name__ == "__main__":
+    main()

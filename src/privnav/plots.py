@@ -1,0 +1,194 @@
+"""Figures. Every function takes data and returns a matplotlib ``Figure``; none shows or saves.
+
+Hash figures use gamma correction (``(n / max) ** gamma``) so that sparse cells, which hold most
+of the information, stay visible next to the crowded diagonal (thesis figures 5.3/5.4).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless; the CLI writes files
+
+import numpy as np
+from matplotlib.figure import Figure
+from numpy.typing import NDArray
+
+from privnav.hashes import HistogramHash, ImageHash, make_hash, to_grey
+from privnav.sim.world import MapGeometry
+
+DEFAULT_GAMMA = 0.3
+
+
+def _gamma(counts: NDArray[np.int64], gamma: float) -> NDArray[np.float64]:
+    peak = max(int(counts.max()), 1)
+    return (counts / peak) ** gamma
+
+
+def _channel_names(h: HistogramHash) -> list[str]:
+    directions = getattr(h, "directions", ("",))
+    regions = {
+        1: ["all"],
+        2: ["left", "right"],
+        4: ["top-left", "top-right", "bottom-left", "bottom-right"],
+    }
+    names = []
+    for region in regions[h.regions]:
+        for direction in directions:
+            names.append(f"{region} {direction}".strip())
+    return names
+
+
+def _draw_hash(axes: Sequence, counts: NDArray[np.int64], h: HistogramHash, gamma: float) -> None:
+    names = _channel_names(h)
+    for c, ax in enumerate(axes):
+        ax.imshow(_gamma(counts[c], gamma), cmap="magma", origin="upper", interpolation="nearest")
+        ax.set_title(names[c] if c < len(names) else f"channel {c}", fontsize=8)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    if len(axes):
+        axes[0].set_ylabel("min bin ↓", fontsize=7)
+        axes[0].set_xlabel("max bin →", fontsize=7)
+
+
+def hash_figure(
+    image: NDArray[np.uint8], image_hash: ImageHash | str, gamma: float = DEFAULT_GAMMA
+) -> Figure:
+    """The grey image beside every channel of its hash.
+
+    Args:
+        image: uint8 ``(H, W)`` or RGB ``(H, W, 3)``.
+        image_hash: a histogram hash or its spec.
+        gamma: display exponent for the counts.
+
+    Raises:
+        TypeError: the hash is the raw image (``none``), which has no histogram to draw.
+    """
+    h = make_hash(image_hash)
+    if not isinstance(h, HistogramHash):
+        raise TypeError(
+            f"hash_figure: {h.spec!r} is not a histogram hash; choose one of the hashes"
+        )
+    grey = to_grey(image, "hash_figure")
+    counts = h.counts(grey)
+    n = counts.shape[0]
+    cols = min(n, 4)
+    rows = int(np.ceil(n / cols))
+    fig = Figure(figsize=(3.0 + 2.2 * cols, 2.4 * rows), layout="constrained")
+    grid = fig.add_gridspec(rows, cols + 1, width_ratios=[1.6] + [1] * cols)
+    ax_image = fig.add_subplot(grid[:, 0])
+    ax_image.imshow(grey, cmap="gray", vmin=0, vmax=255)
+    ax_image.set_title(f"grey frame {grey.shape[0]}×{grey.shape[1]}", fontsize=8)
+    ax_image.axis("off")
+    axes = [fig.add_subplot(grid[i // cols, 1 + i % cols]) for i in range(n)]
+    _draw_hash(axes, counts, h, gamma)
+    fig.suptitle(f"{h.spec}  (γ = {gamma})", fontsize=9)
+    return fig
+
+
+def bin_comparison_figure(
+    image: NDArray[np.uint8], base_spec: str, bins: Sequence[int], gamma: float = DEFAULT_GAMMA
+) -> Figure:
+    """First channel of the same hash at several bin sizes (thesis figure 4.4)."""
+    grey = to_grey(image, "bin_comparison_figure")
+    base = make_hash(base_spec)
+    fig = Figure(figsize=(2.6 * (len(bins) + 1), 2.8), layout="constrained")
+    axes = fig.subplots(1, len(bins) + 1)
+    axes[0].imshow(grey, cmap="gray", vmin=0, vmax=255)
+    axes[0].axis("off")
+    axes[0].set_title("grey frame", fontsize=8)
+    for ax, b in zip(axes[1:], bins, strict=True):
+        h = (
+            make_hash(base.spec + f",bin={b}")
+            if ":" in base.spec
+            else make_hash(f"{base.spec}:bin={b}")
+        )
+        if not isinstance(h, HistogramHash):
+            raise TypeError(f"bin_comparison_figure: {base.spec!r} is not a histogram hash")
+        counts = h.counts(grey)
+        ax.imshow(_gamma(counts[0], gamma), cmap="magma", interpolation="nearest")
+        ax.set_title(f"bin {b}: {h.levels}×{h.levels}", fontsize=8)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.suptitle(f"{base.name}: bin size (γ = {gamma})", fontsize=9)
+    return fig
+
+
+def map_figure(
+    geometry: MapGeometry,
+    trajectories: Sequence[NDArray[np.float64]] = (),
+    labels: Sequence[str] | None = None,
+    colour_by_time: bool = False,
+    title: str = "",
+) -> Figure:
+    """Top-down map: walls, lane edges, centreline, furniture, and optional trajectories.
+
+    Args:
+        geometry: from :meth:`privnav.sim.RoomSim.map_geometry`.
+        trajectories: ``(T, 2)`` positions [m] each.
+        labels: a legend entry per trajectory.
+        colour_by_time: colour each trajectory's points by their index (thesis figure 5.7).
+    """
+    fig = Figure(figsize=(7.5, 6.0), layout="constrained")
+    ax = fig.add_subplot()
+    ax.plot(*geometry.walls.T, color="black", lw=2)
+    ax.plot(*np.vstack([geometry.left_edge, geometry.left_edge[:1]]).T, color="0.45", lw=1)
+    ax.plot(*np.vstack([geometry.right_edge, geometry.right_edge[:1]]).T, color="0.45", lw=1)
+    ax.plot(*geometry.centreline[::8].T, color="goldenrod", lw=1, ls="--", label="centreline")
+    for name, outline in geometry.obstacles.items():
+        ax.fill(*outline.T, color="tab:brown", alpha=0.5)
+        centre_x, centre_y = outline.mean(axis=0)
+        ax.text(centre_x, centre_y, name, fontsize=7, ha="center", va="center")
+    start = geometry.centreline[0]
+    ax.plot(*start, marker=">", color="green", ms=8, label="s = 0 (anticlockwise)")
+    for i, trajectory in enumerate(trajectories):
+        trajectory = np.asarray(trajectory)
+        label = labels[i] if labels is not None else None
+        if colour_by_time:
+            points = ax.scatter(
+                trajectory[:, 0],
+                trajectory[:, 1],
+                c=np.arange(len(trajectory)),
+                s=2,
+                cmap="viridis",
+                label=label,
+            )
+            if i == 0:
+                fig.colorbar(points, ax=ax, label="time (step)")
+        else:
+            ax.plot(*trajectory.T, lw=1.2, label=label)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(
+        title or f"track {geometry.track_length_m:.1f} m, lane {geometry.lane_width_m:.2f} m"
+    )
+    ax.legend(loc="upper right", fontsize=7)
+    return fig
+
+
+def frames_and_hashes_figure(
+    frames: Sequence[NDArray[np.uint8]],
+    image_hash: ImageHash | str,
+    titles: Sequence[str],
+    gamma: float = DEFAULT_GAMMA,
+) -> Figure:
+    """One row per camera frame: the frame, then each channel of its hash (figures 5.2-5.4)."""
+    h = make_hash(image_hash)
+    if not isinstance(h, HistogramHash):
+        raise TypeError(f"frames_and_hashes_figure: {h.spec!r} is not a histogram hash")
+    greys = [to_grey(f, "frames_and_hashes_figure") for f in frames]
+    n_channels = h.output_shape(*greys[0].shape)[0]
+    fig = Figure(figsize=(2.6 * (n_channels + 1.4), 2.3 * len(greys)), layout="constrained")
+    grid = fig.add_gridspec(len(greys), n_channels + 1, width_ratios=[1.5] + [1] * n_channels)
+    for row, (grey, title) in enumerate(zip(greys, titles, strict=True)):
+        ax = fig.add_subplot(grid[row, 0])
+        ax.imshow(grey, cmap="gray", vmin=0, vmax=255)
+        ax.set_title(title, fontsize=8)
+        ax.axis("off")
+        axes = [fig.add_subplot(grid[row, 1 + c]) for c in range(n_channels)]
+        _draw_hash(axes, h.counts(grey), h, gamma)
+    fig.suptitle(f"camera frames and {h.spec}", fontsize=9)
+    return fig
