@@ -18,7 +18,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/privnav demo --out runs/demo
+	$(BIN)/privnav demo
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks

@@ -7,4 +7,12 @@ could compute; ``privnav.sim`` and ``privnav.envs`` give a MuJoCo room with a cl
 
 from __future__ import annotations
 
+import os
+
+# privnav's BLAS calls are tiny (grey conversion, resizing); OpenBLAS's spinning worker threads
+# then only steal the cores that rendering and the PPO update need. Measured: two concurrent
+# raw-64x64 trainings ran at 106 steps/s in total with OpenBLAS threads, 250 without. Takes effect
+# only if numpy is not imported yet; set OPENBLAS_NUM_THREADS yourself to choose otherwise.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 __version__ = "0.1.0"

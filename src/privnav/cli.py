@@ -84,14 +84,98 @@ def cmd_show_track(args: argparse.Namespace) -> None:
     sim.close()
 
 
+def _train_config(args: argparse.Namespace):
+    from privnav.config import apply_overrides, from_mapping, load_yaml
+    from privnav.train import TrainConfig
+
+    data = load_yaml(args.config) if args.config else {}
+    if args.hash is not None:
+        data["hash"] = args.hash
+    if args.steps is not None:
+        data["total_steps"] = args.steps
+    if args.seed is not None:
+        data["seed"] = args.seed
+    data = apply_overrides(data, args.set or [])
+    return from_mapping(TrainConfig, data, args.config or "TrainConfig")
+
+
+def _default_run_name(config) -> str:
+    import time
+
+    name = config.hash_spec.split(":")[0] if config.hash_spec != "none" else "raw"
+    return f"runs/{name}-s{config.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
+
+
+def cmd_train(args: argparse.Namespace) -> None:
+    from privnav.train import load_run_config, train
+
+    if args.resume:
+        if not args.out:
+            raise ValueError("--resume needs --out RUN_FOLDER (the run to continue)")
+        config = load_run_config(args.out)
+    else:
+        config = _train_config(args)
+    out = args.out or _default_run_name(config)
+    print(f"training {config.hash_spec} for {config.total_steps} steps into {out}")
+    run_dir = train(
+        config,
+        out,
+        resume=args.resume,
+        progress_bar=not args.no_progress,
+        command=" ".join(sys.argv),
+    )
+    print(f"done: {run_dir}/model.zip")
+
+
+def cmd_evaluate(args: argparse.Namespace) -> None:
+    from privnav.evaluate import evaluate_run
+
+    evaluation = evaluate_run(args.run, n_starts=args.starts, max_steps=args.max_steps)
+    for r in evaluation.starts:
+        lap = f"lap {r.lap_time_s:.1f} s" if r.lap_time_s else "no lap"
+        print(
+            f"start {r.start:.3f}: {r.end:10s} coverage {r.coverage:.2f}  max|cte| {r.max_abs_cte_m:.3f} m  {lap}"
+        )
+    verdict = "SUCCESS" if evaluation.success else "FAILURE"
+    print(
+        f"{verdict}: {evaluation.laps_completed}/{len(evaluation.starts)} laps, mean coverage {evaluation.mean_coverage:.2f}"
+    )
+    print(f"wrote {args.run}/eval.json and {args.run}/validation.png")
+
+
+def cmd_experiment(args: argparse.Namespace) -> None:
+    from privnav.experiment import load_experiment, run_experiment
+
+    overrides = list(args.set or [])
+    if args.seeds:
+        overrides.append(f"seeds=[{args.seeds}]")
+    config = load_experiment(args.config, overrides)
+    root = run_experiment(config, args.out)
+    print(f"report: {root}/report.md")
+
+
+def cmd_report(args: argparse.Namespace) -> None:
+    from privnav.report import write_report
+
+    root = Path(args.experiment)
+    runs = sorted(p for p in root.iterdir() if (p / "config.yaml").is_file())
+    if not runs:
+        raise ValueError(f"{root} holds no runs")
+    print(f"wrote {write_report(root, runs)}")
+
+
 def cmd_demo(args: argparse.Namespace) -> None:
+    """The main job: pictures of the hashes and the room, then configs/demo.yaml end to end."""
+    from privnav.experiment import load_experiment, run_experiment
+
     out = Path(args.out)
     sample = str(sample_image_path())
+    pictures = out / "pictures"
     cmd_show_hash(
         argparse.Namespace(
             image=sample,
             hash="hvline:regions=2",
-            output=str(out / "sample_hvline.png"),
+            output=str(pictures / "sample_hvline.png"),
             gamma=0.3,
             bins="1,4,16",
         )
@@ -100,17 +184,19 @@ def cmd_demo(args: argparse.Namespace) -> None:
         argparse.Namespace(
             image=sample,
             hash="random-lines",
-            output=str(out / "sample_random_lines.png"),
+            output=str(pictures / "sample_random_lines.png"),
             gamma=0.3,
             bins="",
         )
     )
     cmd_show_track(
-        argparse.Namespace(
-            output=str(out / "track"), preset="default", seed=0, hash=["hvline:regions=2"]
-        )
+        argparse.Namespace(output=str(pictures / "track"), preset="default", seed=0, hash=["hline"])
     )
-    print(f"demo pictures are in {out}/")
+    config = load_experiment(args.config, [f"steps={args.steps}"] if args.steps else [])
+    root = run_experiment(config, out.parent if out.name == config.name else out)
+    print(
+        f"\ndemo done. Look at:\n  {root}/report.md (results table and figures)\n  {pictures}/ (hashes and the room)"
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -151,8 +237,77 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=cmd_show_track)
 
-    p = sub.add_parser("demo", help="the README's main job")
-    p.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
+    p = sub.add_parser("train", help="train PPO from a hash (or raw frames) on the room loop")
+    p.add_argument(
+        "--hash",
+        default=None,
+        help="hash spec, or 'none' for raw frames (default: the config's, hline)",
+    )
+    p.add_argument("--steps", type=int, default=None, help="training steps (default: 75000)")
+    p.add_argument("--seed", type=int, default=None, help="seed (default: 0)")
+    p.add_argument(
+        "--config", default=None, help="YAML with TrainConfig fields (ppo: {...}, env: {...})"
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a config field, e.g. ppo.batch_size=256",
+    )
+    p.add_argument(
+        "--out",
+        default=None,
+        help="run folder (default: runs/<hash>-s<seed>-<time>); never overwritten",
+    )
+    p.add_argument(
+        "--resume", action="store_true", help="continue the run in --out from its last checkpoint"
+    )
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("evaluate", help="validate a run: one lap from K evenly spaced starts")
+    p.add_argument("run", help="run folder with model.zip")
+    p.add_argument("--starts", type=int, default=8, help="number of starts (default: 8)")
+    p.add_argument(
+        "--max-steps",
+        type=int,
+        default=1500,
+        help="time limit per start in steps (default: 1500 = 100 s)",
+    )
+    p.set_defaults(func=cmd_evaluate)
+
+    p = sub.add_parser(
+        "experiment", help="train and evaluate every run of an experiment YAML, then report"
+    )
+    p.add_argument("config", help="experiment YAML, e.g. configs/thesis.yaml")
+    p.add_argument(
+        "--out", default="runs", help="parent folder of the experiment folder (default: runs)"
+    )
+    p.add_argument(
+        "--seeds", default=None, help="comma-separated seeds, e.g. 0,1,2 (default: the config's)"
+    )
+    p.add_argument(
+        "--set", action="append", metavar="KEY=VALUE", help="override a field, e.g. steps=20000"
+    )
+    p.set_defaults(func=cmd_experiment)
+
+    p = sub.add_parser("report", help="(re)write report.md of an experiment folder")
+    p.add_argument("experiment", help="experiment folder, e.g. runs/thesis")
+    p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser(
+        "demo",
+        help="the README's main job: pictures, a short hline training, its validation and report",
+    )
+    p.add_argument("--out", default="runs/demo", help="output folder (default: runs/demo)")
+    p.add_argument(
+        "--config",
+        default="configs/demo.yaml",
+        help="the experiment to run (default: configs/demo.yaml)",
+    )
+    p.add_argument(
+        "--steps", type=int, default=None, help="training steps (default: the config's, 40000)"
+    )
     p.set_defaults(func=cmd_demo)
     return parser
 
@@ -160,11 +315,11 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    if getattr(args, "hash", "") is None:
+    if args.command == "show-track" and args.hash is None:
         args.hash = ["hline", "hvline:regions=4"]
     try:
         args.func(args)
-    except (ValueError, TypeError) as error:
+    except (ValueError, TypeError, FileExistsError, FileNotFoundError) as error:
         print(f"privnav {args.command}: {error}", file=sys.stderr)
         return 2
     return 0

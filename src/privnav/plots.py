@@ -6,7 +6,8 @@ of the information, stay visible next to the crowded diagonal (thesis figures 5.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import matplotlib
 
@@ -116,23 +117,7 @@ def bin_comparison_figure(
     return fig
 
 
-def map_figure(
-    geometry: MapGeometry,
-    trajectories: Sequence[NDArray[np.float64]] = (),
-    labels: Sequence[str] | None = None,
-    colour_by_time: bool = False,
-    title: str = "",
-) -> Figure:
-    """Top-down map: walls, lane edges, centreline, furniture, and optional trajectories.
-
-    Args:
-        geometry: from :meth:`privnav.sim.RoomSim.map_geometry`.
-        trajectories: ``(T, 2)`` positions [m] each.
-        labels: a legend entry per trajectory.
-        colour_by_time: colour each trajectory's points by their index (thesis figure 5.7).
-    """
-    fig = Figure(figsize=(7.5, 6.0), layout="constrained")
-    ax = fig.add_subplot()
+def _draw_map(ax: Any, geometry: MapGeometry) -> None:
     ax.plot(*geometry.walls.T, color="black", lw=2)
     ax.plot(*np.vstack([geometry.left_edge, geometry.left_edge[:1]]).T, color="0.45", lw=1)
     ax.plot(*np.vstack([geometry.right_edge, geometry.right_edge[:1]]).T, color="0.45", lw=1)
@@ -141,31 +126,86 @@ def map_figure(
         ax.fill(*outline.T, color="tab:brown", alpha=0.5)
         centre_x, centre_y = outline.mean(axis=0)
         ax.text(centre_x, centre_y, name, fontsize=7, ha="center", va="center")
-    start = geometry.centreline[0]
-    ax.plot(*start, marker=">", color="green", ms=8, label="s = 0 (anticlockwise)")
-    for i, trajectory in enumerate(trajectories):
-        trajectory = np.asarray(trajectory)
-        label = labels[i] if labels is not None else None
-        if colour_by_time:
-            points = ax.scatter(
-                trajectory[:, 0],
-                trajectory[:, 1],
-                c=np.arange(len(trajectory)),
-                s=2,
-                cmap="viridis",
-                label=label,
-            )
-            if i == 0:
-                fig.colorbar(points, ax=ax, label="time (step)")
-        else:
-            ax.plot(*trajectory.T, lw=1.2, label=label)
+    start_x, start_y = geometry.centreline[0]
+    ax.plot(start_x, start_y, marker=">", color="green", ms=8, ls="", label="s = 0 (anticlockwise)")
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
+
+
+def map_figure(
+    geometry: MapGeometry,
+    trajectories: Sequence[NDArray[np.float64]] = (),
+    labels: Sequence[str] | None = None,
+    title: str = "",
+) -> Figure:
+    """Top-down map: walls, lane edges, centreline, furniture, and optional trajectories.
+
+    Args:
+        geometry: from :meth:`privnav.sim.RoomSim.map_geometry`.
+        trajectories: ``(T, 2)`` positions [m] each (validation runs: thesis figure 5.8).
+        labels: a legend entry per trajectory.
+    """
+    fig = Figure(figsize=(7.5, 6.0), layout="constrained")
+    ax = fig.add_subplot()
+    _draw_map(ax, geometry)
+    for i, trajectory in enumerate(trajectories):
+        trajectory = np.asarray(trajectory)
+        ax.plot(trajectory[:, 0], trajectory[:, 1], lw=1.2, label=labels[i] if labels else None)
+        ax.plot(trajectory[0, 0], trajectory[0, 1], "o", ms=3, color="black")
     ax.set_title(
         title or f"track {geometry.track_length_m:.1f} m, lane {geometry.lane_width_m:.2f} m"
     )
+    ax.legend(loc="upper right", fontsize=6)
+    return fig
+
+
+def positions_figure(
+    geometry: MapGeometry,
+    positions: NDArray[np.float64],
+    timesteps: NDArray[np.int64],
+    title: str = "",
+) -> Figure:
+    """Positions visited during training over the map, coloured by timestep (figures 5.7, 5.9)."""
+    fig = Figure(figsize=(7.5, 6.0), layout="constrained")
+    ax = fig.add_subplot()
+    _draw_map(ax, geometry)
+    points = ax.scatter(
+        positions[:, 0], positions[:, 1], c=timesteps, s=1.5, cmap="viridis", alpha=0.6
+    )
+    fig.colorbar(points, ax=ax, label="training timestep")
+    ax.set_title(title or "positions visited during training")
     ax.legend(loc="upper right", fontsize=7)
+    return fig
+
+
+def training_curves_figure(
+    curves: Mapping[str, tuple[NDArray[np.int64], NDArray[np.float64]]],
+    ylabel: str,
+    window: int = 20,
+    title: str = "",
+) -> Figure:
+    """One line per run: a per-episode metric against timesteps, as a running mean over
+    ``window`` episodes (mean episode reward: figures 5.5, 5.10; episode length: 5.6).
+
+    Args:
+        curves: run name → (timestep at each episode's end, the episode's value).
+    """
+    fig = Figure(figsize=(7.5, 4.2), layout="constrained")
+    ax = fig.add_subplot()
+    for name, (timesteps, values) in curves.items():
+        if len(values) == 0:
+            continue
+        order = np.argsort(timesteps, kind="stable")
+        t, v = np.asarray(timesteps)[order], np.asarray(values, dtype=np.float64)[order]
+        w = max(1, min(window, len(v)))
+        smooth = np.convolve(v, np.ones(w) / w, mode="valid")
+        ax.plot(t[w - 1 :], smooth, lw=1.3, label=name)
+    ax.set_xlabel("timestep")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title or f"{ylabel} (running mean over {window} episodes)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
     return fig
 
 

@@ -1,0 +1,16 @@
+# `make demo`: a short horizontal-line-hash training on the default room, its validation from 8
+# starts and the report, in well under 15 minutes on 2 cores. Results: runs/demo/report.md.
+name: demo
+steps: 40000
+seeds: [0]
+parallel: 1
+n_starts: 8
+eval_max_steps: 1500
+train:
+  n_envs: 2
+  vec_env: dummy
+  torch_threads: 2
+  features: nature
+  checkpoint_every: 10000
+runs:
+  - {name: hline, hash: "hline:segment=16,bin=4"}

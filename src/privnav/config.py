@@ -1,0 +1,153 @@
+"""Strict loading of frozen config dataclasses from YAML mappings and CLI overrides.
+
+Unknown keys fail and list the valid ones; values are type-checked against the field's
+annotation; nested dataclasses load from nested mappings. One source of defaults: the dataclass.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+
+T = TypeVar("T")
+
+
+class ConfigError(ValueError):
+    """A config file or override that does not match its dataclass."""
+
+
+def _check_value(where: str, key: str, annotation: Any, value: Any) -> Any:
+    origin = typing.get_origin(annotation)
+    args = typing.get_args(annotation)
+    if origin in (typing.Union, types.UnionType):
+        errors = []
+        for option in args:
+            try:
+                return _check_value(where, key, option, value)
+            except ConfigError as error:
+                errors.append(str(error))
+        names = " or ".join(getattr(a, "__name__", str(a)) for a in args)
+        raise ConfigError(f"{where}: {key} must be {names}; got {value!r}")
+    if annotation is type(None):
+        if value is None:
+            return None
+        raise ConfigError(f"{where}: {key} must be None; got {value!r}")
+    if dataclasses.is_dataclass(annotation) and isinstance(annotation, type):
+        if isinstance(value, annotation):
+            return value
+        if not isinstance(value, Mapping):
+            raise ConfigError(
+                f"{where}: {key} must be a mapping of {annotation.__name__} fields; got {value!r}"
+            )
+        return from_mapping(annotation, value, f"{where}.{key}")
+    if annotation is bool:
+        if isinstance(value, bool):
+            return value
+        raise ConfigError(f"{where}: {key} must be true or false; got {value!r}")
+    if annotation is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+        raise ConfigError(f"{where}: {key} must be an integer; got {value!r}")
+    if annotation is float:
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            return float(value)
+        raise ConfigError(f"{where}: {key} must be a number; got {value!r}")
+    if annotation is str:
+        if isinstance(value, str):
+            return value
+        raise ConfigError(f"{where}: {key} must be a string; got {value!r}")
+    if origin in (tuple, list):
+        if not isinstance(value, list | tuple):
+            raise ConfigError(f"{where}: {key} must be a list; got {value!r}")
+        inner = args[0] if args else Any
+        items = [_check_value(where, f"{key}[{i}]", inner, v) for i, v in enumerate(value)]
+        return tuple(items) if origin is tuple else items
+    if origin in (dict, Mapping) or annotation in (dict, Mapping) or origin is typing.Union:
+        if not isinstance(value, Mapping):
+            raise ConfigError(f"{where}: {key} must be a mapping; got {value!r}")
+        return dict(value)
+    return value
+
+
+def from_mapping(cls: type[T], data: Mapping[str, Any] | None, where: str | None = None) -> T:
+    """Build dataclass ``cls`` from ``data``, rejecting unknown keys and ill-typed values.
+
+    Raises:
+        ConfigError: an unknown key (the message lists the valid ones) or a value of the wrong type.
+    """
+    where = where or cls.__name__
+    data = dict(data or {})
+    if not dataclasses.is_dataclass(cls):
+        raise TypeError(f"from_mapping: {cls!r} is not a dataclass")
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise ConfigError(
+            f"{where}: unknown key(s) {', '.join(unknown)}; valid keys: {', '.join(fields)}"
+        )
+    hints = typing.get_type_hints(cls)
+    values = {key: _check_value(where, key, hints[key], value) for key, value in data.items()}
+    try:
+        return cls(**values)
+    except (TypeError, ValueError) as error:
+        raise ConfigError(f"{where}: {error}") from error
+
+
+def to_mapping(config: Any) -> dict[str, Any]:
+    """A plain, YAML-safe dict of a (nested) config dataclass."""
+
+    def plain(value: Any) -> Any:
+        if dataclasses.is_dataclass(value) and not isinstance(value, type):
+            return {
+                f.name: plain(getattr(value, f.name)) for f in dataclasses.fields(value) if f.init
+            }
+        if isinstance(value, Mapping):
+            return {str(k): plain(v) for k, v in value.items()}
+        if isinstance(value, list | tuple):
+            return [plain(v) for v in value]
+        return value
+
+    result = plain(config)
+    if not isinstance(result, dict):
+        raise TypeError(f"to_mapping: expected a dataclass instance; got {type(config).__name__}")
+    return result
+
+
+def load_yaml(path: str | Path) -> dict[str, Any]:
+    """Read a YAML mapping; a missing file or a non-mapping fails with the path."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"config file not found: {path}")
+    with path.open() as handle:
+        data = yaml.safe_load(handle) or {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: the top level must be a mapping; got {type(data).__name__}")
+    return data
+
+
+def parse_override(text: str) -> tuple[list[str], Any]:
+    """``"ppo.learning_rate=1e-4"`` → (["ppo", "learning_rate"], 0.0001), values parsed as YAML."""
+    key, sep, value = text.partition("=")
+    if not sep or not key:
+        raise ConfigError(f"override must look like key=value or section.key=value; got {text!r}")
+    return key.split("."), yaml.safe_load(value)
+
+
+def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
+    """Apply ``section.key=value`` overrides to a nested mapping (validated later by the dataclass)."""
+    result = {k: (dict(v) if isinstance(v, Mapping) else v) for k, v in data.items()}
+    for text in overrides:
+        path, value = parse_override(text)
+        node = result
+        for part in path[:-1]:
+            child = node.get(part)
+            node[part] = dict(child) if isinstance(child, Mapping) else {}
+            node = node[part]
+        node[path[-1]] = value
+    return result

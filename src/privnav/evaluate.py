@@ -1,0 +1,205 @@
+"""Validation as the thesis defines it (§4.5, §5.1.3): one lap from each of K evenly spaced starts.
+
+Each attempt ends after one completed lap, on leaving the track or a collision, or at a time
+limit. The verdict is success when every start completes its lap with max |cte| <= 0.2 m and no
+collision. The same evaluator runs a trained policy or the privileged expert.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from numpy.typing import NDArray
+
+from privnav.config import to_mapping
+from privnav.envs import RoomLoopConfig
+
+Policy = Callable[[NDArray[np.uint8], dict[str, Any]], NDArray[np.float32]]
+"""(observation, info) → action. A learned policy uses only the observation."""
+
+SUCCESS_CTE_M = 0.2
+
+
+@dataclasses.dataclass(frozen=True)
+class StartResult:
+    """One validation attempt."""
+
+    start: float
+    """Arc-length fraction of the loop where the attempt began."""
+    lap_completed: bool
+    max_abs_cte_m: float
+    collisions: int
+    hit: str
+    """What the car hit ("none" if nothing)."""
+    coverage: float
+    """Fraction of the loop driven forward, in [0, 1]."""
+    lap_time_s: float | None
+    steps: int
+    end: str
+    """"lap", "off-track", "collision" or "time-limit"."""
+    success: bool
+    """Lap completed with max |cte| <= 0.2 m and no collision."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Evaluation:
+    """All starts and the verdict."""
+
+    starts: list[StartResult]
+    success: bool
+    success_cte_m: float
+    mean_coverage: float
+    laps_completed: int
+    trajectories: list[NDArray[np.float64]] = dataclasses.field(repr=False)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "success": self.success,
+            "success_cte_m": self.success_cte_m,
+            "n_starts": len(self.starts),
+            "laps_completed": self.laps_completed,
+            "mean_coverage": round(self.mean_coverage, 4),
+            "max_abs_cte_m": round(max(s.max_abs_cte_m for s in self.starts), 4),
+            "collisions": sum(s.collisions for s in self.starts),
+            "starts": [dataclasses.asdict(s) for s in self.starts],
+        }
+
+
+def evaluate_policy(
+    policy: Policy,
+    env_config: RoomLoopConfig,
+    n_starts: int = 8,
+    max_steps: int = 1500,
+    success_cte_m: float = SUCCESS_CTE_M,
+) -> Evaluation:
+    """Drive ``policy`` from ``n_starts`` evenly spaced starts, one lap each.
+
+    Args:
+        policy: maps (observation, info) to an action.
+        env_config: the env the policy was trained in (its hash, room and limits).
+        n_starts: starts at arc-length fractions 0, 1/K, ..., (K−1)/K.
+        max_steps: time limit of each attempt [steps] (1500 = 100 s at 15 Hz).
+        success_cte_m: largest |cte| allowed in a successful lap [m].
+    """
+    if n_starts < 1:
+        raise ValueError(f"evaluate_policy: n_starts must be >= 1; got {n_starts}")
+    config = dataclasses.replace(env_config, max_steps=max_steps)
+    env = gym.make("privnav/RoomLoop-v0", **to_mapping(config))
+    dt_s = env.unwrapped.dt_s  # type: ignore[attr-defined]
+    results, trajectories = [], []
+    try:
+        for k in range(n_starts):
+            start = k / n_starts
+            obs, info = env.reset(options={"start": start})
+            path = [info["pos"]]
+            max_cte, best_progress, hit = 0.0, 0.0, "none"
+            end, steps = "time-limit", 0
+            while True:
+                obs, _, terminated, truncated, info = env.step(policy(obs, info))
+                steps += 1
+                path.append(info["pos"])
+                max_cte = max(max_cte, abs(info["cte"]))
+                best_progress = max(best_progress, info["progress"])
+                if info["hit"] != "none":
+                    hit, end = info["hit"], "collision"
+                    break
+                if info["laps"] >= 1:
+                    end = "lap"
+                    break
+                if terminated:
+                    end = "off-track"
+                    break
+                if truncated:
+                    break
+            lap = end == "lap"
+            results.append(
+                StartResult(
+                    start=start,
+                    lap_completed=lap,
+                    max_abs_cte_m=round(max_cte, 4),
+                    collisions=int(hit != "none"),
+                    hit=hit,
+                    coverage=round(min(1.0, max(0.0, best_progress)), 4),
+                    lap_time_s=round(steps * dt_s, 3) if lap else None,
+                    steps=steps,
+                    end=end,
+                    success=lap and max_cte <= success_cte_m and hit == "none",
+                )
+            )
+            trajectories.append(np.asarray(path, dtype=np.float64))
+    finally:
+        env.close()
+    return Evaluation(
+        starts=results,
+        success=all(r.success for r in results),
+        success_cte_m=success_cte_m,
+        mean_coverage=float(np.mean([r.coverage for r in results])),
+        laps_completed=sum(r.lap_completed for r in results),
+        trajectories=trajectories,
+    )
+
+
+def model_policy(model: Any) -> Policy:
+    """A deterministic policy from an SB3 model: it sees only the observation."""
+
+    def act(observation: NDArray[np.uint8], info: dict[str, Any]) -> NDArray[np.float32]:
+        action, _ = model.predict(observation, deterministic=True)
+        return np.asarray(action, dtype=np.float32)
+
+    return act
+
+
+def expert_policy(env_config: RoomLoopConfig, **kwargs: Any) -> Policy:
+    """The privileged pure-pursuit expert, on the ground-truth pose in ``info``."""
+    from privnav.sim import PurePursuitDriver, Track, make_scene
+
+    scene = make_scene(env_config.preset, env_config.scene)
+    driver = PurePursuitDriver(Track(scene.track), scene.car, **kwargs)
+
+    def act(observation: NDArray[np.uint8], info: dict[str, Any]) -> NDArray[np.float32]:
+        return driver.act(info["pos"], info["yaw"])
+
+    return act
+
+
+def evaluate_run(run_dir: str | Path, n_starts: int = 8, max_steps: int = 1500) -> Evaluation:
+    """Evaluate a trained run; writes ``eval.json`` and ``validation.png`` into its folder.
+
+    The env is rebuilt from the model's own metadata (hash spec, env config).
+    """
+    from privnav.config import from_mapping
+    from privnav.plots import map_figure
+    from privnav.sim import RoomSim, make_scene
+    from privnav.train import load_model
+
+    run_dir = Path(run_dir)
+    model = load_model(run_dir)
+    meta = getattr(model, "privnav", None)
+    if not isinstance(meta, dict) or "env" not in meta:
+        raise ValueError(
+            f"{run_dir}/model.zip carries no privnav env config; was it trained by privnav?"
+        )
+    env_config = from_mapping(RoomLoopConfig, meta["env"], "model.privnav.env")
+    evaluation = evaluate_policy(
+        model_policy(model), env_config, n_starts=n_starts, max_steps=max_steps
+    )
+    report = {"run": run_dir.name, "hash": meta.get("hash"), **evaluation.to_json()}
+    (run_dir / "eval.json").write_text(json.dumps(report, indent=2) + "\n")
+    trajectories = {f"start_{i}": t for i, t in enumerate(evaluation.trajectories)}
+    np.savez_compressed(run_dir / "eval_trajectories.npz", allow_pickle=False, **trajectories)
+    sim = RoomSim(make_scene(env_config.preset, env_config.scene))
+    fig = map_figure(
+        sim.map_geometry(),
+        evaluation.trajectories,
+        labels=[f"start {r.start:.3f}: {r.end}, cov {r.coverage:.2f}" for r in evaluation.starts],
+        title=f"{run_dir.name}: validation ({'success' if evaluation.success else 'failure'}, "
+        f"{evaluation.laps_completed}/{len(evaluation.starts)} laps)",
+    )
+    fig.savefig(run_dir / "validation.png", dpi=110)
+    return evaluation

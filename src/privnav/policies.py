@@ -1,0 +1,76 @@
+"""CNN feature extractors for SB3 policies, by name.
+
+* ``nature``: SB3's NatureCNN (Mnih et al. 2015); needs inputs of at least 36×36.
+* ``cifar``: the thesis's network, the PyTorch CIFAR-10 tutorial CNN (conv 5×5 ×6, pool, conv
+  5×5 ×16, pool, fc 120, fc 84), adapted to any channel count and any size down to 4×4: inputs
+  under 16 pixels a side get "same" padding, so 16×16 hashes (bin 16) and smaller still fit.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import torch
+from gymnasium import spaces
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, NatureCNN
+from torch import nn
+
+NATURE_MIN_SIZE = 36
+
+
+class CifarCNN(BaseFeaturesExtractor):
+    """The PyTorch CIFAR-10 tutorial network as a feature extractor (84 features).
+
+    Args:
+        observation_space: a channel-first image ``Box`` ``(C, H, W)``.
+        features_dim: width of the last layer (84 in the tutorial).
+    """
+
+    def __init__(self, observation_space: spaces.Box, features_dim: int = 84) -> None:
+        super().__init__(observation_space, features_dim)
+        channels, height, width = observation_space.shape
+        if min(height, width) < 4:
+            raise ValueError(f"CifarCNN: inputs must be at least 4x4; got {height}x{width}")
+        padding = 0 if min(height, width) >= 16 else 2
+        self.cnn = nn.Sequential(
+            nn.Conv2d(channels, 6, 5, padding=padding),
+            nn.ReLU(),
+            nn.MaxPool2d(2, 2),
+            nn.Conv2d(6, 16, 5, padding=padding),
+            nn.ReLU(),
+            nn.MaxPool2d(2, 2),
+            nn.Flatten(),
+        )
+        with torch.no_grad():
+            n_flat = self.cnn(torch.zeros(1, channels, height, width)).shape[1]
+        self.head = nn.Sequential(
+            nn.Linear(n_flat, 120), nn.ReLU(), nn.Linear(120, features_dim), nn.ReLU()
+        )
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        return self.head(self.cnn(observations))
+
+
+FEATURE_EXTRACTORS: dict[str, type[BaseFeaturesExtractor]] = {
+    "nature": NatureCNN,
+    "cifar": CifarCNN,
+}
+
+
+def policy_kwargs(features: str, observation_space: spaces.Space[Any]) -> dict[str, Any]:
+    """``policy_kwargs`` for SB3's ``CnnPolicy`` with the named feature extractor.
+
+    Raises:
+        ValueError: an unknown name (lists the valid ones), or NatureCNN on inputs under 36×36.
+    """
+    if features not in FEATURE_EXTRACTORS:
+        raise ValueError(
+            f"unknown features {features!r}; valid feature extractors: {', '.join(FEATURE_EXTRACTORS)}"
+        )
+    shape = getattr(observation_space, "shape", None)
+    if features == "nature" and shape is not None and min(shape[1:]) < NATURE_MIN_SIZE:
+        raise ValueError(
+            f"features='nature' (NatureCNN) needs inputs of at least {NATURE_MIN_SIZE}x{NATURE_MIN_SIZE}; "
+            f"the observation is {shape[1]}x{shape[2]}: use features='cifar'"
+        )
+    return {"features_extractor_class": FEATURE_EXTRACTORS[features]}

@@ -1,0 +1,140 @@
+"""``report.md`` for an experiment: the results table and every figure."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+FINAL_EPISODES = 20
+"""Episodes averaged for the "final mean reward" column."""
+
+
+def read_episodes(run_dir: Path) -> dict[str, np.ndarray]:
+    """``episodes.csv`` of a run as columns (timestep, reward, length, progress, ...)."""
+    path = run_dir / "episodes.csv"
+    if not path.exists():
+        return {"timestep": np.zeros(0, int), "reward": np.zeros(0), "length": np.zeros(0)}
+    with path.open() as handle:
+        rows = list(csv.DictReader(handle))
+    return {
+        "timestep": np.array([int(r["timestep"]) for r in rows], dtype=np.int64),
+        "reward": np.array([float(r["reward"]) for r in rows]),
+        "length": np.array([float(r["length"]) for r in rows]),
+        "progress": np.array([float(r["progress"]) for r in rows]),
+    }
+
+
+def final_mean_reward(run_dir: Path, episodes: int = FINAL_EPISODES) -> float:
+    """Mean reward of the last ``episodes`` training episodes (NaN if none)."""
+    rewards = read_episodes(run_dir)["reward"]
+    return float(np.mean(rewards[-episodes:])) if len(rewards) else float("nan")
+
+
+def _run_row(run_dir: Path) -> dict[str, Any]:
+    training = (
+        json.loads((run_dir / "training.json").read_text())
+        if (run_dir / "training.json").exists()
+        else {}
+    )
+    evaluation = (
+        json.loads((run_dir / "eval.json").read_text()) if (run_dir / "eval.json").exists() else {}
+    )
+    return {
+        "run": run_dir.name,
+        "hash": training.get("hash", "?"),
+        "steps": training.get("total_steps", 0),
+        "wall_min": training.get("wall_time_s", float("nan")) / 60,
+        "final_reward": final_mean_reward(run_dir),
+        "coverage": evaluation.get("mean_coverage", float("nan")),
+        "laps": f"{evaluation.get('laps_completed', 0)}/{evaluation.get('n_starts', 0)}",
+        "max_cte": evaluation.get("max_abs_cte_m", float("nan")),
+        "success": evaluation.get("success", False),
+    }
+
+
+def write_report(root: Path, run_dirs: list[Path]) -> Path:
+    """Write ``root/report.md`` with the table, reward/length curves, positions and validations."""
+    from privnav.config import from_mapping
+    from privnav.envs import RoomLoopConfig
+    from privnav.plots import positions_figure, training_curves_figure
+    from privnav.sim import RoomSim, make_scene
+    from privnav.train import load_run_config
+
+    figures = root / "figures"
+    figures.mkdir(exist_ok=True)
+    rows = [_run_row(d) for d in run_dirs]
+    curves = {d.name: read_episodes(d) for d in run_dirs}
+    reward_fig = training_curves_figure(
+        {n: (c["timestep"], c["reward"]) for n, c in curves.items()}, "mean episode reward"
+    )
+    reward_fig.savefig(figures / "rewards.png", dpi=110)
+    length_fig = training_curves_figure(
+        {n: (c["timestep"], c["length"]) for n, c in curves.items()}, "mean episode length [steps]"
+    )
+    length_fig.savefig(figures / "lengths.png", dpi=110)
+    geometry = None
+    position_figures = []
+    for run_dir in run_dirs:
+        path = run_dir / "positions.csv"
+        if not path.exists():
+            continue
+        if geometry is None:
+            env_config = load_run_config(run_dir).env_config()
+            env_config = from_mapping(
+                RoomLoopConfig, {"preset": env_config.preset, "scene": env_config.scene}
+            )
+            geometry = RoomSim(make_scene(env_config.preset, env_config.scene)).map_geometry()
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        if not len(data):
+            continue
+        fig = positions_figure(
+            geometry,
+            data[:, 2:4],
+            data[:, 0].astype(np.int64),
+            title=f"{run_dir.name}: positions visited",
+        )
+        name = f"positions_{run_dir.name}.png"
+        fig.savefig(figures / name, dpi=100)
+        position_figures.append(name)
+    timing = root / "timing.json"
+    wall = json.loads(timing.read_text())["wall_time_s"] / 60 if timing.exists() else float("nan")
+    lines = [
+        f"# Experiment `{root.name}`",
+        "",
+        f"Wall time of the whole experiment: {wall:.1f} min. Coverage: mean fraction of the loop driven "
+        "forward over the validation starts; laps: starts that completed a lap; success: every start "
+        "laps with max |cte| <= 0.2 m and no collision (thesis §4.5).",
+        "",
+        "| run | hash | steps | wall (min) | final mean reward | coverage | laps | max abs cte (m) | success |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['run']} | `{r['hash']}` | {r['steps']} | {r['wall_min']:.1f} | {r['final_reward']:.1f} | "
+            f"{r['coverage']:.2f} | {r['laps']} | {r['max_cte']:.2f} | {'yes' if r['success'] else 'no'} |"
+        )
+    lines += [
+        "",
+        "## Training",
+        "",
+        "![rewards](figures/rewards.png)",
+        "",
+        "![lengths](figures/lengths.png)",
+        "",
+    ]
+    lines += ["## Positions visited during training", ""]
+    lines += [f"![{name}](figures/{name})" for name in position_figures]
+    lines += ["", "## Validation trajectories", ""]
+    lines += [
+        f"![{d.name}]({d.relative_to(root)}/validation.png)"
+        for d in run_dirs
+        if (d / "validation.png").exists()
+    ]
+    (root / "results.json").write_text(json.dumps(rows, indent=2, default=float) + "\n")
+    report = root / "report.md"
+    report.write_text("\n".join(lines) + "\n")
+    return report

@@ -1,0 +1,219 @@
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+import yaml
+from gymnasium import spaces
+
+from privnav.config import ConfigError, from_mapping
+from privnav.envs import RoomLoopConfig
+from privnav.evaluate import evaluate_policy, expert_policy
+from privnav.policies import CifarCNN, policy_kwargs
+from privnav.train import PPOConfig, RunExistsError, TrainConfig, latest_checkpoint, train
+
+SMALL_ENV = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
+
+
+def tiny_config(**changes) -> TrainConfig:
+    base = {
+        "hash": "hline:segment=8",
+        "total_steps": 128,
+        "n_envs": 1,
+        "vec_env": "dummy",
+        "checkpoint_every": 64,
+        "env": SMALL_ENV,
+        "ppo": {"n_steps": 64, "batch_size": 32, "n_epochs": 1},
+    }
+    base.update(changes)
+    return from_mapping(TrainConfig, base)
+
+
+def test_train_then_evaluate_writes_the_run_files_and_eval_schema(tmp_path: Path):
+    from privnav.evaluate import evaluate_run
+
+    run = train(tiny_config(), tmp_path / "run")
+    for name in (
+        "config.yaml",
+        "command.txt",
+        "versions.txt",
+        "model.zip",
+        "training.json",
+        "episodes.csv",
+        "positions.csv",
+    ):
+        assert (run / name).is_file(), name
+    assert list((run / "monitor").glob("*.monitor.csv")) and list((run / "tb").iterdir())
+    assert latest_checkpoint(run)[1] == 128
+    assert "git" in (run / "versions.txt").read_text()
+    assert json.loads((run / "training.json").read_text())["total_steps"] == 128
+    stored = yaml.safe_load((run / "config.yaml").read_text())
+    assert stored["hash"] == "hline:segment=8" and stored["ppo"]["n_steps"] == 64
+
+    evaluation = evaluate_run(run, n_starts=2, max_steps=30)
+    report = json.loads((run / "eval.json").read_text())
+    assert set(report) >= {
+        "success",
+        "n_starts",
+        "laps_completed",
+        "mean_coverage",
+        "max_abs_cte_m",
+        "collisions",
+        "starts",
+        "hash",
+    }
+    assert report["n_starts"] == 2 and report["hash"] == "hline:bin=4,regions=1,segment=8"
+    for start in report["starts"]:
+        assert set(start) == {
+            "start",
+            "lap_completed",
+            "max_abs_cte_m",
+            "collisions",
+            "hit",
+            "coverage",
+            "lap_time_s",
+            "steps",
+            "end",
+            "success",
+        }
+        assert start["end"] in {"lap", "off-track", "collision", "time-limit"}
+    assert (run / "validation.png").stat().st_size > 10_000
+    assert not evaluation.success  # 128 steps of PPO do not drive a lap
+
+
+def test_the_model_carries_its_hash_and_env_config(tmp_path: Path):
+    from privnav.train import load_model
+
+    run = train(tiny_config(hash="vline:segment=8,bin=8", features="cifar"), tmp_path / "run")
+    model = load_model(run)
+    assert model.privnav["hash"] == "vline:bin=8,regions=1,segment=8"
+    rebuilt = from_mapping(RoomLoopConfig, model.privnav["env"])
+    assert rebuilt.hash == "vline:bin=8,regions=1,segment=8" and rebuilt.scene == SMALL_ENV["scene"]
+    assert model.observation_space.shape == (1, 32, 32)
+
+
+def test_an_existing_run_is_never_overwritten(tmp_path: Path):
+    run = train(tiny_config(), tmp_path / "run")
+    before = (run / "model.zip").read_bytes()
+    with pytest.raises(RunExistsError, match="--resume"):
+        train(tiny_config(seed=1), run)
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "notes.txt").write_text("mine")
+    with pytest.raises(RunExistsError, match="not empty"):
+        train(tiny_config(), tmp_path / "other")
+    assert (run / "model.zip").read_bytes() == before
+    assert (tmp_path / "other" / "notes.txt").read_text() == "mine"
+    # resuming a finished run changes nothing
+    train(tiny_config(), run, resume=True)
+    assert (run / "model.zip").read_bytes() == before
+
+
+def test_resume_after_kill_9_continues_the_step_count(tmp_path: Path):
+    run = tmp_path / "run"
+    config = tmp_path / "config.yaml"
+    config.write_text(
+        yaml.safe_dump(
+            {
+                "hash": "hline:segment=8",
+                "total_steps": 1024,
+                "n_envs": 1,
+                "vec_env": "dummy",
+                "checkpoint_every": 128,
+                "env": SMALL_ENV,
+                "ppo": {"n_steps": 128, "batch_size": 64, "n_epochs": 1},
+            }
+        )
+    )
+    command = [
+        sys.executable,
+        "-m",
+        "privnav.cli",
+        "train",
+        "--config",
+        str(config),
+        "--out",
+        str(run),
+        "--no-progress",
+    ]
+    proc = subprocess.Popen(
+        command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
+    deadline = time.time() + 240
+    while time.time() < deadline and (latest_checkpoint(run) or (None, 0))[1] < 256:
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    killed_at = latest_checkpoint(run)[1]
+    assert 256 <= killed_at < 1024 and not (run / "model.zip").exists()
+
+    resumed = subprocess.run([*command, "--resume"], capture_output=True, text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr
+    summary = json.loads((run / "training.json").read_text())
+    assert summary["total_steps"] == 1024 and summary["resumed_from"] == latest_checkpoint_before(
+        run, killed_at
+    )
+    timesteps = np.loadtxt(run / "episodes.csv", delimiter=",", skiprows=1, usecols=0, ndmin=1)
+    assert np.all(np.diff(timesteps) >= 0)  # rows after the checkpoint were dropped, not duplicated
+
+
+def latest_checkpoint_before(run: Path, step: int) -> int:
+    steps = sorted(
+        int(p.name.split("_")[1]) for p in (run / "checkpoints").glob("model_*_steps.zip")
+    )
+    return max(s for s in steps if s <= step)
+
+
+def test_the_expert_through_the_same_evaluator_succeeds():
+    config = RoomLoopConfig(hash="hline")
+    evaluation = evaluate_policy(expert_policy(config), config, n_starts=8)
+    assert evaluation.success and evaluation.laps_completed == 8
+    assert all(
+        s.max_abs_cte_m <= 0.2 and s.lap_time_s and s.coverage == 1.0 for s in evaluation.starts
+    )
+
+
+@pytest.mark.parametrize(
+    ("data", "words"),
+    [
+        ({"totl_steps": 5}, ["unknown key", "totl_steps", "valid keys", "total_steps", "n_envs"]),
+        ({"ppo": {"lr": 0.1}}, ["TrainConfig.ppo", "lr", "learning_rate"]),
+        ({"total_steps": "many"}, ["total_steps", "integer", "many"]),
+        ({"ppo": {"learning_rate": "fast"}}, ["learning_rate", "number", "fast"]),
+        ({"vec_env": "ray"}, ["vec_env", "subproc", "ray"]),
+        ({"features": "resnet"}, ["features", "nature", "cifar", "resnet"]),
+        ({"hash": "hline:bin=5"}, ["bin", "bin=5"]),
+        ({"env": {"max_cte": 1.0}}, ["max_cte", "max_cte_m"]),
+        ({"n_envs": 3}, ["n_steps=2048", "n_envs=3"]),
+        ({"hash": "hline:bin=16"}, ["NatureCNN", "16x16", "cifar"]),
+    ],
+)
+def test_config_errors_name_the_key_and_list_the_valid_ones(data, words):
+    with pytest.raises(ConfigError) as excinfo:
+        from_mapping(TrainConfig, data)
+    assert all(word in str(excinfo.value) for word in words), str(excinfo.value)
+
+
+def test_cifar_cnn_takes_16x16_hashes_that_nature_cnn_cannot():
+    space = spaces.Box(0, 255, (8, 16, 16), dtype=np.uint8)
+    with pytest.raises(ValueError, match=r"NatureCNN.*36x36.*cifar"):
+        policy_kwargs("nature", space)
+    assert policy_kwargs("cifar", space)["features_extractor_class"] is CifarCNN
+    for size in (4, 16, 64, 120):
+        net = CifarCNN(spaces.Box(0, 255, (2, size, size), dtype=np.uint8))
+        assert net(torch.zeros(3, 2, size, size)).shape == (3, 84)
+    with pytest.raises(ValueError, match="unknown features"):
+        policy_kwargs("vit", space)
+
+
+def test_ppo_defaults_are_the_thesis_settings():
+    config = TrainConfig()
+    assert config.total_steps == 75_000 and config.ppo.n_steps == 2048
+    assert PPOConfig().batch_size == 64 and PPOConfig().learning_rate == 3e-4
