@@ -20,11 +20,26 @@ from pathlib import Path
 
 CASES = [
     # (label, hash, n_envs, vec_env, torch_threads, concurrent runs)
-    ("hline, 2 subproc envs, 2 threads", "hline", 2, "subproc", 2, 1),
+    ("hline, 2 dummy envs, 1 thread", "hline", 2, "dummy", 1, 1),
     ("hline, 2 dummy envs, 2 threads", "hline", 2, "dummy", 2, 1),
-    ("hline, 1 env, 1 thread, x2 concurrent", "hline", 1, "dummy", 1, 2),
-    ("hvline:regions=4, 1 env, 1 thread, x2 concurrent", "hvline:regions=4", 1, "dummy", 1, 2),
-    ("raw 64x64, 1 env, 1 thread, x2 concurrent", "none:height=64,width=64", 1, "dummy", 1, 2),
+    ("hline, 2 subproc envs, 2 threads", "hline", 2, "subproc", 2, 1),
+    ("hline, 2 dummy envs, 1 thread, x2 concurrent", "hline", 2, "dummy", 1, 2),
+    (
+        "hvline:regions=4, 2 dummy envs, 1 thread, x2 concurrent",
+        "hvline:regions=4",
+        2,
+        "dummy",
+        1,
+        2,
+    ),
+    (
+        "raw 64x64, 2 dummy envs, 1 thread, x2 concurrent",
+        "none:height=64,width=64",
+        2,
+        "dummy",
+        1,
+        2,
+    ),
     ("raw 120x160, 2 dummy envs, 2 threads", "none", 2, "dummy", 2, 1),
 ]
 
@@ -74,8 +89,8 @@ def split_update_time(steps: int) -> None:
     from privnav.train import make_env
 
     torch.set_num_threads(1)
-    venv = DummyVecEnv([lambda: make_env(RoomLoopConfig(hash="hline"))])
-    model = PPO("CnnPolicy", venv, n_steps=2048, batch_size=64, device="cpu", verbose=0)
+    venv = DummyVecEnv([lambda: make_env(RoomLoopConfig(hash="hline"))] * 2)
+    model = PPO("CnnPolicy", venv, n_steps=1024, batch_size=64, device="cpu", verbose=0)
     times = {"rollout": 0.0, "update": 0.0}
     original_train = model.train
 
@@ -90,7 +105,7 @@ def split_update_time(steps: int) -> None:
     total = time.time() - start
     times["rollout"] = total - times["update"]
     print(
-        f"\none hline run, 1 env, 1 thread, {steps} steps: {steps / total:.0f} steps/s; "
+        f"\none hline run, 2 dummy envs, 1 thread, {steps} steps: {steps / total:.0f} steps/s; "
         f"rollout {times['rollout'] / total:.0%}, PPO update {times['update'] / total:.0%} of {total:.1f} s"
     )
     venv.close()

@@ -158,10 +158,51 @@ def cmd_report(args: argparse.Namespace) -> None:
     from privnav.report import write_report
 
     root = Path(args.experiment)
+    if not root.is_dir():
+        raise FileNotFoundError(f"no experiment folder {root}")
     runs = sorted(p for p in root.iterdir() if (p / "config.yaml").is_file())
     if not runs:
         raise ValueError(f"{root} holds no runs")
-    print(f"wrote {write_report(root, runs)}")
+    print(f"wrote {write_report(root, runs, privacy=args.privacy)}")
+
+
+def cmd_privacy_dataset(args: argparse.Namespace) -> None:
+    from privnav.privacy import DatasetConfig, generate_dataset
+
+    rooms = tuple(int(r) for r in args.rooms.split(","))
+    config = DatasetConfig(
+        rooms=rooms,  # type: ignore[arg-type]
+        frames_per_room=args.frames,
+        seed=args.seed,
+        height_px=args.height,
+        width_px=args.width,
+    )
+    out = generate_dataset(args.out, config, progress=not args.no_progress)
+    print(f"wrote {out}/{{train,val,test}}.npz and metadata.json (raw frames: for attacks only)")
+
+
+def cmd_privacy_run(args: argparse.Namespace) -> None:
+    from privnav.privacy import DEFAULT_HASHES, AttackConfig, measure_privacy
+
+    hashes = (
+        tuple(h.strip() for h in args.hashes.split(";") if h.strip())
+        if args.hashes
+        else DEFAULT_HASHES
+    )
+    seeds = tuple(int(s) for s in args.seeds.split(","))
+    config = AttackConfig(epochs=args.epochs, detector_epochs=args.detector_epochs)
+    table = measure_privacy(
+        args.data,
+        args.out,
+        hashes=hashes,
+        seeds=seeds,
+        config=config,
+        same_room=not args.no_same_room,
+    )
+    print((Path(args.out) / "privacy.md").read_text())
+    print(
+        f"wrote {args.out}/privacy.json, privacy.md, reconstructions.png ({table['wall_time_s'] / 60:.1f} min)"
+    )
 
 
 def cmd_demo(args: argparse.Namespace) -> None:
@@ -291,8 +332,42 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=cmd_experiment)
 
+    privacy = sub.add_parser("privacy", help="measure what an attacker can rebuild from each hash")
+    psub = privacy.add_subparsers(dest="privacy_command", required=True, metavar="STEP")
+    p = psub.add_parser(
+        "dataset", help="render raw frames of many rooms, split by room (attack data only)"
+    )
+    p.add_argument("--out", required=True, help="dataset folder (never overwritten)")
+    p.add_argument("--rooms", default="24,4,6", help="rooms in train,val,test (default: 24,4,6)")
+    p.add_argument("--frames", type=int, default=200, help="frames per room (default: 200)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the rooms and poses (default: 0)")
+    p.add_argument("--height", type=int, default=120, help="frame height (default: 120)")
+    p.add_argument("--width", type=int, default=160, help="frame width (default: 160)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_privacy_dataset)
+    p = psub.add_parser("run", help="attack every hash; write privacy.json and privacy.md")
+    p.add_argument("--data", required=True, help="dataset folder from `privnav privacy dataset`")
+    p.add_argument("--out", required=True, help="output folder (must not hold privacy.json)")
+    p.add_argument(
+        "--hashes",
+        default=None,
+        help="';'-separated hash specs (default: the six thesis hashes and random-lines:lines=256)",
+    )
+    p.add_argument("--seeds", default="0,1,2", help="attack seeds (default: 0,1,2)")
+    p.add_argument(
+        "--epochs", type=int, default=12, help="epochs of each inversion attack (default: 12)"
+    )
+    p.add_argument(
+        "--detector-epochs", type=int, default=8, help="epochs of each person detector (default: 8)"
+    )
+    p.add_argument("--no-same-room", action="store_true", help="skip the same-room upper bound")
+    p.set_defaults(func=cmd_privacy_run)
+
     p = sub.add_parser("report", help="(re)write report.md of an experiment folder")
     p.add_argument("experiment", help="experiment folder, e.g. runs/thesis")
+    p.add_argument(
+        "--privacy", default=None, help="privacy.json: also draw the privacy-utility plot"
+    )
     p.set_defaults(func=cmd_report)
 
     p = sub.add_parser(
@@ -313,8 +388,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    import logging
+
     parser = build_parser()
     args = parser.parse_args(argv)
+    logging.basicConfig(
+        level=logging.INFO, format="%(asctime)s %(name)s: %(message)s", datefmt="%H:%M:%S"
+    )
+    logging.getLogger("OpenGL").setLevel(logging.WARNING)
     if args.command == "show-track" and args.hash is None:
         args.hash = ["hline", "hvline:regions=4"]
     try:

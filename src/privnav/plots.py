@@ -232,3 +232,38 @@ def frames_and_hashes_figure(
         _draw_hash(axes, h.counts(grey), h, gamma)
     fig.suptitle(f"camera frames and {h.spec}", fontsize=9)
     return fig
+
+
+def privacy_utility_figure(
+    points: Sequence[Mapping[str, Any]], no_information_ssim: float
+) -> Figure:
+    """Attack SSIM and person-detection AUC against navigation coverage, one point per hash.
+
+    Args:
+        points: dicts with ``hash``, ``ssim``, ``auc``, ``coverage`` (see
+            :func:`privnav.report.privacy_utility_points`).
+        no_information_ssim: SSIM of the mean-image baseline, drawn as a reference line.
+    """
+    fig = Figure(figsize=(10, 4.2), layout="constrained")
+    ax_ssim, ax_auc = fig.subplots(1, 2)
+    for ax, key, reference, label in (
+        (ax_ssim, "ssim", no_information_ssim, "attack SSIM on unseen rooms"),
+        (ax_auc, "auc", 0.5, "person-in-view AUC on unseen rooms"),
+    ):
+        for p in points:
+            ax.scatter(p["coverage"], p[key], s=40)
+            ax.annotate(
+                str(p["hash"]).split(",segment")[0],
+                (p["coverage"], p[key]),
+                fontsize=7,
+                xytext=(3, 3),
+                textcoords="offset points",
+            )
+        ax.axhline(reference, color="0.5", ls="--", lw=1, label="no information")
+        ax.set_xlabel("navigation: mean coverage of the loop")
+        ax.set_ylabel(label)
+        ax.set_xlim(-0.05, 1.05)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("privacy (lower is better) against utility (right is better)", fontsize=9)
+    return fig

@@ -56,8 +56,42 @@ def _run_row(run_dir: Path) -> dict[str, Any]:
     }
 
 
-def write_report(root: Path, run_dirs: list[Path]) -> Path:
-    """Write ``root/report.md`` with the table, reward/length curves, positions and validations."""
+def privacy_utility_points(privacy: dict[str, Any], run_dirs: list[Path]) -> list[dict[str, Any]]:
+    """Join a privacy table with navigation results by hash spec: one point per hash that has both.
+
+    When a hash was trained several times (seeds, longer follow-ups) the best coverage counts.
+    """
+    navigation: dict[str, dict[str, Any]] = {}
+    for run_dir in run_dirs:
+        row = _run_row(run_dir)
+        if (run_dir / "eval.json").exists():
+            best = navigation.get(row["hash"])
+            if best is None or row["coverage"] > best["coverage"]:
+                navigation[row["hash"]] = row
+    points = []
+    for result in privacy["results"]:
+        nav = navigation.get(result["spec"])
+        if nav is not None:
+            points.append(
+                {
+                    "hash": result["spec"],
+                    "ssim": result["ssim"]["mean"],
+                    "auc": result["auc"]["mean"],
+                    "coverage": nav["coverage"],
+                    "success": nav["success"],
+                    "run": nav["run"],
+                }
+            )
+    return points
+
+
+def write_report(root: Path, run_dirs: list[Path], privacy: str | Path | None = None) -> Path:
+    """Write ``root/report.md`` with the table, reward/length curves, positions and validations.
+
+    Args:
+        privacy: a ``privacy.json``; adds the privacy-utility plot (attack SSIM and AUC against
+            navigation coverage, one point per hash).
+    """
     from privnav.config import from_mapping
     from privnav.envs import RoomLoopConfig
     from privnav.plots import positions_figure, training_curves_figure
@@ -134,6 +168,28 @@ def write_report(root: Path, run_dirs: list[Path]) -> Path:
         for d in run_dirs
         if (d / "validation.png").exists()
     ]
+    if privacy is not None:
+        from privnav.plots import privacy_utility_figure
+
+        table = json.loads(Path(privacy).read_text())
+        points = privacy_utility_points(table, run_dirs)
+        fig = privacy_utility_figure(points, table["mean_image_baseline"]["ssim"])
+        fig.savefig(figures / "privacy_utility.png", dpi=110)
+        lines += [
+            "",
+            "## Privacy and utility",
+            "",
+            "![privacy-utility](figures/privacy_utility.png)",
+            "",
+        ]
+        lines += [
+            "| hash | attack SSIM | person AUC | navigation coverage | success |",
+            "|---|---:|---:|---:|---|",
+        ]
+        lines += [
+            f"| `{p['hash']}` | {p['ssim']:.3f} | {p['auc']:.3f} | {p['coverage']:.2f} | {'yes' if p['success'] else 'no'} |"
+            for p in points
+        ]
     (root / "results.json").write_text(json.dumps(rows, indent=2, default=float) + "\n")
     report = root / "report.md"
     report.write_text("\n".join(lines) + "\n")

@@ -25,6 +25,8 @@ WALLS = ("wall_north", "wall_east", "wall_south", "wall_west")
 CAR_GEOM_GROUP = 2
 """Geom group of the car's own parts: hidden from its camera, shown from above."""
 PERSON_GEOM_PREFIX = "person"
+PERSON_GEOM_GROUP = 1
+"""Geom group of the person-like figure, so a render can leave it out (visibility labels)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -337,11 +339,18 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
         )
     if scene.person:
         px, py = person_pose(scene, track)
+        shirt = _f(rng.uniform(0.1, 0.9, 3))
+        trousers = _f(rng.uniform(0.05, 0.5, 3))
+        common = f'group="{PERSON_GEOM_GROUP}" contype="0" conaffinity="1"'
         geoms += [
-            f'<geom name="{PERSON_GEOM_PREFIX}_body" type="capsule" fromto="{_f((px, py, 0.2))} '
-            f'{_f((px, py, 1.35))}" size="0.17" rgba="0.75 0.3 0.25 1" contype="0" conaffinity="1"/>',
-            f'<geom name="{PERSON_GEOM_PREFIX}_head" type="sphere" pos="{_f((px, py, 1.62))}" '
-            'size="0.12" rgba="0.9 0.72 0.6 1" contype="0" conaffinity="0"/>',
+            f'<geom name="{PERSON_GEOM_PREFIX}_leg_left" type="capsule" size="0.07" '
+            f'fromto="{_f((px, py - 0.1, 0.07))} {_f((px, py - 0.1, 0.85))}" rgba="{trousers} 1" {common}/>',
+            f'<geom name="{PERSON_GEOM_PREFIX}_leg_right" type="capsule" size="0.07" '
+            f'fromto="{_f((px, py + 0.1, 0.07))} {_f((px, py + 0.1, 0.85))}" rgba="{trousers} 1" {common}/>',
+            f'<geom name="{PERSON_GEOM_PREFIX}_body" type="capsule" size="0.18" '
+            f'fromto="{_f((px, py, 0.95))} {_f((px, py, 1.4))}" rgba="{shirt} 1" {common}/>',
+            f'<geom name="{PERSON_GEOM_PREFIX}_head" type="sphere" size="0.12" '
+            f'pos="{_f((px, py, 1.68))}" rgba="0.9 0.72 0.6 1" {common}/>',
         ]
     car, cam = scene.car, scene.camera
     chz = car.height_m / 2

@@ -29,6 +29,7 @@ from privnav.sim.scene import (
     CAR_GEOM_GROUP,
     CAR_JOINT,
     FRONT_CAMERA,
+    PERSON_GEOM_GROUP,
     TOP_CAMERA,
     WALLS,
     Obstacle,
@@ -93,6 +94,9 @@ class RoomSim:
         self._top_renderer: mujoco.Renderer | None = None
         self._camera_option = mujoco.MjvOption()
         self._camera_option.geomgroup[CAR_GEOM_GROUP] = 0  # the lens does not see its own car
+        self._no_person_option = mujoco.MjvOption()
+        self._no_person_option.geomgroup[CAR_GEOM_GROUP] = 0
+        self._no_person_option.geomgroup[PERSON_GEOM_GROUP] = 0
         self.set_car_pose(*self.track.pose_at(0.0))
 
     # -- the car ------------------------------------------------------------------------------
@@ -122,14 +126,19 @@ class RoomSim:
         return sorted(names)
 
     # -- rendering ----------------------------------------------------------------------------
-    def render_camera(self) -> NDArray[np.uint8]:
-        """The car camera's RGB frame ``(H, W, 3)`` uint8. Raw pixels: keep them inside the camera."""
+    def render_camera(self, hide_person: bool = False) -> NDArray[np.uint8]:
+        """The car camera's RGB frame ``(H, W, 3)`` uint8. Raw pixels: keep them inside the camera.
+
+        Args:
+            hide_person: leave the person-like figure out (to label whether it is in view).
+        """
         cam = self.scene.camera
         if self._camera_renderer is None:
             self._camera_renderer = mujoco.Renderer(self.model, cam.height_px, cam.width_px)
             _fast_render_flags(self._camera_renderer.scene)
         renderer = self._camera_renderer
-        renderer.update_scene(self.data, camera=FRONT_CAMERA, scene_option=self._camera_option)
+        option = self._no_person_option if hide_person else self._camera_option
+        renderer.update_scene(self.data, camera=FRONT_CAMERA, scene_option=option)
         return renderer.render()
 
     def render_top(self, trail_xy: NDArray[np.float64] | None = None) -> NDArray[np.uint8]:
