@@ -122,19 +122,13 @@ def test_env_terminates_off_track_and_on_collision():
             break
     assert terminated and not truncated and reward == -1.0
     assert abs(info["cte"]) > 0.4 or info["hit"] != "none"
-    # driving straight at a piece of furniture ends in a collision naming it
+    # touching a piece of furniture ends the episode and names it
     base = env.unwrapped
     obstacle = base.sim.obstacles[0]
     env.reset(options={"start": 0.0})
-    base._state.x_m, base._state.y_m = obstacle.x_m - 0.6, obstacle.y_m
-    base._state.yaw_rad = 0.0
-    hits = set()
-    for _ in range(30):
-        _, _, terminated, _, info = env.step(np.array([0.0, 1.0], np.float32))
-        hits.add(info["hit"])
-        if terminated:
-            break
-    assert obstacle.name in hits or any(h.startswith("wall") or h != "none" for h in hits)
+    base._state.x_m, base._state.y_m = obstacle.x_m, obstacle.y_m
+    _, reward, terminated, _, info = env.step(np.array([0.0, 0.0], np.float32))
+    assert info["hit"] == obstacle.name and terminated and reward == -1.0
     env.close()
 
 

@@ -180,12 +180,12 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         x, y, heading = self.track.pose_at(fraction * self.track.length_m, offset)
         self._state = CarState(x, y, heading + heading_noise)
         self.sim.set_car_pose(x, y, self._state.yaw_rad)
-        self._s_m = self.track.project(x, y).s_m
+        projection = self.track.project(x, y)
+        self._s_m = projection.s_m
         self._progress_m = 0.0
         self._steps = 0
         self._trail.clear()
         self._trail.append((x, y))
-        projection = self.track.project(x, y)
         return self._observe(), self._info(projection.cte_m, "none", 0.0)
 
     def step(
