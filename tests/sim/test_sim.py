@@ -188,3 +188,16 @@ def test_bad_config_values_raise_clear_errors(factory, words):
     with pytest.raises(ValueError) as excinfo:
         factory()
     assert all(word in str(excinfo.value) for word in words), str(excinfo.value)
+
+
+def test_rendering_recovers_when_another_library_terminated_the_egl_display():
+    import mujoco.egl
+    from OpenGL import EGL
+
+    room = RoomSim(make_scene("empty"))
+    first = room.render_camera().copy()
+    room.close()
+    EGL.eglTerminate(mujoco.egl.EGL_DISPLAY)  # what another EGL user in the process may do
+    again = RoomSim(make_scene("empty"))
+    np.testing.assert_array_equal(again.render_camera(), first)
+    again.close()

@@ -10,8 +10,10 @@ in another (``SubprocVecEnv`` workers).
 from __future__ import annotations
 
 import dataclasses
+import logging
 import math
 import os
+import sys
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 # llvmpipe: rasterise on the calling thread. Measured here at 120x160: 1.45 ms/frame with 0
@@ -39,6 +41,8 @@ from privnav.sim.scene import (
 )
 from privnav.sim.track import Track
 
+logger = logging.getLogger(__name__)
+
 TOP_VIEW_SIZE_PX = (480, 640)
 """(height, width) of the top-down view."""
 
@@ -56,6 +60,24 @@ class MapGeometry:
     """Closed outline of the room, ``(5, 2)``."""
     track_length_m: float
     lane_width_m: float
+
+
+def _make_renderer(model: mujoco.MjModel, height: int, width: int) -> mujoco.Renderer:
+    """A ``mujoco.Renderer``, re-initialising MuJoCo's shared EGL display if it was terminated.
+
+    MuJoCo keeps one EGL display per process; another library that terminates the same Mesa
+    device display (seen in a long test session: ``EGL_NOT_INITIALIZED`` in ``eglChooseConfig``)
+    leaves every later context creation failing. Initialising the display again fixes it.
+    """
+    try:
+        return mujoco.Renderer(model, height, width)
+    except Exception as error:
+        egl = sys.modules.get("mujoco.egl")
+        if egl is None or "EGL_NOT_INITIALIZED" not in str(error):
+            raise
+        logger.warning("MuJoCo's EGL display was terminated by someone else; initialising it again")
+        egl.EGL_DISPLAY = None  # type: ignore[attr-defined]
+        return mujoco.Renderer(model, height, width)
 
 
 def _fast_render_flags(scene: mujoco.MjvScene) -> None:
@@ -134,7 +156,7 @@ class RoomSim:
         """
         cam = self.scene.camera
         if self._camera_renderer is None:
-            self._camera_renderer = mujoco.Renderer(self.model, cam.height_px, cam.width_px)
+            self._camera_renderer = _make_renderer(self.model, cam.height_px, cam.width_px)
             _fast_render_flags(self._camera_renderer.scene)
         renderer = self._camera_renderer
         option = self._no_person_option if hide_person else self._camera_option
@@ -144,7 +166,7 @@ class RoomSim:
     def render_top(self, trail_xy: NDArray[np.float64] | None = None) -> NDArray[np.uint8]:
         """Top-down RGB view ``(480, 640, 3)`` of the room, the car and its recent trail."""
         if self._top_renderer is None:
-            self._top_renderer = mujoco.Renderer(self.model, *TOP_VIEW_SIZE_PX)
+            self._top_renderer = _make_renderer(self.model, *TOP_VIEW_SIZE_PX)
             _fast_render_flags(self._top_renderer.scene)
         renderer = self._top_renderer
         renderer.update_scene(self.data, camera=TOP_CAMERA)
