@@ -221,5 +221,8 @@ class RoomSim:
         """Free the GL contexts."""
         for renderer in (self._camera_renderer, self._top_renderer):
             if renderer is not None:
-                renderer.close()
+                try:
+                    renderer.close()
+                except Exception as error:  # its EGL display was terminated under it
+                    logger.debug("could not close a renderer cleanly: %s", error)
         self._camera_renderer = self._top_renderer = None
