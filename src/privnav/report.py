@@ -92,8 +92,6 @@ def write_report(root: Path, run_dirs: list[Path], privacy: str | Path | None = 
         privacy: a ``privacy.json``; adds the privacy-utility plot (attack SSIM and AUC against
             navigation coverage, one point per hash).
     """
-    from privnav.config import from_mapping
-    from privnav.envs import RoomLoopConfig
     from privnav.plots import positions_figure, training_curves_figure
     from privnav.sim import RoomSim, make_scene
     from privnav.train import load_run_config
@@ -118,9 +116,6 @@ def write_report(root: Path, run_dirs: list[Path], privacy: str | Path | None = 
             continue
         if geometry is None:
             env_config = load_run_config(run_dir).env_config()
-            env_config = from_mapping(
-                RoomLoopConfig, {"preset": env_config.preset, "scene": env_config.scene}
-            )
             geometry = RoomSim(make_scene(env_config.preset, env_config.scene)).map_geometry()
         data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
         if not len(data):

@@ -33,7 +33,6 @@ from privnav.sim.scene import (
     FRONT_CAMERA,
     PERSON_GEOM_GROUP,
     TOP_CAMERA,
-    WALLS,
     Obstacle,
     SceneConfig,
     build_scene,
@@ -212,10 +211,6 @@ class RoomSim:
             track_length_m=self.track.length_m,
             lane_width_m=self.scene.track.lane_width_m,
         )
-
-    @property
-    def wall_names(self) -> tuple[str, ...]:
-        return WALLS
 
     def close(self) -> None:
         """Free the GL contexts."""
