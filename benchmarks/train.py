@@ -89,7 +89,7 @@ def split_update_time(steps: int) -> None:
     from privnav.train import make_env
 
     torch.set_num_threads(1)
-    venv = DummyVecEnv([lambda: make_env(RoomLoopConfig(hash="hline"))] * 2)
+    venv = DummyVecEnv([lambda: make_env("hline", RoomLoopConfig())] * 2)
     model = PPO("CnnPolicy", venv, n_steps=1024, batch_size=64, device="cpu", verbose=0)
     times = {"rollout": 0.0, "update": 0.0}
     original_train = model.train

@@ -13,15 +13,15 @@ train:
   features: nature
   checkpoint_every: 10000
 runs:
-  # The raw baseline is area-resized to 64x64, the size of the hashes, so that both go through
-  # the same NatureCNN at the same cost (the thesis used 256x256 frames).
-  - {name: raw, hash: "none:height=64,width=64"}
-  - {name: patch, hash: "patch:segment=16,bin=4"}
-  - {name: hline, hash: "hline:segment=16,bin=4"}
-  - {name: vline, hash: "vline:segment=16,bin=4"}
-  - {name: hvline, hash: "hvline:segment=16,bin=4"}
-  - {name: hvline-2regions, hash: "hvline:segment=16,bin=4,regions=2"}
-  - {name: hvline-4regions, hash: "hvline:segment=16,bin=4,regions=4"}
+  # No hash given: each name takes its spec from privnav.hashes.THESIS_HASHES, the one list of
+  # them (k=16, bin 4; the raw baseline area-resized to 64x64, the size of the hashes).
+  - {name: raw}
+  - {name: patch}
+  - {name: hline}
+  - {name: vline}
+  - {name: hvline}
+  - {name: hvline-2regions}
+  - {name: hvline-4regions}
 followup:
   top: 2
   steps: 150000

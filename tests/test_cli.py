@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from privnav.cli import main, sample_image_path
+from privnav.cli import main
+from privnav.pictures import sample_image_path
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess[str]:

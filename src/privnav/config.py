@@ -1,7 +1,10 @@
 """Strict loading of frozen config dataclasses from YAML mappings and CLI overrides.
 
-Unknown keys fail and list the valid ones; values are type-checked against the field's
-annotation; nested dataclasses load from nested mappings. One source of defaults: the dataclass.
+The one validation mechanism of privnav: every config (hash, scene, env, training, experiment)
+is built through :func:`from_mapping` or :func:`replace_checked`. Unknown keys fail and list the
+valid ones; values are type-checked against the field's annotation (``Literal`` choices
+included); nested dataclasses load from nested mappings. One source of defaults: the dataclass.
+This module is a leaf (standard library and PyYAML only), so ``hashes`` and ``sim`` may use it.
 """
 
 from __future__ import annotations
@@ -9,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 import types
 import typing
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -22,9 +25,20 @@ class ConfigError(ValueError):
     """A config file or override that does not match its dataclass."""
 
 
+def _name(annotation: Any) -> str:
+    if typing.get_origin(annotation) is typing.Literal:
+        return " or ".join(repr(a) for a in typing.get_args(annotation))
+    return getattr(annotation, "__name__", str(annotation))
+
+
 def _check_value(where: str, key: str, annotation: Any, value: Any) -> Any:
     origin = typing.get_origin(annotation)
     args = typing.get_args(annotation)
+    if origin is typing.Literal:
+        if value in args and type(value) in {type(a) for a in args}:
+            return value
+        choices = ", ".join(repr(a) for a in args)
+        raise ConfigError(f"{where}: {key} must be one of {choices}; got {value!r}")
     if origin in (typing.Union, types.UnionType):
         errors = []
         for option in args:
@@ -32,7 +46,7 @@ def _check_value(where: str, key: str, annotation: Any, value: Any) -> Any:
                 return _check_value(where, key, option, value)
             except ConfigError as error:
                 errors.append(str(error))
-        names = " or ".join(getattr(a, "__name__", str(a)) for a in args)
+        names = " or ".join(_name(a) for a in args)
         raise ConfigError(f"{where}: {key} must be {names}; got {value!r}")
     if annotation is type(None):
         if value is None:
@@ -65,8 +79,16 @@ def _check_value(where: str, key: str, annotation: Any, value: Any) -> Any:
     if origin in (tuple, list):
         if not isinstance(value, list | tuple):
             raise ConfigError(f"{where}: {key} must be a list; got {value!r}")
-        inner = args[0] if args else Any
-        items = [_check_value(where, f"{key}[{i}]", inner, v) for i, v in enumerate(value)]
+        if origin is tuple and args and args[-1] is not Ellipsis:  # fixed length, per position
+            if len(value) != len(args):
+                raise ConfigError(f"{where}: {key} must have {len(args)} items; got {value!r}")
+            inners = list(args)
+        else:
+            inners = [args[0] if args else Any] * len(value)
+        items = [
+            _check_value(where, f"{key}[{i}]", inner, v)
+            for i, (inner, v) in enumerate(zip(inners, value, strict=True))
+        ]
         return tuple(items) if origin is tuple else items
     if origin in (dict, Mapping) or annotation in (dict, Mapping) or origin is typing.Union:
         if not isinstance(value, Mapping):
@@ -85,18 +107,64 @@ def from_mapping(cls: type[T], data: Mapping[str, Any] | None, where: str | None
     data = dict(data or {})
     if not dataclasses.is_dataclass(cls):
         raise TypeError(f"from_mapping: {cls!r} is not a dataclass")
-    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
-    unknown = sorted(set(data) - set(fields))
-    if unknown:
-        raise ConfigError(
-            f"{where}: unknown key(s) {', '.join(unknown)}; valid keys: {', '.join(fields)}"
-        )
+    fields = [f.name for f in dataclasses.fields(cls) if f.init]
+    check_keys(where, data, fields)
     hints = typing.get_type_hints(cls)
     values = {key: _check_value(where, key, hints[key], value) for key, value in data.items()}
     try:
         return cls(**values)
+    except ConfigError:
+        raise
     except (TypeError, ValueError) as error:
-        raise ConfigError(f"{where}: {error}") from error
+        message = str(error)
+        # the dataclass's own check usually names itself already: do not say it twice
+        if not message.startswith((where, cls.__name__)):
+            message = f"{where}: {message}"
+        raise ConfigError(message) from error
+
+
+def check_keys(where: str, given: Iterable[str], valid: Iterable[str]) -> None:
+    """Fail on keys outside ``valid``, naming them and listing the valid ones.
+
+    Raises:
+        ConfigError: ``"<where>: unknown key(s) a, b; valid keys: x, y"``.
+    """
+    valid = list(valid)
+    unknown = sorted(set(given) - set(valid))
+    if unknown:
+        raise ConfigError(
+            f"{where}: unknown key(s) {', '.join(unknown)}; valid keys: {', '.join(valid) or '(none)'}"
+        )
+
+
+def replace_checked(config: T, overrides: Mapping[str, Any] | None, where: str | None = None) -> T:
+    """A copy of dataclass ``config`` with nested ``overrides``, validated as :func:`from_mapping`.
+
+    >>> import dataclasses
+    >>> @dataclasses.dataclass(frozen=True)
+    ... class Box:
+    ...     size_m: float = 1.0
+    >>> replace_checked(Box(), {"size_m": 2})
+    Box(size_m=2.0)
+    """
+    if not overrides:
+        return config
+    return from_mapping(
+        type(config), merge(to_mapping(config), overrides), where or type(config).__name__
+    )
+
+
+def merge(base: Mapping[str, Any], extra: Mapping[str, Any]) -> dict[str, Any]:
+    """Nested mappings merged key by key: ``extra`` wins, sub-mappings merge recursively."""
+    out = dict(base)
+    for key, value in extra.items():
+        current = out.get(key)
+        out[key] = (
+            merge(current, value)
+            if isinstance(value, Mapping) and isinstance(current, Mapping)
+            else value
+        )
+    return out
 
 
 def to_mapping(config: Any) -> dict[str, Any]:

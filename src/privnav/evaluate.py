@@ -9,21 +9,32 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import logging
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
 from privnav.config import to_mapping
-from privnav.envs import RoomLoopConfig
+from privnav.envs import ROOM_LOOP_ID, RoomLoopConfig
+from privnav.hashes import ImageHash
+
+logger = logging.getLogger(__name__)
 
 Policy = Callable[[NDArray[np.uint8], dict[str, Any]], NDArray[np.float32]]
 """(observation, info) → action. A learned policy uses only the observation."""
 
 SUCCESS_CTE_M = 0.2
+"""Thesis criterion: largest |cte| of a successful lap [m]."""
+N_STARTS = 8
+"""Validation starts per run (thesis: evenly spaced along the loop)."""
+MAX_STEPS = 1500
+"""Time limit of one validation attempt [steps] (100 s at 15 Hz)."""
+
+EndReason = Literal["lap", "off-track", "collision", "time-limit"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -41,8 +52,7 @@ class StartResult:
     """Fraction of the loop driven forward, in [0, 1]."""
     lap_time_s: float | None
     steps: int
-    end: str
-    """"lap", "off-track", "collision" or "time-limit"."""
+    end: EndReason
     success: bool
     """Lap completed with max |cte| <= 0.2 m and no collision."""
 
@@ -73,16 +83,18 @@ class Evaluation:
 
 def evaluate_policy(
     policy: Policy,
+    hash: str | ImageHash | None,
     env_config: RoomLoopConfig,
-    n_starts: int = 8,
-    max_steps: int = 1500,
+    n_starts: int = N_STARTS,
+    max_steps: int = MAX_STEPS,
     success_cte_m: float = SUCCESS_CTE_M,
 ) -> Evaluation:
     """Drive ``policy`` from ``n_starts`` evenly spaced starts, one lap each.
 
     Args:
         policy: maps (observation, info) to an action.
-        env_config: the env the policy was trained in (its hash, room and limits).
+        hash: the camera's hash spec (what the policy observes); None for raw frames.
+        env_config: the env the policy was trained in (its room and limits).
         n_starts: starts at arc-length fractions 0, 1/K, ..., (K−1)/K.
         max_steps: time limit of each attempt [steps] (1500 = 100 s at 15 Hz).
         success_cte_m: largest |cte| allowed in a successful lap [m].
@@ -90,8 +102,8 @@ def evaluate_policy(
     if n_starts < 1:
         raise ValueError(f"evaluate_policy: n_starts must be >= 1; got {n_starts}")
     config = dataclasses.replace(env_config, max_steps=max_steps)
-    env = gym.make("privnav/RoomLoop-v0", **to_mapping(config))
-    dt_s = env.unwrapped.dt_s  # type: ignore[attr-defined]
+    env = gym.make(ROOM_LOOP_ID, hash=hash, **to_mapping(config))
+    dt_s = 1.0 / config.scene_config().camera.fps
     results, trajectories = [], []
     try:
         for k in range(n_starts):
@@ -99,7 +111,8 @@ def evaluate_policy(
             obs, info = env.reset(options={"start": start})
             path = [info["pos"]]
             max_cte, best_progress, hit = 0.0, 0.0, "none"
-            end, steps = "time-limit", 0
+            end: EndReason = "time-limit"
+            steps = 0
             while True:
                 obs, _, terminated, truncated, info = env.step(policy(obs, info))
                 steps += 1
@@ -157,9 +170,9 @@ def model_policy(model: Any) -> Policy:
 
 def expert_policy(env_config: RoomLoopConfig, **kwargs: Any) -> Policy:
     """The privileged pure-pursuit expert, on the ground-truth pose in ``info``."""
-    from privnav.sim import PurePursuitDriver, Track, make_scene
+    from privnav.sim import PurePursuitDriver, Track
 
-    scene = make_scene(env_config.preset, env_config.scene)
+    scene = env_config.scene_config()
     driver = PurePursuitDriver(Track(scene.track), scene.car, **kwargs)
 
     def act(observation: NDArray[np.uint8], info: dict[str, Any]) -> NDArray[np.float32]:
@@ -168,38 +181,40 @@ def expert_policy(env_config: RoomLoopConfig, **kwargs: Any) -> Policy:
     return act
 
 
-def evaluate_run(run_dir: str | Path, n_starts: int = 8, max_steps: int = 1500) -> Evaluation:
+def evaluate_run(
+    run_dir: str | Path, n_starts: int = N_STARTS, max_steps: int = MAX_STEPS
+) -> Evaluation:
     """Evaluate a trained run; writes ``eval.json`` and ``validation.png`` into its folder.
 
-    The env is rebuilt from the model's own metadata (hash spec, env config).
+    The sensor and the room are rebuilt from the run's ``config.yaml``.
     """
-    from privnav.config import from_mapping
     from privnav.plots import map_figure
-    from privnav.sim import RoomSim, make_scene
-    from privnav.train import load_model
+    from privnav.runs import load_model, load_run_config
+    from privnav.sim import map_geometry
 
     run_dir = Path(run_dir)
+    config = load_run_config(run_dir)
     model = load_model(run_dir)
-    meta = getattr(model, "privnav", None)
-    if not isinstance(meta, dict) or "env" not in meta:
-        raise ValueError(
-            f"{run_dir}/model.zip carries no privnav env config; was it trained by privnav?"
-        )
-    env_config = from_mapping(RoomLoopConfig, meta["env"], "model.privnav.env")
     evaluation = evaluate_policy(
-        model_policy(model), env_config, n_starts=n_starts, max_steps=max_steps
+        model_policy(model), config.hash, config.env, n_starts=n_starts, max_steps=max_steps
     )
-    report = {"run": run_dir.name, "hash": meta.get("hash"), **evaluation.to_json()}
+    report = {"run": run_dir.name, "hash": config.hash, **evaluation.to_json()}
     (run_dir / "eval.json").write_text(json.dumps(report, indent=2) + "\n")
     trajectories = {f"start_{i}": t for i, t in enumerate(evaluation.trajectories)}
     np.savez_compressed(run_dir / "eval_trajectories.npz", allow_pickle=False, **trajectories)
-    sim = RoomSim(make_scene(env_config.preset, env_config.scene))
     fig = map_figure(
-        sim.map_geometry(),
+        map_geometry(config.env.scene_config()),
         evaluation.trajectories,
         labels=[f"start {r.start:.3f}: {r.end}, cov {r.coverage:.2f}" for r in evaluation.starts],
         title=f"{run_dir.name}: validation ({'success' if evaluation.success else 'failure'}, "
         f"{evaluation.laps_completed}/{len(evaluation.starts)} laps)",
     )
     fig.savefig(run_dir / "validation.png", dpi=110)
+    logger.info(
+        "%s: %d/%d laps, success %s",
+        run_dir,
+        evaluation.laps_completed,
+        n_starts,
+        evaluation.success,
+    )
     return evaluation

@@ -1,27 +1,31 @@
 """The thesis comparison end to end: train every hash (and raw frames), evaluate, follow up, report.
 
-An experiment folder ``runs/<name>/`` holds one run folder per (hash, seed) and ``report.md``.
-Runs already finished (trained and evaluated) are skipped; interrupted ones resume. Runs go in
-worker processes, as many at once as ``parallel`` says (0: one per CPU core).
+An experiment folder ``runs/<name>/`` holds one run folder per (hash, seed), ``logs/`` (one log
+per run) and ``report.md``. Runs already finished (trained and evaluated) are skipped;
+interrupted ones resume. Each run trains and evaluates in a worker process of its own
+(:func:`privnav.train.train`, :func:`privnav.evaluate.evaluate_run`), as many at once as
+``parallel`` says (0: one per CPU core), while this process prints one progress line per run.
 """
 
 from __future__ import annotations
 
 import concurrent.futures
 import dataclasses
-import json
 import logging
+import multiprocessing
 import os
-import subprocess
-import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-from privnav.config import apply_overrides, from_mapping, load_yaml, to_mapping
-from privnav.train import TrainConfig, is_finished
+from privnav.config import apply_overrides, from_mapping, load_yaml, merge, to_mapping
+from privnav.evaluate import MAX_STEPS, N_STARTS
+from privnav.hashes import THESIS_HASHES
+from privnav.runs import holds_run, is_evaluated, is_finished, read_json, write_json
+from privnav.train_config import TrainConfig
 
 logger = logging.getLogger(__name__)
 
@@ -33,7 +37,9 @@ class RunSpec:
     name: str
     """Short label, used in the run folder name (``<name>-s<seed>``)."""
     hash: str | None = None
-    """Hash spec, or null for raw frames."""
+    """Hash spec ("none" for raw frames); left out, the thesis hash of that name
+    (:data:`privnav.hashes.THESIS_HASHES`: raw, patch, hline, vline, hvline, hvline-2regions,
+    hvline-4regions)."""
     steps: int = 0
     """Training steps; 0 takes the experiment's ``steps``."""
     train: dict[str, Any] = dataclasses.field(default_factory=dict)
@@ -59,9 +65,9 @@ class ExperimentConfig:
     seeds: tuple[int, ...] = (0,)
     parallel: int = 0
     """Runs at once; 0 = one per CPU core."""
-    n_starts: int = 8
+    n_starts: int = N_STARTS
     """Validation starts per run."""
-    eval_max_steps: int = 1500
+    eval_max_steps: int = MAX_STEPS
     """Time limit of each validation attempt [steps]."""
     train: dict[str, Any] = dataclasses.field(default_factory=dict)
     """TrainConfig overrides shared by every run (n_envs, vec_env, features, ppo, env, ...)."""
@@ -80,22 +86,20 @@ class ExperimentConfig:
             self.train_config(run, self.seeds[0])
 
     def train_config(self, run: RunSpec, seed: int, steps: int | None = None) -> TrainConfig:
-        merged = _merge(self.train, run.train)
+        if run.hash is None and run.name not in THESIS_HASHES:
+            raise ValueError(
+                f"ExperimentConfig: run {run.name!r} has no hash; give one, or name a thesis "
+                f"run: {', '.join(THESIS_HASHES)}"
+            )
+        merged = merge(self.train, run.train)
         merged.update(
-            {"hash": run.hash, "seed": seed, "total_steps": steps or run.steps or self.steps}
+            {
+                "hash": THESIS_HASHES[run.name] if run.hash is None else run.hash,
+                "seed": seed,
+                "total_steps": steps or run.steps or self.steps,
+            }
         )
         return from_mapping(TrainConfig, merged, f"ExperimentConfig run {run.name!r}")
-
-
-def _merge(base: dict[str, Any], extra: dict[str, Any]) -> dict[str, Any]:
-    out = dict(base)
-    for key, value in extra.items():
-        out[key] = (
-            _merge(out[key], value)
-            if isinstance(value, dict) and isinstance(out.get(key), dict)
-            else value
-        )
-    return out
 
 
 def load_experiment(path: str | Path, overrides: list[str] | None = None) -> ExperimentConfig:
@@ -111,78 +115,125 @@ class PlannedRun:
     config: TrainConfig
 
 
-def _run_one(planned: PlannedRun, n_starts: int, eval_max_steps: int) -> dict[str, Any]:
-    """Train (or resume) and evaluate one run in child processes; returns its eval summary."""
-    folder = planned.folder
-    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    if not is_finished(folder):
-        folder.parent.mkdir(parents=True, exist_ok=True)
-        config_file = folder.parent / f".{folder.name}.config.yaml"
-        config_file.write_text(yaml.safe_dump(to_mapping(planned.config), sort_keys=False))
-        command = [
-            sys.executable,
-            "-m",
-            "privnav.cli",
-            "train",
-            "--config",
-            str(config_file),
-            "--out",
-            str(folder),
-        ]
-        if (folder / "config.yaml").is_file():
-            command.append("--resume")
-        with (folder.parent / f".{folder.name}.log").open("a") as log:
-            subprocess.run(command, check=True, stdout=log, stderr=subprocess.STDOUT, env=env)
-    if not (folder / "eval.json").is_file():
-        command = [
-            sys.executable, "-m", "privnav.cli", "evaluate", str(folder),
-            "--starts", str(n_starts), "--max-steps", str(eval_max_steps),
-        ]  # fmt: skip
-        with (folder.parent / f".{folder.name}.log").open("a") as log:
-            subprocess.run(command, check=True, stdout=log, stderr=subprocess.STDOUT, env=env)
-    result: dict[str, Any] = json.loads((folder / "eval.json").read_text())
-    return result
+def _run_one(planned: PlannedRun, n_starts: int, eval_max_steps: int, log: Path) -> dict[str, Any]:
+    """Train (or resume) and evaluate one run; runs in a worker process, logging to ``log``."""
+    from privnav.evaluate import evaluate_run
+    from privnav.train import train
+
+    handler = logging.FileHandler(log)
+    handler.setFormatter(logging.Formatter("%(asctime)s %(name)s: %(message)s", "%H:%M:%S"))
+    logging.basicConfig(level=logging.INFO, handlers=[handler], force=True)
+    if not is_finished(planned.folder):
+        train(
+            planned.config,
+            planned.folder,
+            resume=holds_run(planned.folder),
+            command=f"privnav experiment (run {planned.label})",
+        )
+    if not is_evaluated(planned.folder):
+        evaluate_run(planned.folder, n_starts=n_starts, max_steps=eval_max_steps)
+    return read_json(planned.folder, "eval.json")
 
 
-def _execute(plan: list[PlannedRun], config: ExperimentConfig) -> None:
-    workers = config.parallel or os.cpu_count() or 1
-    workers = max(1, min(workers, len(plan)))
-    logger.info("running %d run(s), %d at a time", len(plan), workers)
-    with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
+def _progress_line(planned: PlannedRun) -> str:
+    if is_finished(planned.folder):
+        return f"  {planned.label}: trained, evaluating"
+    progress = read_json(planned.folder, "progress.json")
+    if not progress:
+        return f"  {planned.label}: starting"
+    reward = progress.get("mean_reward")
+    return (
+        f"  {planned.label}: {progress['steps']}/{progress['total_steps']} steps, "
+        f"{progress['steps_per_s']:.0f} steps/s, ETA {progress['eta_s'] / 60:.1f} min, "
+        f"mean reward {'-' if reward is None else f'{reward:.1f}'}"
+    )
+
+
+def _remaining_steps(planned: PlannedRun) -> int:
+    if is_finished(planned.folder):
+        return 0
+    done = read_json(planned.folder, "progress.json").get("steps", 0)
+    return max(0, planned.config.total_steps - int(done))
+
+
+Reporter = Callable[[str], None]
+"""Where progress lines go: ``logger.info`` by default, ``print`` in the CLI."""
+
+
+def _execute(
+    plan: list[PlannedRun],
+    config: ExperimentConfig,
+    root: Path,
+    report: Reporter,
+    report_every_s: float = 30.0,
+) -> None:
+    """Run ``plan`` in worker processes, reporting one progress line per active run."""
+    workers = max(1, min(config.parallel or os.cpu_count() or 1, len(plan)))
+    logs = root / "logs"
+    logs.mkdir(exist_ok=True)
+    report(f"running {len(plan)} run(s), {workers} at a time; logs in {logs}")
+    context = multiprocessing.get_context("spawn")  # a fresh interpreter per run, as a CLI call
+    start = time.time()
+    with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
         futures = {
-            pool.submit(_run_one, p, config.n_starts, config.eval_max_steps): p for p in plan
+            pool.submit(
+                _run_one, p, config.n_starts, config.eval_max_steps, logs / f"{p.label}.log"
+            ): p
+            for p in plan
         }
-        for future in concurrent.futures.as_completed(futures):
-            planned = futures[future]
-            try:
-                result = future.result()
-            except subprocess.CalledProcessError as error:
-                raise RuntimeError(
-                    f"run {planned.label} failed (exit {error.returncode}); its log: "
-                    f"{planned.folder.parent / ('.' + planned.folder.name + '.log')}"
-                ) from None
-            logger.info(
-                "%s: coverage %.2f, laps %d/%d",
-                planned.label,
-                result["mean_coverage"],
-                result["laps_completed"],
-                result["n_starts"],
+        pending = set(futures)
+        while pending:
+            done, pending = concurrent.futures.wait(
+                pending, timeout=report_every_s, return_when=concurrent.futures.FIRST_COMPLETED
             )
+            for future in done:
+                planned = futures[future]
+                try:
+                    result = future.result()
+                except Exception as error:
+                    raise RuntimeError(
+                        f"run {planned.label} failed ({type(error).__name__}: {error}); "
+                        f"its log: {logs / (planned.label + '.log')}"
+                    ) from error
+                report(
+                    f"{planned.label}: coverage {result['mean_coverage']:.2f}, "
+                    f"laps {result['laps_completed']}/{result['n_starts']}"
+                )
+            active = [futures[f] for f in pending if futures[f].folder.exists()]
+            if pending and active:
+                remaining = sum(_remaining_steps(futures[f]) for f in pending)
+                trained = sum(p.config.total_steps for p in plan) - remaining
+                elapsed = time.time() - start
+                rate = trained / elapsed if elapsed > 0 and trained > 0 else 0.0
+                eta = f"{remaining / rate / 60:.0f} min" if rate else "unknown"
+                lines = [_progress_line(p) for p in active if not is_evaluated(p.folder)]
+                report("\n".join([f"[{elapsed / 60:.1f} min] overall ETA {eta}", *lines]))
 
 
 def _rank_key(folder: Path) -> tuple[float, int, float]:
     from privnav.report import final_mean_reward
 
-    result = json.loads((folder / "eval.json").read_text())
+    result = read_json(folder, "eval.json")
     return (result["mean_coverage"], result["laps_completed"], final_mean_reward(folder))
 
 
-def run_experiment(config: ExperimentConfig, out: str | Path = "runs") -> Path:
-    """Run (or continue) an experiment; returns its folder, which holds ``report.md``."""
+def run_experiment(
+    config: ExperimentConfig, out: str | Path = "runs", report: Reporter = logger.info
+) -> Path:
+    """Run (or continue) an experiment; returns its folder, which holds ``report.md``.
+
+    Args:
+        config: the experiment.
+        out: parent folder of the experiment folder ``out/<name>``.
+        report: receives progress lines (one per active run, every 30 s).
+    """
     from privnav.report import write_report
+    from privnav.train import policy_kwargs_for
 
     root = Path(out) / config.name
     root.mkdir(parents=True, exist_ok=True)
+    for run in config.runs:  # the policy network must fit each observation, before anything runs
+        policy_kwargs_for(config.train_config(run, config.seeds[0]))
     stored = root / "experiment.yaml"
     if stored.exists():
         previous = from_mapping(ExperimentConfig, yaml.safe_load(stored.read_text()), str(stored))
@@ -201,14 +252,10 @@ def run_experiment(config: ExperimentConfig, out: str | Path = "runs") -> Path:
         for run in config.runs
         for seed in config.seeds
     ]
-    _execute(first, config)
+    _execute(first, config, root, report)
     followups: list[PlannedRun] = []
     if config.followup is not None:
-        hashed = [
-            run
-            for run in config.runs
-            if run.hash not in (None, "none") and not str(run.hash).startswith("none:")
-        ]
+        hashed = [run for run in config.runs if config.train_config(run, 0).is_private]
         ranked = sorted(
             hashed,
             key=lambda run: max(_rank_key(root / f"{run.name}-s{seed}") for seed in config.seeds),
@@ -225,11 +272,8 @@ def run_experiment(config: ExperimentConfig, out: str | Path = "runs") -> Path:
             for run in ranked[: config.followup.top]
             for seed in config.seeds
         ]
-        _execute(followups, config)
-    timing = root / "timing.json"
-    previous_wall = json.loads(timing.read_text())["wall_time_s"] if timing.exists() else 0.0
-    timing.write_text(
-        json.dumps({"wall_time_s": round(previous_wall + time.time() - start, 1)}) + "\n"
-    )
+        _execute(followups, config, root, report)
+    previous_wall = read_json(root, "timing.json").get("wall_time_s", 0.0)
+    write_json(root / "timing.json", {"wall_time_s": round(previous_wall + time.time() - start, 1)})
     write_report(root, [p.folder for p in first + followups])
     return root

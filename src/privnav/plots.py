@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
 from privnav.hashes import HistogramHash, ImageHash, make_hash, to_grey
-from privnav.sim.world import MapGeometry
+from privnav.sim.geometry import MapGeometry
 
 DEFAULT_GAMMA = 0.3
 

@@ -2,30 +2,16 @@
 
 from __future__ import annotations
 
-import csv
 import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from privnav.runs import load_run_config, read_episodes, read_json, read_positions
+
 FINAL_EPISODES = 20
 """Episodes averaged for the "final mean reward" column."""
-
-
-def read_episodes(run_dir: Path) -> dict[str, np.ndarray]:
-    """``episodes.csv`` of a run as columns (timestep, reward, length, progress, ...)."""
-    path = run_dir / "episodes.csv"
-    if not path.exists():
-        return {"timestep": np.zeros(0, int), "reward": np.zeros(0), "length": np.zeros(0)}
-    with path.open() as handle:
-        rows = list(csv.DictReader(handle))
-    return {
-        "timestep": np.array([int(r["timestep"]) for r in rows], dtype=np.int64),
-        "reward": np.array([float(r["reward"]) for r in rows]),
-        "length": np.array([float(r["length"]) for r in rows]),
-        "progress": np.array([float(r["progress"]) for r in rows]),
-    }
 
 
 def final_mean_reward(run_dir: Path, episodes: int = FINAL_EPISODES) -> float:
@@ -35,14 +21,8 @@ def final_mean_reward(run_dir: Path, episodes: int = FINAL_EPISODES) -> float:
 
 
 def _run_row(run_dir: Path) -> dict[str, Any]:
-    training = (
-        json.loads((run_dir / "training.json").read_text())
-        if (run_dir / "training.json").exists()
-        else {}
-    )
-    evaluation = (
-        json.loads((run_dir / "eval.json").read_text()) if (run_dir / "eval.json").exists() else {}
-    )
+    training = read_json(run_dir, "training.json")
+    evaluation = read_json(run_dir, "eval.json")
     return {
         "run": run_dir.name,
         "hash": training.get("hash", "?"),
@@ -93,8 +73,7 @@ def write_report(root: Path, run_dirs: list[Path], privacy: str | Path | None = 
             navigation coverage, one point per hash).
     """
     from privnav.plots import positions_figure, training_curves_figure
-    from privnav.sim import RoomSim, make_scene
-    from privnav.train import load_run_config
+    from privnav.sim import map_geometry
 
     figures = root / "figures"
     figures.mkdir(exist_ok=True)
@@ -111,26 +90,21 @@ def write_report(root: Path, run_dirs: list[Path], privacy: str | Path | None = 
     geometry = None
     position_figures = []
     for run_dir in run_dirs:
-        path = run_dir / "positions.csv"
-        if not path.exists():
+        positions = read_positions(run_dir)
+        if not len(positions["timestep"]):
             continue
         if geometry is None:
-            env_config = load_run_config(run_dir).env_config()
-            geometry = RoomSim(make_scene(env_config.preset, env_config.scene)).map_geometry()
-        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-        if not len(data):
-            continue
+            geometry = map_geometry(load_run_config(run_dir).env.scene_config())
         fig = positions_figure(
             geometry,
-            data[:, 2:4],
-            data[:, 0].astype(np.int64),
+            np.stack([positions["x"], positions["y"]], 1),
+            positions["timestep"],
             title=f"{run_dir.name}: positions visited",
         )
         name = f"positions_{run_dir.name}.png"
         fig.savefig(figures / name, dpi=100)
         position_figures.append(name)
-    timing = root / "timing.json"
-    wall = json.loads(timing.read_text())["wall_time_s"] / 60 if timing.exists() else float("nan")
+    wall = read_json(root, "timing.json").get("wall_time_s", float("nan")) / 60
     lines = [
         f"# Experiment `{root.name}`",
         "",

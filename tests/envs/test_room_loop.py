@@ -215,7 +215,7 @@ def test_raw_frames_never_reach_obs_info_or_render(spec):
         ({"max_steps": 0}, ValueError, ["max_steps", "0"]),
         ({"hash": "hline:bin=3"}, ValueError, ["bin", "bin=3"]),
         ({"scene": {"camera": {"width_px": -5}}}, ValueError, ["width_px", "-5"]),
-        ({"colour": "red"}, TypeError, ["unknown argument", "colour", "max_cte_m"]),
+        ({"colour": "red"}, ValueError, ["RoomLoopEnv", "unknown key", "colour", "max_cte_m"]),
     ],
 )
 def test_bad_env_arguments_raise_clear_errors(kwargs, error, words):

@@ -183,7 +183,7 @@ def test_thesis_specs_build_with_the_thesis_shapes():
     assert shapes["hline"] == (1, 64, 64)
     assert shapes["hvline"] == (2, 64, 64)
     assert shapes["hvline-4regions"] == (8, 64, 64)
-    assert shapes["raw"] == (1, 120, 160)
+    assert shapes["raw"] == (1, 64, 64)  # the experiment's raw baseline, area-resized
 
 
 def test_raw_image_resizes_by_area_and_keeps_size_by_default():

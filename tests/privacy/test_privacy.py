@@ -108,6 +108,8 @@ def test_privacy_table_has_hashes_references_and_never_overwrites(dataset: Path,
         assert len(r["per_seed"]) == 2 and {"mean", "std"} <= set(r["ssim"]) and "same_room" in r
         assert 0.0 <= r["auc"]["mean"] <= 1.0
     assert table["mean_image_baseline"]["auc"] == 0.5 and table["test_rooms"]
+    assert not Path(table["dataset"]).is_absolute()  # result files name no machine paths
+    assert (out / table["dataset"] / "metadata.json").is_file()
     markdown = (out / "privacy.md").read_text()
     assert (
         "no information" in markdown

@@ -16,7 +16,8 @@ from privnav.sim import (
     TrackConfig,
     make_scene,
 )
-from privnav.sim.scene import WALLS, place_obstacles
+from privnav.sim.layout import place_obstacles
+from privnav.sim.mjcf import WALLS
 
 
 @pytest.fixture(scope="module")

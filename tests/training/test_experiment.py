@@ -9,6 +9,7 @@ import pytest
 
 from privnav.config import ConfigError
 from privnav.experiment import load_experiment
+from privnav.hashes import THESIS_HASHES, make_hash
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
@@ -25,7 +26,11 @@ def test_smoke_experiment_runs_the_whole_path_and_skips_finished_runs(tmp_path: 
     ]
     result = subprocess.run(command, capture_output=True, text=True, timeout=900)
     assert result.returncode == 0, result.stderr[-3000:]
+    # live progress on the terminal: the plan, then each run's result as it lands
+    assert "running 3 run(s), 2 at a time" in result.stdout
+    assert "raw-s0: coverage" in result.stdout and "report:" in result.stdout
     root = tmp_path / "smoke"
+    assert (root / "logs" / "raw-s0.log").stat().st_size > 0
     runs = sorted(p.name for p in root.iterdir() if (p / "config.yaml").is_file())
     # three runs, then the best hash again for longer
     first = {"hline-s0", "hvline-2regions-s0", "raw-s0"}
@@ -57,10 +62,14 @@ def test_experiment_configs_are_checked_before_anything_runs(tmp_path: Path):
     bad.write_text("name: x\nstepz: 4\nruns:\n  - {name: a, hash: hline}\n")
     with pytest.raises(ConfigError, match=r"stepz.*valid keys.*steps"):
         load_experiment(bad)
+    bad.write_text("name: x\nruns:\n  - {name: mystery}\n")
+    with pytest.raises(ConfigError, match=r"'mystery' has no hash.*raw, patch, hline"):
+        load_experiment(bad)
     thesis = load_experiment(CONFIGS / "thesis.yaml")
-    assert [r.name for r in thesis.runs] == [
-        "raw", "patch", "hline", "vline", "hvline", "hvline-2regions", "hvline-4regions",
-    ]  # fmt: skip
+    assert [r.name for r in thesis.runs] == list(THESIS_HASHES)
+    assert [thesis.train_config(r, 0).hash for r in thesis.runs] == [
+        make_hash(spec).spec for spec in THESIS_HASHES.values()
+    ]
     assert (
         thesis.steps == 75_000 and thesis.followup is not None and thesis.followup.steps == 150_000
     )

@@ -18,7 +18,8 @@ from privnav.config import ConfigError, from_mapping
 from privnav.envs import RoomLoopConfig
 from privnav.evaluate import evaluate_policy, expert_policy
 from privnav.policies import CifarCNN, policy_kwargs
-from privnav.train import PPOConfig, RunExistsError, TrainConfig, latest_checkpoint, train
+from privnav.runs import latest_checkpoint, load_run_config
+from privnav.train import PPOConfig, RunExistsError, TrainConfig, train
 
 SMALL_ENV = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
 
@@ -56,7 +57,7 @@ def test_train_then_evaluate_writes_the_run_files_and_eval_schema(tmp_path: Path
     assert "git" in (run / "versions.txt").read_text()
     assert json.loads((run / "training.json").read_text())["total_steps"] == 128
     stored = yaml.safe_load((run / "config.yaml").read_text())
-    assert stored["hash"] == "hline:segment=8" and stored["ppo"]["n_steps"] == 64
+    assert stored["hash"] == "hline:bin=4,regions=1,segment=8" and stored["ppo"]["n_steps"] == 64
 
     evaluation = evaluate_run(run, n_starts=2, max_steps=30)
     report = json.loads((run / "eval.json").read_text())
@@ -89,15 +90,17 @@ def test_train_then_evaluate_writes_the_run_files_and_eval_schema(tmp_path: Path
     assert not evaluation.success  # 128 steps of PPO do not drive a lap
 
 
-def test_the_model_carries_its_hash_and_env_config(tmp_path: Path):
-    from privnav.train import load_model
+def test_the_run_config_is_the_one_source_of_hash_and_env(tmp_path: Path):
+    from privnav.runs import load_model
 
     run = train(tiny_config(hash="vline:segment=8,bin=8", features="cifar"), tmp_path / "run")
+    stored = load_run_config(run)
+    assert stored.hash == "vline:bin=8,regions=1,segment=8"  # canonical, as config.yaml holds it
+    assert yaml.safe_load((run / "config.yaml").read_text())["hash"] == stored.hash
+    assert isinstance(stored.env, RoomLoopConfig) and stored.env.scene == SMALL_ENV["scene"]
     model = load_model(run)
-    assert model.privnav["hash"] == "vline:bin=8,regions=1,segment=8"
-    rebuilt = from_mapping(RoomLoopConfig, model.privnav["env"])
-    assert rebuilt.hash == "vline:bin=8,regions=1,segment=8" and rebuilt.scene == SMALL_ENV["scene"]
-    assert model.observation_space.shape == (1, 32, 32)
+    assert model.observation_space.shape == (1, 32, 32) == stored.observation_shape
+    assert not hasattr(model, "privnav")  # no second copy of the metadata inside model.zip
 
 
 def test_an_existing_run_is_never_overwritten(tmp_path: Path):
@@ -172,8 +175,8 @@ def latest_checkpoint_before(run: Path, step: int) -> int:
 
 
 def test_the_expert_through_the_same_evaluator_succeeds():
-    config = RoomLoopConfig(hash="hline")
-    evaluation = evaluate_policy(expert_policy(config), config, n_starts=8)
+    config = RoomLoopConfig()
+    evaluation = evaluate_policy(expert_policy(config), "hline", config, n_starts=8)
     assert evaluation.success and evaluation.laps_completed == 8
     assert all(
         s.max_abs_cte_m <= 0.2 and s.lap_time_s and s.coverage == 1.0 for s in evaluation.starts
@@ -187,18 +190,38 @@ def test_the_expert_through_the_same_evaluator_succeeds():
         ({"ppo": {"lr": 0.1}}, ["TrainConfig.ppo", "lr", "learning_rate"]),
         ({"total_steps": "many"}, ["total_steps", "integer", "many"]),
         ({"ppo": {"learning_rate": "fast"}}, ["learning_rate", "number", "fast"]),
-        ({"vec_env": "ray"}, ["vec_env", "subproc", "ray"]),
-        ({"features": "resnet"}, ["features", "nature", "cifar", "resnet"]),
+        ({"vec_env": "ray"}, ["vec_env", "'subproc'", "'dummy'", "ray"]),
+        ({"features": "resnet"}, ["features", "'nature'", "'cifar'", "resnet"]),
         ({"hash": "hline:bin=5"}, ["bin", "bin=5"]),
         ({"env": {"max_cte": 1.0}}, ["max_cte", "max_cte_m"]),
         ({"n_envs": 3}, ["n_steps=2048", "n_envs=3"]),
-        ({"hash": "hline:bin=16"}, ["NatureCNN", "16x16", "cifar"]),
+        ({"total_steps": 0}, ["TrainConfig: total_steps", "0"]),
     ],
 )
 def test_config_errors_name_the_key_and_list_the_valid_ones(data, words):
     with pytest.raises(ConfigError) as excinfo:
         from_mapping(TrainConfig, data)
-    assert all(word in str(excinfo.value) for word in words), str(excinfo.value)
+    message = str(excinfo.value)
+    assert all(word in message for word in words), message
+    assert "TrainConfig: TrainConfig" not in message  # the prefix is said once
+
+
+def test_a_cnn_that_does_not_fit_the_hash_fails_before_the_run_folder_is_made(tmp_path: Path):
+    config = tiny_config(hash="hline:bin=16", features="nature")  # loading it is fine
+    with pytest.raises(ValueError, match=r"NatureCNN.*16x16.*cifar"):
+        train(config, tmp_path / "run")
+    assert not (tmp_path / "run").exists()
+
+
+def test_loading_a_config_imports_neither_torch_nor_sb3():
+    code = (
+        "import sys; from privnav.train_config import load_train_config; "
+        "load_train_config(None, ['ppo.batch_size=256'], hash='hvline:regions=2'); "
+        "print(sorted(m for m in ('torch', 'stable_baselines3') if m in sys.modules))"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "[]"
 
 
 def test_cifar_cnn_takes_16x16_hashes_that_nature_cnn_cannot():

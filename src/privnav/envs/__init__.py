@@ -15,20 +15,28 @@ from __future__ import annotations
 
 from gymnasium.envs.registration import register, registry
 
-from privnav.envs.rewards import REWARDS, donkey_reward, progress_reward
+from privnav.envs.rewards import REWARDS, Reward, donkey_reward, progress_reward
 from privnav.envs.room_loop import RoomLoopConfig, RoomLoopEnv
 
-ENV_IDS = ("privnav/RoomLoop-v0", "privnav/RoomLoopPlain-v0")
+ROOM_LOOP_ID = "privnav/RoomLoop-v0"
+"""The id every privnav training and evaluation env is made from."""
+ROOM_LOOP_PLAIN_ID = "privnav/RoomLoopPlain-v0"
+ENV_IDS = (ROOM_LOOP_ID, ROOM_LOOP_PLAIN_ID)
 
-if ENV_IDS[0] not in registry:
-    register(id=ENV_IDS[0], entry_point="privnav.envs.room_loop:RoomLoopEnv")
+if ROOM_LOOP_ID not in registry:
+    register(id=ROOM_LOOP_ID, entry_point="privnav.envs.room_loop:RoomLoopEnv")
     register(
-        id=ENV_IDS[1], entry_point="privnav.envs.room_loop:RoomLoopEnv", kwargs={"preset": "plain"}
+        id=ROOM_LOOP_PLAIN_ID,
+        entry_point="privnav.envs.room_loop:RoomLoopEnv",
+        kwargs={"preset": "plain"},
     )
 
 __all__ = [
     "ENV_IDS",
     "REWARDS",
+    "ROOM_LOOP_ID",
+    "ROOM_LOOP_PLAIN_ID",
+    "Reward",
     "RoomLoopConfig",
     "RoomLoopEnv",
     "donkey_reward",

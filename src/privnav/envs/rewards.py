@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
+from typing import Literal
 
 
 def donkey_reward(cte: float, max_cte: float, forward_vel: float, hit: str, done: bool) -> float:
@@ -41,6 +43,20 @@ def progress_reward(cte: float, max_cte: float, track_vel: float, hit: str, done
 
 
 RewardFn = Callable[[float, float, float, str, bool], float]
+"""(cte [m], max_cte [m], speed [m/s], hit, done) → reward."""
 
-REWARDS: dict[str, RewardFn] = {"donkey": donkey_reward, "progress": progress_reward}
+
+@dataclasses.dataclass(frozen=True)
+class Reward:
+    """A reward function and the speed it is paid on."""
+
+    fn: RewardFn
+    speed: Literal["forward_vel", "track_vel"]
+    """The ``info`` key of the speed passed to ``fn``: along the heading, or along the loop."""
+
+
+REWARDS: dict[str, Reward] = {
+    "donkey": Reward(donkey_reward, "forward_vel"),
+    "progress": Reward(progress_reward, "track_vel"),
+}
 """Rewards by name. ``donkey`` gets the car's forward speed, ``progress`` its speed along the loop."""

@@ -13,17 +13,22 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
+from privnav.config import from_mapping
 from privnav.envs.rewards import REWARDS
 from privnav.hashes import ImageHash, make_hash, rgb_to_grey
-from privnav.sim import BicycleModel, CarState, RoomSim, SceneConfig, make_scene
+from privnav.sim.car import BicycleModel, CarState
+from privnav.sim.scene import SceneConfig, make_scene
+from privnav.sim.world import RoomSim
 
 
 @dataclasses.dataclass(frozen=True)
 class RoomLoopConfig:
-    """Task settings of :class:`RoomLoopEnv` (the room itself is a ``SceneConfig``)."""
+    """Task settings of :class:`RoomLoopEnv`: the room (a preset and its overrides) and the task.
 
-    hash: str | None = None
-    """Hash spec of the camera, or None for the raw grey frame (baseline)."""
+    The camera's hash is not part of it: it is the env's own ``hash`` argument, and a training
+    run's top-level ``hash`` (one field, one place).
+    """
+
     preset: str = "default"
     """Room preset (see ``privnav.sim.PRESETS``)."""
     scene: Mapping[str, Any] | None = None
@@ -42,6 +47,7 @@ class RoomLoopConfig:
     """Positions kept for the top-down view's trail."""
 
     def __post_init__(self) -> None:
+        self.scene_config()  # unknown preset or scene keys fail here, naming the valid ones
         if self.reward not in REWARDS:
             raise ValueError(
                 f"RoomLoopEnv: unknown reward {self.reward!r}; valid rewards: {', '.join(REWARDS)}"
@@ -60,6 +66,10 @@ class RoomLoopConfig:
                 f"start_heading_noise_deg={self.start_heading_noise_deg!r}, "
                 f"start_lateral_noise_m={self.start_lateral_noise_m!r}"
             )
+
+    def scene_config(self) -> SceneConfig:
+        """The room: the preset with the ``scene`` overrides applied."""
+        return make_scene(self.preset, self.scene)
 
 
 class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
@@ -91,7 +101,8 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
     m), ``progress`` (signed fraction of the loop since the start), ``laps`` (whole forward laps).
 
     ## Arguments
-    The fields of :class:`RoomLoopConfig`, plus ``render_mode`` (``"rgb_array"``: a top-down view
+    ``hash``: a hash spec (or ``ImageHash``; ``None`` = the raw grey frame), built once here; the
+    fields of :class:`RoomLoopConfig` (unknown names fail listing the valid ones); ``render_mode`` (``"rgb_array"``: a top-down view
     of the room with the car's trail — never the camera's view) and ``debug_view`` (allow
     :meth:`debug_camera_frame`, which returns raw pixels; off by default).
 
@@ -102,30 +113,27 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 15}  # noqa: RUF012 (Gymnasium API)
 
     def __init__(
-        self, render_mode: str | None = None, debug_view: bool = False, **kwargs: Any
+        self,
+        hash: str | Mapping[str, Any] | ImageHash | None = None,
+        render_mode: str | None = None,
+        debug_view: bool = False,
+        **kwargs: Any,
     ) -> None:
-        fields = {f.name for f in dataclasses.fields(RoomLoopConfig)}
-        unknown = sorted(set(kwargs) - fields)
-        if unknown:
-            raise TypeError(
-                f"RoomLoopEnv: unknown argument(s) {', '.join(unknown)}; valid: "
-                f"{', '.join(sorted(fields | {'render_mode', 'debug_view'}))}"
-            )
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"RoomLoopEnv: render_mode must be None or one of {self.metadata['render_modes']}; "
                 f"got {render_mode!r}"
             )
-        self.config = RoomLoopConfig(**kwargs)
+        self.config = from_mapping(RoomLoopConfig, kwargs, "RoomLoopEnv")
+        self.hash: ImageHash = make_hash(hash)
         self.render_mode = render_mode
         self.debug_view = debug_view
-        self.scene_config: SceneConfig = make_scene(self.config.preset, self.config.scene)
+        self.scene_config: SceneConfig = self.config.scene_config()
         self.sim = RoomSim(self.scene_config)
         self.track = self.sim.track
         self.car = BicycleModel(self.scene_config.car)
         self.dt_s = 1.0 / self.scene_config.camera.fps
-        self.hash: ImageHash = make_hash(self.config.hash)
-        self._reward_fn = REWARDS[self.config.reward]
+        self._reward = REWARDS[self.config.reward]
         cam = self.scene_config.camera
         self.observation_space = self.hash.observation_space(cam.height_px, cam.width_px)  # type: ignore[assignment]
         self.action_space = spaces.Box(
@@ -211,9 +219,8 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         info = self._info(projection.cte_m, hit, track_vel)
         terminated = abs(projection.cte_m) > self.config.max_cte_m or hit != "none"
         truncated = self._steps >= self.config.max_steps
-        speed_arg = info["forward_vel"] if self.config.reward == "donkey" else track_vel
-        reward = self._reward_fn(
-            projection.cte_m, self.config.max_cte_m, speed_arg, hit, terminated
+        reward = self._reward.fn(
+            projection.cte_m, self.config.max_cte_m, info[self._reward.speed], hit, terminated
         )
         return observation, float(reward), terminated, truncated, info
 
@@ -225,9 +232,7 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
             "pos": (float(state.x_m), float(state.y_m)),
             "yaw": float(state.yaw_rad),
             "speed": float(state.speed_mps),
-            "forward_vel": float(
-                state.speed_mps * math.cos(math.atan(0.5 * math.tan(state.steer_rad)))
-            ),
+            "forward_vel": float(state.forward_speed_mps),
             "track_vel": float(track_vel),
             "hit": hit,
             "s": float(self._s_m),

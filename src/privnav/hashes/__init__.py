@@ -14,10 +14,10 @@ True
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
 from typing import Any
 
+from privnav.config import from_mapping
 from privnav.hashes.base import ImageHash, RawImage, rgb_to_grey, to_grey, to_grey_batch
 from privnav.hashes.histogram import HistogramHash, TiledHash, region_slices
 from privnav.hashes.random_features import RandomCirclesHash, RandomLinesHash
@@ -58,7 +58,7 @@ HASHES: dict[str, type[ImageHash]] = {
 """Every hash by spec name; ``none`` is the raw grey image (the non-private baseline)."""
 
 THESIS_HASHES: dict[str, str] = {
-    "raw": "none",
+    "raw": "none:height=64,width=64",
     "patch": "patch:bin=4,regions=1,segment=16",
     "hline": "hline:bin=4,regions=1,segment=16",
     "vline": "vline:bin=4,regions=1,segment=16",
@@ -66,11 +66,11 @@ THESIS_HASHES: dict[str, str] = {
     "hvline-2regions": "hvline:bin=4,regions=2,segment=16",
     "hvline-4regions": "hvline:bin=4,regions=4,segment=16",
 }
-"""The thesis comparison (§5.5) as privnav specs: k=16 segments, bin 4 (64×64 histograms)."""
+"""The thesis comparison (§5.5) as privnav specs: k=16 segments, bin 4 (64×64 histograms).
 
-
-def _keys(cls: type[ImageHash]) -> list[str]:
-    return [f.name for f in dataclasses.fields(cls) if f.init]  # type: ignore[arg-type]
+The one list of them: ``configs/thesis.yaml`` names these runs and the privacy table's defaults
+derive from it. The raw baseline is the frame area-resized to 64×64, the size of the hashes, so
+that both go through the same NatureCNN at the same cost (the thesis used 256×256 frames)."""
 
 
 def _parse(spec: str) -> tuple[str, dict[str, str]]:
@@ -114,14 +114,6 @@ def make_hash(spec: str | Mapping[str, Any] | ImageHash | None) -> ImageHash:
         )
     if name not in HASHES:
         raise ValueError(f"make_hash: unknown hash {name!r}; valid names: {', '.join(HASHES)}")
-    cls = HASHES[name]
-    keys = _keys(cls)
-    unknown = sorted(set(values) - set(keys))
-    if unknown:
-        raise ValueError(
-            f"make_hash: unknown key(s) {', '.join(unknown)} for hash {name!r}; "
-            f"valid keys: {', '.join(keys) or '(none)'}"
-        )
     parsed = {}
     for key, value in values.items():
         try:
@@ -132,4 +124,4 @@ def make_hash(spec: str | Mapping[str, Any] | ImageHash | None) -> ImageHash:
             ) from None
         if isinstance(value, float) and value != parsed[key]:
             raise TypeError(f"make_hash: {name} key {key} must be an integer; got {value!r}")
-    return cls(**parsed)
+    return from_mapping(HASHES[name], parsed, f"make_hash: hash {name!r}")

@@ -5,12 +5,13 @@ from __future__ import annotations
 import dataclasses
 import math
 from abc import ABC, abstractmethod
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
     from gymnasium import spaces
 
 # ITU-R BT.601 luma weights, as the thesis code (cv2.COLOR_RGB2GRAY) uses them.
@@ -97,7 +98,7 @@ class ImageHash(ABC):
     @property
     def spec(self) -> str:
         """Canonical spec string: the name and every key in field order."""
-        fields = [f for f in dataclasses.fields(self) if f.init]  # type: ignore[arg-type]
+        fields = [f for f in dataclasses.fields(cast("DataclassInstance", self)) if f.init]
         if not fields:
             return self.name
         return self.name + ":" + ",".join(f"{f.name}={getattr(self, f.name)}" for f in fields)

@@ -9,7 +9,8 @@ dozens of attacks on two CPU cores. SSIM and PSNR are scikit-image's.
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from collections.abc import Callable
+from typing import TypeVar
 
 import numpy as np
 import torch
@@ -129,9 +130,12 @@ def _as_float(x: NDArray[np.uint8]) -> torch.Tensor:
     return torch.from_numpy(x).float().div_(255.0)
 
 
+ModuleT = TypeVar("ModuleT", bound=nn.Module)
+
+
 def _fit(
-    model: nn.Module,
-    loss_fn: Any,
+    model: ModuleT,
+    loss_fn: Callable[[torch.Tensor, torch.Tensor], torch.Tensor],
     x: NDArray[np.uint8],
     y: torch.Tensor,
     x_val: NDArray[np.uint8],
@@ -139,7 +143,7 @@ def _fit(
     epochs: int,
     config: AttackConfig,
     seed: int,
-) -> nn.Module:
+) -> ModuleT:
     """Adam on minibatches; keeps the weights with the lowest validation loss."""
     generator = torch.Generator().manual_seed(seed)
     optimiser = torch.optim.Adam(model.parameters(), lr=config.learning_rate)
@@ -188,7 +192,7 @@ def train_inverter(
     fitted = _fit(
         model, nn.functional.mse_loss, x, target, x_val, target_val, config.epochs, config, seed
     )
-    return fitted  # type: ignore[return-value]
+    return fitted
 
 
 def reconstruct(model: Inverter, x: NDArray[np.uint8]) -> NDArray[np.uint8]:
@@ -213,7 +217,7 @@ def train_detector(
     y_val = torch.from_numpy(labels_val.astype(np.float32))
     loss = nn.functional.binary_cross_entropy_with_logits
     fitted = _fit(model, loss, x, y, x_val, y_val, config.detector_epochs, config, seed)
-    return fitted  # type: ignore[return-value]
+    return fitted
 
 
 def detector_scores(model: Detector, x: NDArray[np.uint8]) -> NDArray[np.float64]:

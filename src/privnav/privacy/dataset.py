@@ -16,8 +16,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from privnav.sim import RoomSim, SceneConfig, TrackConfig
-from privnav.sim.scene import CameraConfig, person_pose
+from privnav.sim.layout import person_pose
+from privnav.sim.scene import CameraConfig, SceneConfig
+from privnav.sim.track import TrackConfig
+from privnav.sim.world import RoomSim
 
 SPLITS = ("train", "val", "test")
 VISIBLE_PIXELS = 30

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 from tqdm import tqdm
 
-from privnav.hashes import make_hash
+from privnav.hashes import THESIS_HASHES, make_hash
 from privnav.privacy.attacks import (
     THUMBNAIL_SPEC,
     AttackConfig,
@@ -40,15 +40,10 @@ from privnav.privacy.dataset import load_dataset
 logger = logging.getLogger(__name__)
 
 DEFAULT_HASHES = (
-    "patch:segment=16,bin=4",
-    "hline:segment=16,bin=4",
-    "vline:segment=16,bin=4",
-    "hvline:segment=16,bin=4",
-    "hvline:segment=16,bin=4,regions=2",
-    "hvline:segment=16,bin=4,regions=4",
+    *(spec for spec in THESIS_HASHES.values() if make_hash(spec).is_private),
     "random-lines:lines=256",
 )
-"""The thesis hashes and Taras et al.'s random lines."""
+"""The thesis hashes (:data:`privnav.hashes.THESIS_HASHES`) and Taras et al.'s random lines."""
 
 
 def _stats(values: list[float]) -> dict[str, float]:
@@ -170,7 +165,8 @@ def measure_privacy(
         results.append(result)
         reconstructions[spec] = recon
     table = {
-        "dataset": str(data_dir),
+        # relative to the table's folder: result files name no machine's absolute paths
+        "dataset": os.path.relpath(Path(data_dir).resolve(), out.resolve()),
         "test_rooms": sorted({int(r) for r in data["test"].room}),
         "n_train": len(y["train"]),
         "n_test": len(y["test"]),

@@ -11,6 +11,15 @@ import dataclasses
 import math
 
 
+def slip_angle(steer_rad: float) -> float:
+    """Angle β between the heading and the velocity of the wheelbase's middle [rad].
+
+    ``β = atan(tan(δ) / 2)`` for front-wheel angle ``δ`` (kinematic bicycle, reference point
+    halfway between the axles).
+    """
+    return math.atan(0.5 * math.tan(steer_rad))
+
+
 @dataclasses.dataclass(frozen=True)
 class CarConfig:
     """Geometry and dynamics of the car."""
@@ -54,6 +63,11 @@ class CarState:
     steer_rad: float = 0.0
     """Current front-wheel angle [rad]; positive turns left."""
 
+    @property
+    def forward_speed_mps(self) -> float:
+        """Speed along the car's heading [m/s] (the velocity is ``β`` off the heading)."""
+        return self.speed_mps * math.cos(slip_angle(self.steer_rad))
+
 
 class BicycleModel:
     """Advance a :class:`CarState` under (steering, throttle) commands.
@@ -92,7 +106,7 @@ class BicycleModel:
         for _ in range(cfg.substeps):
             steer += min(max(target_steer - steer, -max_steer_change), max_steer_change)
             v += (target_speed - v) * speed_gain
-            slip = math.atan(0.5 * math.tan(steer))
+            slip = slip_angle(steer)
             x += v * math.cos(yaw + slip) * h
             y += v * math.sin(yaw + slip) * h
             yaw += 2.0 * v * math.sin(slip) / cfg.wheelbase_m * h

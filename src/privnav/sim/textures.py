@@ -13,8 +13,6 @@ from privnav.sim.track import Track
 
 RGB = NDArray[np.uint8]
 
-TAPE_EDGE_RGB = (245, 245, 245)
-TAPE_CENTRE_RGB = (250, 205, 30)
 CENTRE_DASH_M = 0.15
 """Length of each dash of the centre line, and of each gap [m]."""
 
@@ -46,6 +44,9 @@ def floor_texture(
     size_m: tuple[float, float],
     px_per_m: float,
     richness: float,
+    base: tuple[int, int, int] = (150, 118, 84),
+    tape_edge_rgb: tuple[int, int, int] = (245, 245, 245),
+    tape_centre_rgb: tuple[int, int, int] = (250, 205, 30),
 ) -> RGB:
     """Floor of ``size_m = (x, y)`` metres, centred on the origin, with the track taped on it.
 
@@ -53,7 +54,6 @@ def floor_texture(
     edge (as seen from above, north up); :func:`floor_pixel` maps metres to pixels.
     """
     cols, rows = round(size_m[0] * px_per_m), round(size_m[1] * px_per_m)
-    base = (150, 118, 84)  # wooden floor
     shade = np.ones((rows, cols), np.float32)
     if richness > 0:
         plank_px = max(2, round(0.18 * px_per_m))
@@ -70,9 +70,9 @@ def floor_texture(
     half = track.half_width_m
     tape_px = track.config.tape_width_m * px_per_m / 2
     for offset in (-half, half):
-        _paint_curve(image, track.offset_curve(offset), size_m, px_per_m, tape_px, TAPE_EDGE_RGB)
+        _paint_curve(image, track.offset_curve(offset), size_m, px_per_m, tape_px, tape_edge_rgb)
     dashes = (track.s_m % (2 * CENTRE_DASH_M)) < CENTRE_DASH_M
-    _paint_curve(image, track.points[dashes], size_m, px_per_m, tape_px, TAPE_CENTRE_RGB)
+    _paint_curve(image, track.points[dashes], size_m, px_per_m, tape_px, tape_centre_rgb)
     return image
 
 

@@ -12,7 +12,8 @@ from numpy.typing import NDArray
 
 @dataclasses.dataclass(frozen=True)
 class TrackConfig:
-    """A closed loop ``r(θ) = 1 + Σ a_n cos(nθ + φ_n)`` scaled to the room, driven anticlockwise.
+    """A closed loop ``r(θ) = 1 + Σ a_n cos(nθ + φ_n)`` scaled to the room, driven anticlockwise
+    (or clockwise).
 
     A star-shaped polar curve never crosses itself; harmonics with ``a_n n² > 1 − a_n`` make
     parts of it concave, so the loop turns right as well as left.
@@ -30,6 +31,8 @@ class TrackConfig:
     """Width of each tape line [m]."""
     spacing_m: float = 0.01
     """Resolution of the sampled centreline [m]."""
+    clockwise: bool = False
+    """Drive the loop clockwise: the same curve, arc length running the other way (mirrored turns)."""
 
     def __post_init__(self) -> None:
         for key in ("scale_x_m", "scale_y_m", "lane_width_m", "tape_width_m", "spacing_m"):
@@ -68,6 +71,8 @@ class Track:
     def __init__(self, config: TrackConfig) -> None:
         self.config = config
         theta = np.linspace(0.0, 2 * math.pi, 20000, endpoint=False)
+        if config.clockwise:  # same start point, travelled the other way round
+            theta = (-theta) % (2 * math.pi)
         radius = np.ones_like(theta)
         for order, amplitude, phase in config.harmonics:
             radius += amplitude * np.cos(order * theta + phase)

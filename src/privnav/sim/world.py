@@ -9,7 +9,6 @@ in another (``SubprocVecEnv`` workers).
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import math
 import os
@@ -25,7 +24,9 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from privnav.sim.scene import (
+from privnav.sim.geometry import MapGeometry, map_geometry
+from privnav.sim.layout import Obstacle, walker_paths
+from privnav.sim.mjcf import (
     CAR_BODY,
     CAR_GEOM,
     CAR_GEOM_GROUP,
@@ -33,32 +34,16 @@ from privnav.sim.scene import (
     FRONT_CAMERA,
     PERSON_GEOM_GROUP,
     TOP_CAMERA,
-    Obstacle,
-    SceneConfig,
+    WALKER_BODY_PREFIX,
     build_scene,
-    person_pose,
 )
+from privnav.sim.scene import SceneConfig
 from privnav.sim.track import Track
 
 logger = logging.getLogger(__name__)
 
 TOP_VIEW_SIZE_PX = (480, 640)
 """(height, width) of the top-down view."""
-
-
-@dataclasses.dataclass(frozen=True)
-class MapGeometry:
-    """The room as 2-D shapes for matplotlib plots (all in metres, world frame)."""
-
-    centreline: NDArray[np.float64]
-    left_edge: NDArray[np.float64]
-    right_edge: NDArray[np.float64]
-    obstacles: dict[str, NDArray[np.float64]]
-    """Footprint outline of each piece of furniture (and the person, if any)."""
-    walls: NDArray[np.float64]
-    """Closed outline of the room, ``(5, 2)``."""
-    track_length_m: float
-    lane_width_m: float
 
 
 def _make_renderer(model: mujoco.MjModel, height: int, width: int) -> mujoco.Renderer:
@@ -108,6 +93,11 @@ class RoomSim:
             # Row 0 of a 2-D texture maps to the plane's +y edge (checked by tests/sim).
             self.model.tex_data[adr : adr + size] = np.ascontiguousarray(image).ravel()
         self.data = mujoco.MjData(self.model)
+        self.walker_paths = walker_paths(scene, self.track)
+        self._walker_mocap = [
+            int(self.model.body(f"{WALKER_BODY_PREFIX}_{i}").mocapid[0])
+            for i in range(len(self.walker_paths))
+        ]
         self._qpos = int(self.model.joint(CAR_JOINT).qposadr[0])
         self._car_geom = self.model.geom(CAR_GEOM).id
         self._car_z = float(self.model.body(CAR_BODY).pos[2])
@@ -119,6 +109,17 @@ class RoomSim:
         self._no_person_option.geomgroup[CAR_GEOM_GROUP] = 0
         self._no_person_option.geomgroup[PERSON_GEOM_GROUP] = 0
         self.set_car_pose(*self.track.pose_at(0.0))
+
+    # -- the people walking beside the lane ---------------------------------------------------
+    def set_time(self, time_s: float) -> None:
+        """Move the walkers to where they are at ``time_s`` (applied at the next car pose)."""
+        for path, mocap in zip(self.walker_paths, self._walker_mocap, strict=True):
+            x, y = path.position(self.track, time_s)
+            self.data.mocap_pos[mocap, :2] = (x, y)
+
+    def walker_positions(self) -> list[tuple[float, float]]:
+        """Current ``(x, y)`` of each walker [m]."""
+        return [(float(p[0]), float(p[1])) for p in self.data.mocap_pos[self._walker_mocap]]
 
     # -- the car ------------------------------------------------------------------------------
     def set_car_pose(self, x_m: float, y_m: float, yaw_rad: float) -> None:
@@ -143,7 +144,8 @@ class RoomSim:
             g1, g2 = int(contacts.geom1[i]), int(contacts.geom2[i])
             if self._car_geom in (g1, g2):
                 other = g2 if g1 == self._car_geom else g1
-                names.add(self.model.geom(other).name or f"geom{other}")
+                body = int(self.model.geom_bodyid[other])  # walkers: their body's name
+                names.add(self.model.geom(other).name or self.model.body(body).name)
         return sorted(names)
 
     # -- rendering ----------------------------------------------------------------------------
@@ -193,24 +195,7 @@ class RoomSim:
 
     def map_geometry(self) -> MapGeometry:
         """The room as 2-D shapes: centreline, lane edges, furniture, walls."""
-        half = self.track.half_width_m
-        hx, hy = self.scene.room_x_m / 2, self.scene.room_y_m / 2
-        obstacles = {o.name: o.footprint() for o in self.obstacles}
-        if self.scene.person:
-            px, py = person_pose(self.scene, self.track)
-            angle = np.linspace(0, 2 * math.pi, 16, endpoint=False)
-            obstacles["person"] = np.stack(
-                [px + 0.17 * np.cos(angle), py + 0.17 * np.sin(angle)], 1
-            )
-        return MapGeometry(
-            centreline=self.track.points.copy(),
-            left_edge=self.track.offset_curve(half),
-            right_edge=self.track.offset_curve(-half),
-            obstacles=obstacles,
-            walls=np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy], [-hx, -hy]]),
-            track_length_m=self.track.length_m,
-            lane_width_m=self.scene.track.lane_width_m,
-        )
+        return map_geometry(self.scene, self.track)
 
     def close(self) -> None:
         """Free the GL contexts."""

@@ -1,0 +1,203 @@
+"""The MJCF of a room: floor with the taped track, four walls, furniture, the person, the car."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from privnav.sim.layout import Obstacle, person_pose, place_obstacles, walker_paths
+from privnav.sim.scene import SceneConfig
+from privnav.sim.textures import floor_texture, wall_texture
+from privnav.sim.track import Track
+
+# MJCF names, used by the simulator instead of indices.
+CAR_BODY = "car"
+CAR_JOINT = "car_free"
+CAR_GEOM = "car_body"
+FRONT_CAMERA = "front"
+TOP_CAMERA = "top"
+FLOOR = "floor"
+WALLS = ("wall_north", "wall_east", "wall_south", "wall_west")
+CAR_GEOM_GROUP = 2
+"""Geom group of the car's own parts: hidden from its camera, shown from above."""
+PERSON_GEOM_PREFIX = "person"
+PERSON_GEOM_GROUP = 1
+"""Geom group of the person-like figure, so a render can leave it out (visibility labels)."""
+WALKER_BODY_PREFIX = "walker"
+"""Mocap bodies ``walker_<i>`` of the people walking beside the lane."""
+
+
+def _tint(base: tuple[int, int, int], tint: tuple[float, float, float]) -> tuple[int, int, int]:
+    r, g, b = (int(min(255, max(0, round(c * t)))) for c, t in zip(base, tint, strict=True))
+    return r, g, b
+
+
+def _f(values: Any) -> str:
+    return " ".join(f"{float(v):.6g}" for v in values)
+
+
+@dataclasses.dataclass(frozen=True)
+class BuiltScene:
+    """The MJCF text of a room and the texture images to write into the compiled model."""
+
+    xml: str
+    textures: dict[str, NDArray[np.uint8]]
+    obstacles: list[Obstacle]
+
+
+def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
+    """MJCF and textures of the room: floor with the taped track, four walls, furniture, car."""
+    rng = np.random.default_rng([scene.seed, 3])
+    rich = scene.texture_richness
+    obstacles = place_obstacles(scene, track)
+    hx, hy, hz = scene.room_x_m / 2, scene.room_y_m / 2, scene.wall_height_m / 2
+    textures = {
+        FLOOR: floor_texture(
+            rng,
+            track,
+            (scene.room_x_m, scene.room_y_m),
+            scene.floor_px_per_m,
+            rich,
+            base=scene.floor_rgb,
+            tape_edge_rgb=scene.tape_edge_rgb,
+            tape_centre_rgb=scene.tape_centre_rgb,
+        )
+    }
+    wall_px_per_m = 64
+    wall_bases = [(206, 196, 176), (180, 196, 206), (214, 200, 190), (190, 206, 184)]
+    if rich == 0:
+        wall_bases = [(200, 200, 200)] * 4
+    wall_bases = [_tint(base, scene.wall_tint) for base in wall_bases]
+    # (name, centre, inward normal, half length along the wall)
+    walls = [
+        (WALLS[0], (0.0, hy, hz), (0.0, -1.0, 0.0), hx),
+        (WALLS[1], (hx, 0.0, hz), (-1.0, 0.0, 0.0), hy),
+        (WALLS[2], (0.0, -hy, hz), (0.0, 1.0, 0.0), hx),
+        (WALLS[3], (-hx, 0.0, hz), (1.0, 0.0, 0.0), hy),
+    ]
+    assets = [
+        f'<texture name="{FLOOR}" type="2d" builtin="flat" rgb1="1 1 1" '
+        f'width="{textures[FLOOR].shape[1]}" height="{textures[FLOOR].shape[0]}"/>',
+        f'<material name="{FLOOR}" texture="{FLOOR}" texrepeat="1 1" specular="0" reflectance="0"/>',
+    ]
+    # A plane's third size is its rendering grid spacing: 0.1 m drew thousands of quads
+    # (1.44 ms/frame); 10 m draws one (0.72 ms), with no visible difference (no shadows).
+    geoms = [
+        f'<geom name="{FLOOR}" type="plane" size="{_f((hx, hy, 10.0))}" material="{FLOOR}" '
+        'contype="0" conaffinity="0"/>'
+    ]
+    for (name, centre, normal, half_len), base in zip(walls, wall_bases, strict=True):
+        size_px = (round(2 * hz * wall_px_per_m), round(2 * half_len * wall_px_per_m))
+        textures[name] = wall_texture(rng, size_px, rich, base)
+        x_axis = (-normal[1], normal[0], 0.0)  # up × normal: horizontal, along the wall
+        assets.append(
+            f'<texture name="{name}" type="2d" builtin="flat" rgb1="1 1 1" '
+            f'width="{size_px[1]}" height="{size_px[0]}"/>'
+        )
+        assets.append(f'<material name="{name}" texture="{name}" texrepeat="1 1" specular="0"/>')
+        geoms.append(
+            f'<geom name="{name}" type="plane" pos="{_f(centre)}" size="{_f((half_len, hz, 10.0))}" '
+            f'xyaxes="{_f(x_axis)} 0 0 1" material="{name}" contype="0" conaffinity="1"/>'
+        )
+    for i, obstacle in enumerate(obstacles):
+        pattern = "checker" if rich > 0 and i % 3 == 0 else "flat"
+        rgb2 = np.asarray(obstacle.rgb) * (1 - 0.35 * rich)
+        assets.append(
+            f'<texture name="tex_{obstacle.name}" type="2d" builtin="{pattern}" width="64" '
+            f'height="64" rgb1="{_f(obstacle.rgb)}" rgb2="{_f(rgb2)}"/>'
+        )
+        assets.append(
+            f'<material name="mat_{obstacle.name}" texture="tex_{obstacle.name}" '
+            'texrepeat="2 2" specular="0.1"/>'
+        )
+        kind_size = obstacle.size
+        geoms.append(
+            f'<geom name="{obstacle.name}" type="{obstacle.kind}" size="{_f(kind_size)}" '
+            f'pos="{_f((obstacle.x_m, obstacle.y_m, obstacle.half_height_m))}" '
+            f'euler="0 0 {obstacle.yaw_rad:.6g}" material="mat_{obstacle.name}" '
+            'contype="0" conaffinity="1"/>'
+        )
+    if scene.person:
+        px, py = person_pose(scene, track)
+        shirt = _f(rng.uniform(0.1, 0.9, 3))
+        trousers = _f(rng.uniform(0.05, 0.5, 3))
+        common = f'group="{PERSON_GEOM_GROUP}" contype="0" conaffinity="1"'
+        geoms += [
+            f'<geom name="{PERSON_GEOM_PREFIX}_leg_left" type="capsule" size="0.07" '
+            f'fromto="{_f((px, py - 0.1, 0.07))} {_f((px, py - 0.1, 0.85))}" rgba="{trousers} 1" {common}/>',
+            f'<geom name="{PERSON_GEOM_PREFIX}_leg_right" type="capsule" size="0.07" '
+            f'fromto="{_f((px, py + 0.1, 0.07))} {_f((px, py + 0.1, 0.85))}" rgba="{trousers} 1" {common}/>',
+            f'<geom name="{PERSON_GEOM_PREFIX}_body" type="capsule" size="0.18" '
+            f'fromto="{_f((px, py, 0.95))} {_f((px, py, 1.4))}" rgba="{shirt} 1" {common}/>',
+            f'<geom name="{PERSON_GEOM_PREFIX}_head" type="sphere" size="0.12" '
+            f'pos="{_f((px, py, 1.68))}" rgba="0.9 0.72 0.6 1" {common}/>',
+        ]
+    bodies = []
+    for i, path in enumerate(walker_paths(scene, track)):
+        wx, wy = path.position(track, 0.0)
+        shirt = _f(rng.uniform(0.1, 0.9, 3))
+        common = 'contype="0" conaffinity="1"'
+        bodies.append(
+            f'<body name="{WALKER_BODY_PREFIX}_{i}" mocap="true" pos="{_f((wx, wy, 0.0))}">'
+            f'<geom type="capsule" size="0.07" fromto="0 -0.1 0.07 0 -0.1 0.85" rgba="0.2 0.2 0.3 1" {common}/>'
+            f'<geom type="capsule" size="0.07" fromto="0 0.1 0.07 0 0.1 0.85" rgba="0.2 0.2 0.3 1" {common}/>'
+            f'<geom type="capsule" size="0.18" fromto="0 0 0.95 0 0 1.4" rgba="{shirt} 1" {common}/>'
+            f'<geom type="sphere" size="0.12" pos="0 0 1.68" rgba="0.9 0.72 0.6 1" {common}/></body>'
+        )
+    light = scene.light
+    sun = ""
+    if light.sun > 0:
+        az, el = math.radians(light.sun_azimuth_deg), math.radians(light.sun_elevation_deg)
+        direction = (-math.cos(el) * math.cos(az), -math.cos(el) * math.sin(az), -math.sin(el))
+        sun = (
+            f'<light name="sun" directional="true" castshadow="false" pos="0 0 5" '
+            f'dir="{_f(direction)}" diffuse="{_f((light.sun,) * 3)}" specular="0 0 0"/>'
+        )
+    car, cam = scene.car, scene.camera
+    chz = car.height_m / 2
+    tilt = math.radians(cam.tilt_deg)
+    wheel_r = 0.04
+    wheels = "\n".join(
+        f'<geom type="cylinder" size="{wheel_r} 0.02" pos="{_f((wx, wy, wheel_r - chz - 0.01))}" '
+        f'euler="1.5708 0 0" rgba="0.1 0.1 0.1 1" group="{CAR_GEOM_GROUP}" contype="0" conaffinity="0"/>'
+        for wx in (-car.wheelbase_m / 2, car.wheelbase_m / 2)
+        for wy in (-car.width_m / 2, car.width_m / 2)
+    )
+    top_span_m = max(scene.room_y_m, scene.room_x_m * 3 / 4) + 0.2
+    xml = f"""<mujoco model="privnav_room">
+  <compiler angle="radian"/>
+  <visual>
+    <global offwidth="1024" offheight="1024"/>
+    <quality shadowsize="0" offsamples="0"/>
+    <!-- Only the headlight: each extra light costs ~0.1-0.2 ms/frame under llvmpipe. -->
+    <headlight ambient="{_f((light.ambient,) * 3)}" diffuse="{_f((light.diffuse,) * 3)}" specular="0 0 0"/>
+    <map znear="0.005" zfar="40"/>
+  </visual>
+  <asset>
+    {chr(10).join(assets)}
+  </asset>
+  <worldbody>
+    {sun}
+    {chr(10).join(geoms)}
+    {chr(10).join(bodies)}
+    <camera name="{TOP_CAMERA}" pos="0 0 8" xyaxes="1 0 0 0 1 0" projection="orthographic" fovy="{top_span_m:.6g}"/>
+    <body name="{CAR_BODY}" pos="0 0 {chz + 0.01:.6g}">
+      <freejoint name="{CAR_JOINT}"/>
+      <geom name="{CAR_GEOM}" type="box" size="{_f((car.length_m / 2, car.width_m / 2, chz))}"
+            rgba="0.85 0.15 0.1 1" group="{CAR_GEOM_GROUP}" contype="1" conaffinity="0"/>
+      <geom type="box" size="{_f((car.length_m / 8, car.width_m / 2.5, 0.005))}"
+            pos="{_f((car.length_m / 4, 0, chz + 0.005))}" rgba="1 0.9 0.1 1" group="{CAR_GEOM_GROUP}"
+            contype="0" conaffinity="0"/>
+      {wheels}
+      <camera name="{FRONT_CAMERA}" fovy="{cam.fovy_deg:.6g}"
+              pos="{_f((cam.mount_forward_m, 0, cam.mount_height_m - chz - 0.01))}"
+              xyaxes="0 -1 0 {math.sin(tilt):.6g} 0 {math.cos(tilt):.6g}"/>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+    return BuiltScene(xml=xml, textures=textures, obstacles=obstacles)
