@@ -1,9 +1,13 @@
 """Env speed: steps/s (render + car + contacts + hash) in one process and in SubprocVecEnv.
 
-    python benchmarks/env.py [--steps 1500]
+    python benchmarks/env.py [--steps 1500] [--switching-only]
 
 The target (issue 3) is >= 500 steps/s on one core at 120×160 with a line hash: 25× Donkey
-Simulator's 20 Hz. Also prints where a step's time goes, measured with the same env.
+Simulator's 20 Hz. Also prints where a step's time goes, measured with the same env, and the
+cost of a room per episode (``privnav/RandomRooms-v0``, target: within 20 % of the fixed room):
+the expert drives episodes of ``--episode-steps`` steps, in the fixed room and in rooms drawn
+per episode, first while every room is built for the first time (cold) and then once all are
+compiled and cached (warm).
 """
 
 from __future__ import annotations
@@ -103,12 +107,65 @@ def breakdown(steps: int = 500) -> None:
     env.close()
 
 
+def _expert_episodes(env: gym.Env, episodes: int, episode_steps: int, seed: int) -> float:
+    from privnav.evaluate import ExpertPolicy
+
+    expert = ExpertPolicy()
+    steps = 0
+    start = time.perf_counter()
+    for episode in range(episodes):
+        _, info = env.reset(seed=seed + episode)
+        expert.on_reset(env)
+        for _ in range(episode_steps):
+            _, _, terminated, truncated, info = env.step(expert(None, info))
+            steps += 1
+            if terminated or truncated:
+                break
+    return steps / (time.perf_counter() - start)
+
+
+def room_switching(episodes: int, episode_steps: int, n_rooms: int) -> None:
+    fixed = gym.make("privnav/RoomLoop-v0", hash="hline")
+    fixed_rate = _expert_episodes(fixed, episodes, episode_steps, 0)
+    fixed.close()
+    rooms = gym.make("privnav/RandomRooms-v0", hash="hline", n_rooms=n_rooms, cache_size=n_rooms)
+    cold_start = time.perf_counter()
+    for room in rooms.unwrapped.room_ids:
+        rooms.reset(options={"room": room})
+        rooms.step(np.array([0.0, 0.5], np.float32))  # first render: GL context and textures
+    cold_per_room = (time.perf_counter() - cold_start) / n_rooms
+    warm_rate = _expert_episodes(rooms, episodes, episode_steps, 0)
+    rooms.close()
+    print(
+        f"\nrooms per episode (hline, 120x160, expert, episodes of <= {episode_steps} steps):\n"
+        f"  fixed room            {fixed_rate:8.0f} steps/s\n"
+        f"  {n_rooms} rooms, cached      {warm_rate:8.0f} steps/s  ({warm_rate / fixed_rate:.2f} x fixed)\n"
+        f"  first visit of a room {cold_per_room * 1e3:8.0f} ms (build + compile + GL upload), "
+        f"i.e. {cold_per_room * fixed_rate:.0f} steps' worth, once per room per env"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
         "--steps", type=int, default=1500, help="timed steps per case (default: 1500)"
     )
+    parser.add_argument(
+        "--episodes", type=int, default=24, help="switching: episodes (default: 24)"
+    )
+    parser.add_argument(
+        "--episode-steps", type=int, default=300, help="switching: steps per episode (default: 300)"
+    )
+    parser.add_argument(
+        "--rooms", type=int, default=8, help="switching: rooms drawn from (default: 8)"
+    )
+    parser.add_argument(
+        "--switching-only", action="store_true", help="only the room-switching case"
+    )
     args = parser.parse_args()
+    if args.switching_only:
+        room_switching(args.episodes, args.episode_steps, args.rooms)
+        return
     print(f"{'camera':>9s} {'observation':>18s} {'1 process':>10s} {'Subproc x2':>11s}  (steps/s)")
     for height, width in SIZES:
         for spec in HASHES:
@@ -116,6 +173,7 @@ def main() -> None:
             two = subprocess_envs(height, width, spec, args.steps)
             print(f"{height:>4d}x{width:<4d} {spec or 'raw grey':>18s} {one:10.0f} {two:11.0f}")
     breakdown()
+    room_switching(args.episodes, args.episode_steps, args.rooms)
 
 
 if __name__ == "__main__":

@@ -68,6 +68,25 @@ def cmd_train(args: argparse.Namespace) -> None:
 def cmd_evaluate(args: argparse.Namespace) -> None:
     from privnav.evaluate import evaluate_run
 
+    if args.suite:
+        from privnav.suite import evaluate_suite
+
+        result = evaluate_suite(args.run, args.suite, max_steps=args.max_steps)
+        print(
+            f"{'condition':16s} {'attempts':>8s}  {'success [95% CI]':22s} {'wheels inside [95% CI]':22s}"
+        )
+        for c in result["conditions"]:
+            success, wheels = c["success"], c["wheels_inside"]
+            print(
+                f"{c['name']:16s} {c['n_attempts']:8d}  "
+                f"{success['estimate']:.2f} [{success['low']:.2f}, {success['high']:.2f}]       "
+                f"{wheels['estimate']:.2f} [{wheels['low']:.2f}, {wheels['high']:.2f}]"
+            )
+        print(
+            f"wrote {args.run}/suite_{args.suite}.json and .png ({result['wall_time_s'] / 60:.1f} min)"
+        )
+        return
+
     evaluation = evaluate_run(args.run, n_starts=args.starts, max_steps=args.max_steps)
     for r in evaluation.starts:
         lap = f"lap {r.lap_time_s:.1f} s" if r.lap_time_s else "no lap"
@@ -96,7 +115,7 @@ def cmd_report(args: argparse.Namespace) -> None:
     from privnav.runs import find_runs
 
     root = Path(args.experiment)
-    print(f"wrote {write_report(root, find_runs(root), privacy=args.privacy)}")
+    print(f"wrote {write_report(root, find_runs(root), privacy=args.privacy, suite=args.suite)}")
 
 
 def cmd_privacy_dataset(args: argparse.Namespace) -> None:
@@ -146,6 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
     from privnav.plots import DEFAULT_GAMMA
     from privnav.privacy import AttackConfig, DatasetConfig
     from privnav.sim import PRESETS
+    from privnav.suite import SUITES
     from privnav.train_config import TrainConfig
 
     train_defaults = _defaults(TrainConfig, "hash", "total_steps", "seed")
@@ -243,6 +263,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=MAX_STEPS,
         help="time limit per start in steps, at 15 Hz (default: %(default)s)",
     )
+    p.add_argument(
+        "--suite",
+        default=None,
+        choices=list(SUITES),
+        help="run an evaluation suite instead (held-out rooms, plain, mirrored, light, people): "
+        "suite_<name>.json and .png",
+    )
     p.set_defaults(func=cmd_evaluate)
 
     p = sub.add_parser(
@@ -325,6 +352,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("experiment", help="experiment folder, e.g. runs/thesis")
     p.add_argument(
         "--privacy", default=None, help="privacy.json: also draw the privacy-utility plot"
+    )
+    p.add_argument(
+        "--suite",
+        default=None,
+        choices=list(SUITES),
+        help="add the tables of this evaluation suite",
     )
     p.set_defaults(func=cmd_report)
 

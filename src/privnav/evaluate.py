@@ -81,6 +81,93 @@ class Evaluation:
         }
 
 
+@dataclasses.dataclass(frozen=True)
+class Drive:
+    """What happened in one attempt: from a reset until a lap, leaving the lane, a hit or the limit."""
+
+    end: EndReason
+    steps: int
+    max_abs_cte_m: float
+    max_wheel_cte_m: float
+    """Largest distance of any wheel from the centreline [m] (NaN unless wheels were tracked)."""
+    coverage: float
+    hit: str
+    path: NDArray[np.float64] = dataclasses.field(repr=False)
+
+    @property
+    def lap(self) -> bool:
+        return self.end == "lap"
+
+    def success(self, success_cte_m: float = SUCCESS_CTE_M) -> bool:
+        """The thesis criterion: a lap, max |cte| <= ``success_cte_m``, no collision."""
+        return self.lap and self.max_abs_cte_m <= success_cte_m and self.hit == "none"
+
+    def wheels_inside(self, half_width_m: float) -> bool:
+        """The second lane criterion: a lap, no collision, every wheel inside the tape throughout."""
+        return self.lap and self.hit == "none" and self.max_wheel_cte_m <= half_width_m
+
+
+def wheel_positions(
+    x_m: float, y_m: float, yaw_rad: float, wheelbase_m: float, track_width_m: float
+) -> NDArray[np.float64]:
+    """``(4, 2)`` contact points of the wheels [m] for the car's centre pose."""
+    along = np.array([1.0, 1.0, -1.0, -1.0]) * wheelbase_m / 2
+    across = np.array([1.0, -1.0, 1.0, -1.0]) * track_width_m / 2
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    return np.stack([x_m + c * along - s * across, y_m + s * along + c * across], 1)
+
+
+def drive_attempt(
+    env: gym.Env[Any, Any],
+    policy: Policy,
+    options: dict[str, Any],
+    track_wheels: bool = False,
+) -> Drive:
+    """Reset ``env`` with ``options`` and let ``policy`` drive one lap (or until it fails)."""
+    obs, info = env.reset(options=options)
+    on_reset = getattr(policy, "on_reset", None)
+    if on_reset is not None:  # a privileged policy that needs this episode's room
+        on_reset(env)
+    room = env.unwrapped
+    track, car = room.track, room.scene_config.car  # type: ignore[attr-defined]
+    path = [info["pos"]]
+    max_cte, max_wheel, best_progress, hit = 0.0, float("nan"), 0.0, "none"
+    if track_wheels:
+        max_wheel = 0.0
+    end: EndReason = "time-limit"
+    steps = 0
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy(obs, info))
+        steps += 1
+        path.append(info["pos"])
+        max_cte = max(max_cte, abs(info["cte"]))
+        best_progress = max(best_progress, info["progress"])
+        if track_wheels:
+            x, y = info["pos"]
+            wheels = wheel_positions(x, y, info["yaw"], car.wheelbase_m, car.width_m)
+            max_wheel = max(max_wheel, *(abs(track.project(*w).cte_m) for w in wheels))
+        if info["hit"] != "none":
+            hit, end = info["hit"], "collision"
+            break
+        if info["laps"] >= 1:
+            end = "lap"
+            break
+        if terminated:
+            end = "off-track"
+            break
+        if truncated:
+            break
+    return Drive(
+        end=end,
+        steps=steps,
+        max_abs_cte_m=max_cte,
+        max_wheel_cte_m=max_wheel,
+        coverage=min(1.0, max(0.0, best_progress)),
+        hit=hit,
+        path=np.asarray(path, dtype=np.float64),
+    )
+
+
 def evaluate_policy(
     policy: Policy,
     hash: str | ImageHash | None,
@@ -108,44 +195,22 @@ def evaluate_policy(
     try:
         for k in range(n_starts):
             start = k / n_starts
-            obs, info = env.reset(options={"start": start})
-            path = [info["pos"]]
-            max_cte, best_progress, hit = 0.0, 0.0, "none"
-            end: EndReason = "time-limit"
-            steps = 0
-            while True:
-                obs, _, terminated, truncated, info = env.step(policy(obs, info))
-                steps += 1
-                path.append(info["pos"])
-                max_cte = max(max_cte, abs(info["cte"]))
-                best_progress = max(best_progress, info["progress"])
-                if info["hit"] != "none":
-                    hit, end = info["hit"], "collision"
-                    break
-                if info["laps"] >= 1:
-                    end = "lap"
-                    break
-                if terminated:
-                    end = "off-track"
-                    break
-                if truncated:
-                    break
-            lap = end == "lap"
+            drive = drive_attempt(env, policy, {"start": start})
             results.append(
                 StartResult(
                     start=start,
-                    lap_completed=lap,
-                    max_abs_cte_m=round(max_cte, 4),
-                    collisions=int(hit != "none"),
-                    hit=hit,
-                    coverage=round(min(1.0, max(0.0, best_progress)), 4),
-                    lap_time_s=round(steps * dt_s, 3) if lap else None,
-                    steps=steps,
-                    end=end,
-                    success=lap and max_cte <= success_cte_m and hit == "none",
+                    lap_completed=drive.lap,
+                    max_abs_cte_m=round(drive.max_abs_cte_m, 4),
+                    collisions=int(drive.hit != "none"),
+                    hit=drive.hit,
+                    coverage=round(drive.coverage, 4),
+                    lap_time_s=round(drive.steps * dt_s, 3) if drive.lap else None,
+                    steps=drive.steps,
+                    end=drive.end,
+                    success=drive.success(success_cte_m),
                 )
             )
-            trajectories.append(np.asarray(path, dtype=np.float64))
+            trajectories.append(drive.path)
     finally:
         env.close()
     return Evaluation(
@@ -168,17 +233,37 @@ def model_policy(model: Any) -> Policy:
     return act
 
 
+class ExpertPolicy:
+    """The privileged pure-pursuit expert, on the ground-truth pose in ``info``.
+
+    It needs the loop it drives: :func:`drive_attempt` calls :meth:`on_reset` after each reset,
+    so the same expert drives rooms that change per episode (``privnav/RandomRooms-v0``).
+    """
+
+    def __init__(self, env_config: RoomLoopConfig | None = None, **kwargs: Any) -> None:
+        from privnav.sim import PurePursuitDriver, Track
+
+        self.kwargs = kwargs
+        self.driver: Any = None
+        if env_config is not None:
+            scene = env_config.scene_config()
+            self.driver = PurePursuitDriver(Track(scene.track), scene.car, **kwargs)
+
+    def on_reset(self, env: gym.Env[Any, Any]) -> None:
+        from privnav.sim import PurePursuitDriver
+
+        room = env.unwrapped
+        self.driver = PurePursuitDriver(room.track, room.scene_config.car, **self.kwargs)  # type: ignore[attr-defined]
+
+    def __call__(self, observation: NDArray[np.uint8], info: dict[str, Any]) -> NDArray[np.float32]:
+        if self.driver is None:
+            raise RuntimeError("ExpertPolicy: no track yet; give an env_config or call on_reset")
+        return self.driver.act(info["pos"], info["yaw"])
+
+
 def expert_policy(env_config: RoomLoopConfig, **kwargs: Any) -> Policy:
-    """The privileged pure-pursuit expert, on the ground-truth pose in ``info``."""
-    from privnav.sim import PurePursuitDriver, Track
-
-    scene = env_config.scene_config()
-    driver = PurePursuitDriver(Track(scene.track), scene.car, **kwargs)
-
-    def act(observation: NDArray[np.uint8], info: dict[str, Any]) -> NDArray[np.float32]:
-        return driver.act(info["pos"], info["yaw"])
-
-    return act
+    """The privileged pure-pursuit expert for the room of ``env_config``."""
+    return ExpertPolicy(env_config, **kwargs)
 
 
 def evaluate_run(

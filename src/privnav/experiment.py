@@ -68,6 +68,8 @@ class ExperimentConfig:
     n_starts: int = N_STARTS
     """Validation starts per run."""
     eval_max_steps: int = MAX_STEPS
+    suite: str | None = None
+    """Also run this evaluation suite on every run (``heldout``, ``quick``; see privnav.suite)."""
     """Time limit of each validation attempt [steps]."""
     train: dict[str, Any] = dataclasses.field(default_factory=dict)
     """TrainConfig overrides shared by every run (n_envs, vec_env, features, ppo, env, ...)."""
@@ -82,6 +84,12 @@ class ExperimentConfig:
             raise ValueError(f"ExperimentConfig: run names must be unique; got {names}")
         if not self.seeds:
             raise ValueError("ExperimentConfig: seeds must not be empty")
+        from privnav.suite import SUITES
+
+        if self.suite is not None and self.suite not in SUITES:
+            raise ValueError(
+                f"ExperimentConfig: unknown suite {self.suite!r}; valid suites: {', '.join(SUITES)}"
+            )
         for run in self.runs:  # every run's TrainConfig must build, before anything starts
             self.train_config(run, self.seeds[0])
 
@@ -115,7 +123,9 @@ class PlannedRun:
     config: TrainConfig
 
 
-def _run_one(planned: PlannedRun, n_starts: int, eval_max_steps: int, log: Path) -> dict[str, Any]:
+def _run_one(
+    planned: PlannedRun, n_starts: int, eval_max_steps: int, suite: str | None, log: Path
+) -> dict[str, Any]:
     """Train (or resume) and evaluate one run; runs in a worker process, logging to ``log``."""
     from privnav.evaluate import evaluate_run
     from privnav.train import train
@@ -132,6 +142,10 @@ def _run_one(planned: PlannedRun, n_starts: int, eval_max_steps: int, log: Path)
         )
     if not is_evaluated(planned.folder):
         evaluate_run(planned.folder, n_starts=n_starts, max_steps=eval_max_steps)
+    if suite is not None and not (planned.folder / f"suite_{suite}.json").is_file():
+        from privnav.suite import evaluate_suite
+
+        evaluate_suite(planned.folder, suite, max_steps=eval_max_steps)
     return read_json(planned.folder, "eval.json")
 
 
@@ -177,7 +191,12 @@ def _execute(
     with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
         futures = {
             pool.submit(
-                _run_one, p, config.n_starts, config.eval_max_steps, logs / f"{p.label}.log"
+                _run_one,
+                p,
+                config.n_starts,
+                config.eval_max_steps,
+                config.suite,
+                logs / f"{p.label}.log",
             ): p
             for p in plan
         }
@@ -275,5 +294,5 @@ def run_experiment(
         _execute(followups, config, root, report)
     previous_wall = read_json(root, "timing.json").get("wall_time_s", 0.0)
     write_json(root / "timing.json", {"wall_time_s": round(previous_wall + time.time() - start, 1)})
-    write_report(root, [p.folder for p in first + followups])
+    write_report(root, [p.folder for p in first + followups], suite=config.suite)
     return root

@@ -267,3 +267,31 @@ def privacy_utility_figure(
         ax.legend(fontsize=7)
     fig.suptitle("privacy (lower is better) against utility (right is better)", fontsize=9)
     return fig
+
+
+def suite_figure(result: Mapping[str, Any]) -> Figure:
+    """Success rate per condition of an evaluation suite, with 95 % intervals, both criteria.
+
+    Args:
+        result: a ``suite_<name>.json`` mapping (see :func:`privnav.suite.evaluate_suite`).
+    """
+    conditions = result["conditions"]
+    fig = Figure(figsize=(8.5, 3.8), layout="constrained")
+    ax = fig.add_subplot()
+    x = np.arange(len(conditions))
+    for offset, key, label in (
+        (-0.18, "success", "thesis criterion (lap, |cte| <= 0.2 m, no hit)"),
+        (0.18, "wheels_inside", "every wheel inside the tape"),
+    ):
+        est = np.array([c[key]["estimate"] for c in conditions])
+        low = np.array([c[key]["low"] for c in conditions])
+        high = np.array([c[key]["high"] for c in conditions])
+        ax.bar(x + offset, est, width=0.34, label=label, alpha=0.85)
+        ax.errorbar(x + offset, est, yerr=[est - low, high - est], fmt="none", color="black", lw=1)
+    ax.set_xticks(x, [f"{c['name']}\n(n={c['n_attempts']})" for c in conditions], fontsize=7)
+    ax.set_ylim(0, 1.05)
+    ax.set_ylabel("success rate (95 % CI)")
+    ax.set_title(f"{result.get('run', '')}: suite {result['suite']}", fontsize=9)
+    ax.legend(fontsize=7, loc="upper right")
+    ax.grid(axis="y", alpha=0.3)
+    return fig

@@ -65,12 +65,90 @@ def privacy_utility_points(privacy: dict[str, Any], run_dirs: list[Path]) -> lis
     return points
 
 
-def write_report(root: Path, run_dirs: list[Path], privacy: str | Path | None = None) -> Path:
+def suite_tables(run_dirs: list[Path], suite: str) -> list[str]:
+    """Markdown: per hash (runs grouped by hash and steps, seeds pooled) and per run.
+
+    Per hash and condition: the success rate over every seed's attempts with a 95 % bootstrap
+    interval that resamples seeds (the unit that varies most), and the IQM of the per-seed rates.
+    """
+    from privnav.stats import bootstrap_ci, iqm_ci
+    from privnav.suite import mirror_check
+
+    results = {d: read_json(d, f"suite_{suite}.json") for d in run_dirs}
+    results = {d: r for d, r in results.items() if r}
+    if not results:
+        return []
+    names = [c["name"] for c in next(iter(results.values()))["conditions"]]
+    groups: dict[tuple[str, int], list[Path]] = {}
+    for d in results:
+        key = (
+            read_json(d, "training.json").get("hash", "?"),
+            read_json(d, "training.json").get("total_steps", 0),
+        )
+        groups.setdefault(key, []).append(d)
+    mirror = mirror_check(sorted({spec for spec, _ in groups}))
+    lines = [
+        f"## Evaluation suite `{suite}`",
+        "",
+        "Success rate (thesis criterion: a lap, max |cte| <= 0.2 m, no collision) per condition, "
+        "all seeds' attempts pooled, with a 95 % bootstrap interval over seeds; `IQM` is the "
+        "interquartile mean of the per-seed rates [95 % CI]. `wheels` is the second lane "
+        "criterion (every wheel inside the tape). `mirror-blind` is the fraction of training-room "
+        "frames whose hash equals their mirror image's (1.00: the hash cannot tell a left turn "
+        "from a right one).",
+        "",
+        "| hash | steps | seeds | mirror-blind | " + " | ".join(names) + " |",
+        "|---|---:|---:|---:|" + "---|" * len(names),
+    ]
+    detail = [
+        "| hash | condition | success [95 % CI] | IQM over seeds [95 % CI] | wheels inside [95 % CI] | laps | coverage |",
+        "|---|---|---|---|---|---:|---:|",
+    ]
+    for (spec, steps), dirs in sorted(groups.items()):
+        cells = []
+        for i, name in enumerate(names):
+            attempts = [(d, a) for d in dirs for a in results[d]["conditions"][i]["attempts"]]
+            seeds = [str(d) for d, _ in attempts]
+            ok = [float(a["success"]) for _, a in attempts]
+            wheels = [float(a["wheels_inside"]) for _, a in attempts]
+            pooled = bootstrap_ci(ok, seeds if len(dirs) > 1 else None)
+            per_seed = [results[d]["conditions"][i]["success"]["estimate"] for d in dirs]
+            cells.append(f"{pooled}")
+            detail.append(
+                f"| `{spec}` | {name} | {pooled} | {iqm_ci(per_seed)} | "
+                f"{bootstrap_ci(wheels, seeds if len(dirs) > 1 else None)} | "
+                f"{sum(a['end'] == 'lap' for _, a in attempts)}/{len(attempts)} | "
+                f"{np.mean([a['coverage'] for _, a in attempts]):.2f} |"
+            )
+        lines.append(
+            f"| `{spec}` | {steps} | {len(dirs)} | {mirror[spec]:.2f} | " + " | ".join(cells) + " |"
+        )
+    lines += ["", "### Per hash and condition", "", *detail, "", "### Per run", ""]
+    lines += [
+        "| run | " + " | ".join(names) + " | wall (min) |",
+        "|---|" + "---:|" * (len(names) + 1),
+    ]
+    for d, r in results.items():
+        rates = [f"{c['success']['estimate']:.2f}" for c in r["conditions"]]
+        lines.append(f"| {d.name} | " + " | ".join(rates) + f" | {r['wall_time_s'] / 60:.1f} |")
+    lines.append("")
+    lines += [f"![{d.name}]({d.name}/suite_{suite}.png)" for d in results]
+    return lines
+
+
+def write_report(
+    root: Path,
+    run_dirs: list[Path],
+    privacy: str | Path | None = None,
+    suite: str | None = None,
+) -> Path:
     """Write ``root/report.md`` with the table, reward/length curves, positions and validations.
 
     Args:
         privacy: a ``privacy.json``; adds the privacy-utility plot (attack SSIM and AUC against
             navigation coverage, one point per hash).
+        suite: an evaluation suite the runs went through (``suite_<name>.json``); adds its
+            per-hash and per-run tables.
     """
     from privnav.plots import positions_figure, training_curves_figure
     from privnav.sim import map_geometry
@@ -137,6 +215,8 @@ def write_report(root: Path, run_dirs: list[Path], privacy: str | Path | None = 
         for d in run_dirs
         if (d / "validation.png").exists()
     ]
+    if suite is not None:
+        lines += ["", *suite_tables(run_dirs, suite)]
     if privacy is not None:
         from privnav.plots import privacy_utility_figure
 

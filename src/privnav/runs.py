@@ -64,6 +64,9 @@ def versions() -> str:
         f"mujoco {mujoco.__version__}",
         f"stable-baselines3 {stable_baselines3.__version__}",
         f"torch {torch.__version__}",
+        # PPO's floats (and so its episodes) depend on the CPU kernels torch picks: runs
+        # reproduce on one kind of machine, not across CPUs with different vector units
+        f"torch cpu capability {torch.backends.cpu.get_cpu_capability()}",
         f"platform {platform.platform()}",
     ]
     root = Path(__file__).resolve().parents[2]

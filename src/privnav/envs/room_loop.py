@@ -89,7 +89,8 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
 
     ## Starting State
     A random point of the loop (arc-length fraction uniform in [0, 1)), heading ±5° and offset
-    ±5 cm; ``reset(options={"start": s})`` starts exactly on the centreline at fraction ``s``.
+    ±5 cm; ``reset(options={"start": s})`` starts exactly on the centreline at fraction ``s``
+    (``lateral_m`` and ``heading_deg`` add an exact offset).
 
     ## Episode End
     Terminated when ``|cte| > max_cte_m`` or the car touches a wall or furniture; truncated after
@@ -128,11 +129,7 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         self.hash: ImageHash = make_hash(hash)
         self.render_mode = render_mode
         self.debug_view = debug_view
-        self.scene_config: SceneConfig = self.config.scene_config()
-        self.sim = RoomSim(self.scene_config)
-        self.track = self.sim.track
-        self.car = BicycleModel(self.scene_config.car)
-        self.dt_s = 1.0 / self.scene_config.camera.fps
+        self._use_room(self._first_room())
         self._reward = REWARDS[self.config.reward]
         cam = self.scene_config.camera
         self.observation_space = self.hash.observation_space(cam.height_px, cam.width_px)  # type: ignore[assignment]
@@ -144,6 +141,18 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         self._progress_m = 0.0
         self._steps = 0
         self._trail: deque[tuple[float, float]] = deque(maxlen=self.config.trail_length)
+
+    # -- the room ---------------------------------------------------------------------------
+    def _first_room(self) -> SceneConfig:
+        return self.config.scene_config()
+
+    def _use_room(self, scene: SceneConfig, sim: RoomSim | None = None) -> None:
+        """Drive in ``scene`` from now on (its compiled ``sim`` if one is at hand)."""
+        self.scene_config = scene
+        self.sim = sim or RoomSim(scene)
+        self.track = self.sim.track
+        self.car = BicycleModel(scene.car)
+        self.dt_s = 1.0 / scene.camera.fps
 
     # -- the camera: the only place raw pixels exist --------------------------------------------
     def _observe(self) -> NDArray[np.uint8]:
@@ -165,10 +174,14 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
     ) -> tuple[NDArray[np.uint8], dict[str, Any]]:
         super().reset(seed=seed)
         options = dict(options or {})
+        self._reset_room(options)
         start = options.pop("start", None)
+        lateral_m = float(options.pop("lateral_m", 0.0))
+        heading_deg = float(options.pop("heading_deg", 0.0))
         if options:
             raise ValueError(
-                f"RoomLoopEnv.reset: unknown option(s) {sorted(options)}; valid: ['start']"
+                f"{type(self).__name__}.reset: unknown option(s) {sorted(options)}; valid: "
+                f"{sorted(self.reset_options)}"
             )
         if start is None:
             fraction = float(self.np_random.uniform(0.0, 1.0))
@@ -184,7 +197,7 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
                 raise ValueError(
                     f"RoomLoopEnv.reset: options['start'] must be in [0, 1); got {start!r}"
                 )
-            fraction, offset, heading_noise = float(start), 0.0, 0.0
+            fraction, offset, heading_noise = float(start), lateral_m, math.radians(heading_deg)
         x, y, heading = self.track.pose_at(fraction * self.track.length_m, offset)
         self._state = CarState(x, y, heading + heading_noise)
         self.sim.set_car_pose(x, y, self._state.yaw_rad)
@@ -194,7 +207,15 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         self._steps = 0
         self._trail.clear()
         self._trail.append((x, y))
+        self.sim.set_time(0.0)
         return self._observe(), self._info(projection.cte_m, "none", 0.0)
+
+    reset_options = frozenset({"start", "lateral_m", "heading_deg"})
+    """``start``: arc-length fraction in [0, 1) (else a random start with the configured noise);
+    ``lateral_m`` / ``heading_deg``: an exact offset from that centreline point."""
+
+    def _reset_room(self, options: dict[str, Any]) -> None:
+        """Choose the room of the next episode (one room here; see ``RandomRoomsEnv``)."""
 
     def step(
         self, action: NDArray[np.float32]
@@ -203,6 +224,7 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         # act and simulate
         self._state = self.car.step(self._state, steering, throttle, self.dt_s)
         state = self._state
+        self.sim.set_time((self._steps + 1) * self.dt_s)  # people walking beside the lane
         self.sim.set_car_pose(state.x_m, state.y_m, state.yaw_rad)
         touching = self.sim.touching()
         hit = touching[0] if touching else "none"

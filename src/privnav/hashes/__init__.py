@@ -21,6 +21,7 @@ from privnav.config import from_mapping
 from privnav.hashes.base import ImageHash, RawImage, rgb_to_grey, to_grey, to_grey_batch
 from privnav.hashes.histogram import HistogramHash, TiledHash, region_slices
 from privnav.hashes.random_features import RandomCirclesHash, RandomLinesHash
+from privnav.hashes.symmetry import mirror_identical_fraction
 from privnav.hashes.tiled import HLineHash, HVLineHash, PatchHash, VLineHash
 
 __all__ = [
@@ -37,6 +38,7 @@ __all__ = [
     "TiledHash",
     "VLineHash",
     "make_hash",
+    "mirror_identical_fraction",
     "region_slices",
     "rgb_to_grey",
     "to_grey",

@@ -1,0 +1,114 @@
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from privnav.envs import RANDOM_ROOMS_ID, RoomLoopConfig
+from privnav.sim import Track, TrackConfig, make_scene
+from privnav.sim.layout import WALKER_LANE_GAP_M
+from privnav.sim.rooms import SPLIT_OFFSETS, random_scene, room_ids, split_of
+from privnav.sim.world import RoomSim
+
+SMALL = {"camera": {"height_px": 48, "width_px": 64}}
+
+
+def test_room_splits_are_disjoint_and_each_room_is_its_own():
+    ids = {split: set(room_ids(split, 500)) for split in SPLIT_OFFSETS}  # type: ignore[arg-type]
+    assert not ids["train"] & ids["val"] and not ids["train"] & ids["test"]
+    assert not ids["val"] & ids["test"]
+    assert all(split_of(r) == split for split, rs in ids.items() for r in rs)
+    scenes = [random_scene(r) for r in (*room_ids("train", 3), *room_ids("test", 3))]
+    assert len({repr(s) for s in scenes}) == 6  # every room differs...
+    assert random_scene(room_ids("test", 1)[0]) == scenes[3]  # ...and is the same every time
+    with pytest.raises(ValueError, match="unknown split 'holdout'"):
+        room_ids("holdout", 3)  # type: ignore[arg-type]
+
+
+def test_random_rooms_vary_what_the_distribution_says_and_stay_drivable():
+    scenes = [random_scene(r) for r in room_ids("train", 12)]
+    assert {s.track.clockwise for s in scenes} == {True, False}
+    widths = [s.track.lane_width_m for s in scenes]
+    assert 0.5 <= min(widths) < max(widths) <= 0.75
+    assert (
+        len({s.tape_edge_rgb for s in scenes}) > 3 and len({s.light.ambient for s in scenes}) == 12
+    )
+    assert min(s.obstacle_clearance_m for s in scenes) < 0.08  # furniture close to the tape
+    for scene in scenes:
+        track = Track(scene.track)
+        assert 1 / np.max(np.abs(track.curvature)) >= 0.8
+        assert np.max(np.abs(track.points[:, 0])) <= scene.room_x_m / 2 - 0.7
+
+
+def test_the_clockwise_loop_really_turns_the_other_way():
+    anti = Track(TrackConfig())
+    clock = Track(TrackConfig(clockwise=True))
+    ds = anti.config.spacing_m
+    assert math.isclose(float(np.sum(anti.curvature) * ds), 2 * math.pi, rel_tol=0.02)
+    assert math.isclose(float(np.sum(clock.curvature) * ds), -2 * math.pi, rel_tol=0.02)
+    assert math.isclose(anti.length_m, clock.length_m, rel_tol=1e-6)
+    np.testing.assert_allclose(anti.points[0], clock.points[0], atol=1e-9)  # same start point
+    right_anti = float(np.mean(anti.curvature < 0))
+    right_clock = float(np.mean(clock.curvature > 0))  # left turns of the clockwise loop
+    assert right_anti < 0.3 and math.isclose(right_anti, right_clock, abs_tol=0.01)
+
+
+def test_walkers_walk_beside_the_lane_and_touching_one_is_a_collision():
+    scene = make_scene("default", {"walkers": 3, **SMALL})
+    sim = RoomSim(scene)
+    for t in np.linspace(0, 20, 41):
+        sim.set_time(float(t))
+        for x, y in sim.walker_positions():
+            assert (
+                abs(sim.track.project(x, y).cte_m)
+                >= sim.track.half_width_m + WALKER_LANE_GAP_M - 0.02
+            )
+    sim.set_time(3.0)
+    sim.set_car_pose(*sim.track.pose_at(0.0))
+    before = sim.walker_positions()
+    x, y = before[0]
+    sim.set_car_pose(x, y, 0.0)
+    assert "walker_0" in sim.touching()
+    sim.set_time(4.0)
+    sim.set_car_pose(*sim.track.pose_at(0.0))
+    assert sim.walker_positions()[0] != before[0]  # they move
+    sim.close()
+
+
+def test_random_rooms_env_draws_a_room_per_episode_and_takes_one_by_id():
+    env = gym.make(RANDOM_ROOMS_ID, hash="hline", rooms="val", n_rooms=3, scene=SMALL)
+    seen = set()
+    for seed in range(8):
+        _, info = env.reset(seed=seed)
+        seen.add(info["room"])
+    assert seen <= set(room_ids("val", 3)) and len(seen) > 1
+    _, info = env.reset(options={"room": room_ids("val", 3)[2], "start": 0.5})
+    assert info["room"] == room_ids("val", 3)[2]
+    with pytest.raises(ValueError, match="not one of the 3 val rooms"):
+        env.reset(options={"room": room_ids("test", 1)[0]})
+    env.close()
+
+
+def test_every_suite_condition_renders_differently_from_the_training_room():
+    from privnav.suite import SUITES, condition_env
+
+    config = RoomLoopConfig(scene=SMALL)
+    frames = {}
+    for condition in SUITES["quick"]:
+        env = condition_env(condition, "hline", config, debug_view=True)
+        room = env.unwrapped
+        options = [{"start": k / 8} for k in range(8)]
+        if condition.rooms is not None:
+            options = [{**o, "room": room.room_ids[0]} for o in options]  # type: ignore[attr-defined]
+        shots = []
+        for option in options:
+            env.reset(options=option)
+            env.step(np.array([0.0, 0.5], np.float32))  # walkers move on each step
+            shots.append(room.debug_camera_frame().copy())  # type: ignore[attr-defined]
+        frames[condition.name] = np.stack(shots)
+        env.close()
+    reference = frames.pop("training room")
+    for name, shots in frames.items():
+        assert not np.array_equal(shots, reference), name
