@@ -34,7 +34,13 @@ N_STARTS = 8
 MAX_STEPS = 1500
 """Time limit of one validation attempt [steps] (100 s at 15 Hz)."""
 
-EndReason = Literal["lap", "off-track", "collision", "time-limit"]
+STALL_STEPS = 150
+"""An attempt that gains less than :data:`STALL_PROGRESS` of the loop in this many steps (10 s)
+has stopped: with a deterministic policy and a still scene its observation, and so its action,
+never change again, so it is ended as ``stalled`` instead of idling to the time limit."""
+STALL_PROGRESS = 0.005
+
+EndReason = Literal["lap", "off-track", "collision", "time-limit", "stalled"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -122,8 +128,15 @@ def drive_attempt(
     policy: Policy,
     options: dict[str, Any],
     track_wheels: bool = False,
+    stall_steps: int | None = None,
 ) -> Drive:
-    """Reset ``env`` with ``options`` and let ``policy`` drive one lap (or until it fails)."""
+    """Reset ``env`` with ``options`` and let ``policy`` drive one lap (or until it fails).
+
+    Args:
+        track_wheels: also record the largest distance of any wheel from the centreline.
+        stall_steps: end as ``stalled`` when the car gains less than :data:`STALL_PROGRESS` of the
+            loop in this many steps (None: run to the time limit, as the thesis evaluation).
+    """
     obs, info = env.reset(options=options)
     on_reset = getattr(policy, "on_reset", None)
     if on_reset is not None:  # a privileged policy that needs this episode's room
@@ -136,10 +149,12 @@ def drive_attempt(
         max_wheel = 0.0
     end: EndReason = "time-limit"
     steps = 0
+    progress_marks: list[float] = []
     while True:
         obs, _, terminated, truncated, info = env.step(policy(obs, info))
         steps += 1
         path.append(info["pos"])
+        progress_marks.append(info["progress"])
         max_cte = max(max_cte, abs(info["cte"]))
         best_progress = max(best_progress, info["progress"])
         if track_wheels:
@@ -156,6 +171,13 @@ def drive_attempt(
             end = "off-track"
             break
         if truncated:
+            break
+        if (
+            stall_steps is not None
+            and steps > stall_steps
+            and progress_marks[-1] - progress_marks[-1 - stall_steps] < STALL_PROGRESS
+        ):
+            end = "stalled"
             break
     return Drive(
         end=end,

@@ -8,6 +8,7 @@ bright light; four people walking beside the lane. Every attempt starts at an ev
 point with the training start noise (seeded), and is scored by the thesis criterion (a lap,
 max |cte| <= 0.2 m, no collision) and by a second lane criterion (a lap, no collision, every
 wheel inside the tape throughout). Rates carry 95 % bootstrap intervals, resampling rooms.
+An attempt whose car has stopped (under 0.5 % of the loop in 10 s) ends there as ``stalled``.
 """
 
 from __future__ import annotations
@@ -24,7 +25,14 @@ import numpy as np
 
 from privnav.config import merge, to_mapping
 from privnav.envs import RANDOM_ROOMS_ID, ROOM_LOOP_ID, RoomLoopConfig
-from privnav.evaluate import MAX_STEPS, SUCCESS_CTE_M, Drive, Policy, drive_attempt
+from privnav.evaluate import (
+    MAX_STEPS,
+    STALL_STEPS,
+    SUCCESS_CTE_M,
+    Drive,
+    Policy,
+    drive_attempt,
+)
 from privnav.stats import bootstrap_ci
 
 logger = logging.getLogger(__name__)
@@ -192,7 +200,9 @@ def evaluate_suite_policy(
                     )
                     if room is not None:
                         options["room"] = room
-                    drive = drive_attempt(env, policy, options, track_wheels=True)
+                    drive = drive_attempt(
+                        env, policy, options, track_wheels=True, stall_steps=STALL_STEPS
+                    )
                     half = room_env.track.half_width_m  # type: ignore[attr-defined]
                     attempts.append(_attempt_json(room or 0, options["start"], drive, half))
         finally:
