@@ -127,6 +127,8 @@ def cmd_privacy_dataset(args: argparse.Namespace) -> None:
         seed=args.seed,
         height_px=args.height,
         width_px=args.width,
+        camera_height_m=args.camera_height,
+        camera_tilt_deg=args.camera_tilt,
     )
     out = generate_dataset(args.out, config, progress=not args.no_progress)
     print(f"wrote {out}/{{train,val,test}}.npz and metadata.json (raw frames: for attacks only)")
@@ -141,7 +143,6 @@ def cmd_privacy_run(args: argparse.Namespace) -> None:
         hashes=tuple(args.hash) if args.hash else DEFAULT_HASHES,
         seeds=tuple(int(s) for s in args.seeds.split(",")),
         config=AttackConfig(epochs=args.epochs, detector_epochs=args.detector_epochs),
-        same_room=not args.no_same_room,
     )
     print((Path(args.out) / "privacy.md").read_text())
     print(
@@ -169,7 +170,16 @@ def build_parser() -> argparse.ArgumentParser:
     from privnav.train_config import TrainConfig
 
     train_defaults = _defaults(TrainConfig, "hash", "total_steps", "seed")
-    dataset = _defaults(DatasetConfig, "rooms", "frames_per_room", "seed", "height_px", "width_px")
+    dataset = _defaults(
+        DatasetConfig,
+        "rooms",
+        "frames_per_room",
+        "seed",
+        "height_px",
+        "width_px",
+        "camera_height_m",
+        "camera_tilt_deg",
+    )
     attack = _defaults(AttackConfig, "epochs", "detector_epochs")
 
     parser = argparse.ArgumentParser(
@@ -321,6 +331,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--width", type=int, default=dataset["width_px"], help="frame width (default: %(default)s)"
     )
+    p.add_argument(
+        "--camera-height",
+        type=float,
+        default=dataset["camera_height_m"],
+        help="lens height in m; ~1.3 is chest height, where faces come into view (default: %(default)s)",
+    )
+    p.add_argument(
+        "--camera-tilt",
+        type=float,
+        default=dataset["camera_tilt_deg"],
+        help="downward pitch in degrees (default: %(default)s)",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_privacy_dataset)
     p = psub.add_parser("run", help="attack every hash; write privacy.json and privacy.md")
@@ -330,7 +352,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--hash",
         action="append",
         default=None,
-        help="hash spec to attack (repeatable; default: the six thesis hashes and random-lines:lines=256)",
+        help="hash spec to attack (repeatable; default: the six thesis hashes, random lines and circles)",
     )
     p.add_argument("--seeds", default="0,1,2", help="attack seeds (default: %(default)s)")
     p.add_argument(
@@ -345,7 +367,6 @@ def build_parser() -> argparse.ArgumentParser:
         default=attack["detector_epochs"],
         help="epochs of each person detector (default: %(default)s)",
     )
-    p.add_argument("--no-same-room", action="store_true", help="skip the same-room attacker")
     p.set_defaults(func=cmd_privacy_run)
 
     p = sub.add_parser("report", help="(re)write report.md of an experiment folder")

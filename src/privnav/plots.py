@@ -235,22 +235,28 @@ def frames_and_hashes_figure(
 
 
 def privacy_utility_figure(
-    points: Sequence[Mapping[str, Any]], no_information_ssim: float
+    points: Sequence[Mapping[str, Any]], no_information_psnr: float, room_chance: float
 ) -> Figure:
-    """Attack SSIM and person-detection AUC against navigation coverage, one point per hash.
+    """What attacks recover (inversion PSNR, room re-identification, paired person AUC) against
+    navigation coverage, one point per hash.
 
     Args:
-        points: dicts with ``hash``, ``ssim``, ``auc``, ``coverage`` (see
-            :func:`privnav.report.privacy_utility_points`).
-        no_information_ssim: SSIM of the mean-image baseline, drawn as a reference line.
+        points: dicts with ``hash``, ``psnr``, ``reid``, ``paired_auc``, ``coverage`` (see
+            :func:`privnav.report.privacy_utility_points`); None marks a failed attack.
+        no_information_psnr: PSNR of the training mean image, drawn as a reference line.
+        room_chance: re-identification by chance (1 / test rooms).
     """
-    fig = Figure(figsize=(10, 4.2), layout="constrained")
-    ax_ssim, ax_auc = fig.subplots(1, 2)
-    for ax, key, reference, label in (
-        (ax_ssim, "ssim", no_information_ssim, "attack SSIM on unseen rooms"),
-        (ax_auc, "auc", 0.5, "person-in-view AUC on unseen rooms"),
-    ):
+    fig = Figure(figsize=(13, 4.2), layout="constrained")
+    axes = fig.subplots(1, 3)
+    panels = (
+        ("psnr", no_information_psnr, "inversion PSNR (dB), strongest attack"),
+        ("reid", room_chance, "room re-identification top-1"),
+        ("paired_auc", 0.5, "paired person AUC"),
+    )
+    for ax, (key, reference, label) in zip(axes, panels, strict=True):
         for p in points:
+            if p[key] is None:
+                continue
             ax.scatter(p["coverage"], p[key], s=40)
             ax.annotate(
                 str(p["hash"]).split(",segment")[0],
@@ -259,7 +265,7 @@ def privacy_utility_figure(
                 xytext=(3, 3),
                 textcoords="offset points",
             )
-        ax.axhline(reference, color="0.5", ls="--", lw=1, label="no information")
+        ax.axhline(reference, color="0.5", ls="--", lw=1, label="no information / chance")
         ax.set_xlabel("navigation: mean coverage of the loop")
         ax.set_ylabel(label)
         ax.set_xlim(-0.05, 1.05)

@@ -14,6 +14,10 @@ FINAL_EPISODES = 20
 """Episodes averaged for the "final mean reward" column."""
 
 
+def _num(value: float | None) -> str:
+    return "failed" if value is None else f"{value:.2f}"
+
+
 def final_mean_reward(run_dir: Path, episodes: int = FINAL_EPISODES) -> float:
     """Mean reward of the last ``episodes`` training episodes (NaN if none)."""
     rewards = read_episodes(run_dir)["reward"]
@@ -39,8 +43,12 @@ def _run_row(run_dir: Path) -> dict[str, Any]:
 def privacy_utility_points(privacy: dict[str, Any], run_dirs: list[Path]) -> list[dict[str, Any]]:
     """Join a privacy table with navigation results by hash spec: one point per hash that has both.
 
-    When a hash was trained several times (seeds, longer follow-ups) the best coverage counts.
+    Privacy per hash: the strongest inversion attack's PSNR, room re-identification top-1 and
+    the paired person AUC (None where that attack failed). When a hash was trained several
+    times (seeds, longer follow-ups) the best coverage counts.
     """
+    from privnav.privacy.measure import strongest
+
     navigation: dict[str, dict[str, Any]] = {}
     for run_dir in run_dirs:
         row = _run_row(run_dir)
@@ -51,17 +59,23 @@ def privacy_utility_points(privacy: dict[str, Any], run_dirs: list[Path]) -> lis
     points = []
     for result in privacy["results"]:
         nav = navigation.get(result["spec"])
-        if nav is not None:
-            points.append(
-                {
-                    "hash": result["spec"],
-                    "ssim": result["ssim"]["mean"],
-                    "auc": result["auc"]["mean"],
-                    "coverage": nav["coverage"],
-                    "success": nav["success"],
-                    "run": nav["run"],
-                }
-            )
+        if nav is None:
+            continue
+        attack = strongest(result)
+        people = result["people"]
+        points.append(
+            {
+                "hash": result["spec"],
+                "psnr": attack["psnr"]["estimate"] if attack else None,
+                "reid": result["reidentification"]["room_top1"]["estimate"],
+                "paired_auc": people["paired_auc"]["estimate"]
+                if people["status"] == "ok"
+                else None,
+                "coverage": nav["coverage"],
+                "success": nav["success"],
+                "run": nav["run"],
+            }
+        )
     return points
 
 
@@ -222,7 +236,10 @@ def write_report(
 
         table = json.loads(Path(privacy).read_text())
         points = privacy_utility_points(table, run_dirs)
-        fig = privacy_utility_figure(points, table["mean_image_baseline"]["ssim"])
+        references = table["references"]
+        fig = privacy_utility_figure(
+            points, references["mean_image"]["psnr"]["estimate"], references["room_chance"]
+        )
         fig.savefig(figures / "privacy_utility.png", dpi=110)
         lines += [
             "",
@@ -232,11 +249,12 @@ def write_report(
             "",
         ]
         lines += [
-            "| hash | attack SSIM | person AUC | navigation coverage | success |",
-            "|---|---:|---:|---:|---|",
+            "| hash | inversion PSNR (dB) | room re-id top-1 | paired person AUC | navigation coverage | success |",
+            "|---|---:|---:|---:|---:|---|",
         ]
         lines += [
-            f"| `{p['hash']}` | {p['ssim']:.3f} | {p['auc']:.3f} | {p['coverage']:.2f} | {'yes' if p['success'] else 'no'} |"
+            f"| `{p['hash']}` | {_num(p['psnr'])} | {_num(p['reid'])} | {_num(p['paired_auc'])} | "
+            f"{p['coverage']:.2f} | {'yes' if p['success'] else 'no'} |"
             for p in points
         ]
     (root / "results.json").write_text(json.dumps(rows, indent=2, default=float) + "\n")

@@ -9,7 +9,7 @@ implemented here in numpy and tested against known cases.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -96,6 +96,36 @@ def bootstrap_ci(
     return Interval(float(x.mean()), float(low), float(high))
 
 
+def bootstrap_statistic(
+    statistic: Callable[[NDArray[np.int64]], float],
+    groups: Sequence[Any] | NDArray[Any],
+    confidence: float = 0.95,
+    n_boot: int = 1000,
+    seed: int = 0,
+) -> Interval:
+    """Any statistic of the items (given their indices), with whole groups resampled.
+
+    For numbers that are not means, such as an AUC over the test rooms: each resample draws
+    rooms with replacement and recomputes ``statistic`` on all their items (resamples where it
+    cannot be computed, e.g. one class only, are skipped).
+    """
+    labels = np.asarray(groups)
+    members = [np.flatnonzero(labels == g) for g in np.unique(labels)]
+    rng = np.random.default_rng(seed)
+    values = []
+    for _ in range(n_boot):
+        picks = rng.integers(len(members), size=len(members))
+        try:
+            values.append(statistic(np.concatenate([members[i] for i in picks])))
+        except ValueError:
+            continue
+    if not values:
+        raise ValueError("bootstrap_statistic: no resample could be scored")
+    tail = 100 * (1 - confidence) / 2
+    low, high = np.percentile(values, [tail, 100 - tail])
+    return Interval(statistic(np.arange(len(labels))), float(low), float(high))
+
+
 def iqm_ci(
     per_seed: ArrayLike, confidence: float = 0.95, n_boot: int = 5000, seed: int = 0
 ) -> Interval:
@@ -110,4 +140,4 @@ def iqm_ci(
     return Interval(iqm(x), float(low), float(high))
 
 
-__all__ = ["Interval", "bootstrap_ci", "iqm", "iqm_ci"]
+__all__ = ["Interval", "bootstrap_ci", "bootstrap_statistic", "iqm", "iqm_ci"]

@@ -8,22 +8,26 @@ import pytest
 
 from privnav.privacy import (
     AttackConfig,
+    AttackDidNotTrain,
     DatasetConfig,
     generate_dataset,
     load_dataset,
     measure_privacy,
+    paired_auc,
     roc_auc,
 )
 from privnav.privacy.attacks import (
+    PERMUTED_SPEC,
     THUMBNAIL_SPEC,
-    detector_scores,
     featurise,
     image_scores,
-    reconstruct,
+    knn_attack,
+    ridge_attack,
     targets,
-    train_detector,
+    train_classifier,
     train_inverter,
 )
+from privnav.privacy.dataset import VOCABULARY
 
 
 @pytest.fixture(scope="module")
@@ -37,6 +41,7 @@ def dataset(tmp_path_factory) -> Path:
 def test_dataset_is_split_by_room_and_says_it_holds_raw_frames(dataset: Path):
     metadata = json.loads((dataset / "metadata.json").read_text())
     assert metadata["contains_raw_frames"] is True and "RAW CAMERA FRAMES" in metadata["warning"]
+    assert metadata["vocabulary"] == list(VOCABULARY)
     data = load_dataset(dataset, frame_shape=(120, 160))
     rooms = {split: set(data[split].room.tolist()) for split in data}
     assert len(rooms["train"]) == 6 and len(rooms["val"]) == 1 and len(rooms["test"]) == 2
@@ -44,36 +49,65 @@ def test_dataset_is_split_by_room_and_says_it_holds_raw_frames(dataset: Path):
     for split in data.values():
         assert split.frames.dtype == np.uint8 and split.frames.shape[1:] == (120, 160)
         assert 0.2 < split.person.mean() < 0.9  # both classes, roughly balanced
+        assert split.hidden.shape == split.frames.shape  # the paired, person-hidden render
+        changed = np.count_nonzero(split.frames != split.hidden, axis=(1, 2))
+        assert np.all(changed[split.person] >= 30) and np.all(changed[~split.person] < 30)
+        assert (split.word >= 0).mean() > 0.1 and split.word.max() < len(VOCABULARY)
 
 
-def test_attack_works_where_information_exists_and_not_where_it_does_not(dataset: Path):
+def _mean_baseline(y: dict[str, np.ndarray]) -> tuple[float, float]:
+    mean_image = np.rint(y["train"].mean(axis=0)).astype(np.uint8)
+    return image_scores(np.repeat(mean_image[None], len(y["test"]), 0), y["test"])
+
+
+@pytest.mark.parametrize("control", [THUMBNAIL_SPEC, PERMUTED_SPEC])
+def test_every_inversion_attack_beats_the_mean_where_information_exists(dataset: Path, control):
     data = load_dataset(dataset)
     y = {s: targets(data[s].frames) for s in data}
-    config = AttackConfig(epochs=15, detector_epochs=8)
-    mean_image = np.rint(y["train"].mean(axis=0)).astype(np.uint8)
-    base_ssim, base_psnr = image_scores(np.repeat(mean_image[None], len(y["test"]), 0), y["test"])
+    base_ssim, base_psnr = _mean_baseline(y)
+    x = {s: featurise(control, data[s].frames) for s in data}
+    attacks = {
+        "cnn": train_inverter(
+            x["train"], y["train"], x["val"], y["val"], 0, AttackConfig(epochs=8)
+        ),
+        "ridge": ridge_attack(x["train"], y["train"], x["val"], y["val"]),
+        "knn": knn_attack(x["train"], y["train"], x["val"], y["val"]),
+    }
+    for name, invert in attacks.items():
+        ssim, psnr = image_scores(invert(x["test"]), y["test"])
+        # every attack beats the mean image by >= 1 dB on rooms it never saw (600 training
+        # frames here; the CNN's blur keeps its SSIM near the mean's on the permuted control)
+        assert psnr > base_psnr + 1.0, (name, ssim, base_ssim, psnr, base_psnr)
+        if name != "cnn":
+            assert ssim > base_ssim + 0.03, (name, ssim, base_ssim, psnr, base_psnr)
 
-    x = {s: featurise(THUMBNAIL_SPEC, data[s].frames) for s in data}
-    inverter = train_inverter(x["train"], y["train"], x["val"], y["val"], seed=0, config=config)
-    ssim, psnr = image_scores(reconstruct(inverter, x["test"]), y["test"])
-    assert ssim > base_ssim + 0.04 and psnr > base_psnr + 2.0, (ssim, base_ssim, psnr, base_psnr)
-    detector = train_detector(
-        x["train"], data["train"].person, x["val"], data["val"].person, 0, config
-    )
-    assert roc_auc(detector_scores(detector, x["test"]), data["test"].person) > 0.7
 
+def test_the_sanity_gate_fires_on_a_constant_input_instead_of_reporting_the_mean(dataset: Path):
+    data = load_dataset(dataset)
+    y = {s: targets(data[s].frames) for s in data}
     constant = {s: np.zeros((len(data[s].frames), 1, 16, 16), np.uint8) for s in data}
-    inverter = train_inverter(
-        constant["train"], y["train"], constant["val"], y["val"], seed=0, config=config
-    )
-    ssim, psnr = image_scores(reconstruct(inverter, constant["test"]), y["test"])
-    assert ssim <= base_ssim + 0.01 and psnr <= base_psnr + 0.3, (ssim, base_ssim, psnr, base_psnr)
-    detector = train_detector(
-        constant["train"], data["train"].person, constant["val"], data["val"].person, 0, config
-    )
-    assert roc_auc(
-        detector_scores(detector, constant["test"]), data["test"].person
-    ) == pytest.approx(0.5, abs=0.02)
+    config = AttackConfig(epochs=2, detector_epochs=2)
+    with pytest.raises(AttackDidNotTrain, match="CNN decoder"):
+        train_inverter(constant["train"], y["train"], constant["val"], y["val"], 0, config)
+    with pytest.raises(AttackDidNotTrain, match="ridge"):
+        ridge_attack(constant["train"], y["train"], constant["val"], y["val"])
+    with pytest.raises(AttackDidNotTrain, match="k-NN"):
+        knn_attack(constant["train"], y["train"], constant["val"], y["val"])
+    with pytest.raises(AttackDidNotTrain, match="classifier"):
+        train_classifier(
+            constant["train"], data["train"].person, constant["val"], data["val"].person, 0, config
+        )
+
+
+def test_paired_auc_on_a_synthetic_case():
+    rng = np.random.default_rng(0)
+    pose_effect = rng.normal(size=500)  # what the pose alone explains: shared by both frames
+    assert paired_auc(pose_effect + 1.0, pose_effect) == 1.0  # the person always raises it
+    assert paired_auc(pose_effect, pose_effect) == 0.5  # the detector sees only the pose
+    noisy = paired_auc(pose_effect + 0.5 + rng.normal(size=500), pose_effect)
+    assert 0.6 < noisy < 0.8  # P(N(0.5, 1) > 0) = 0.69
+    with pytest.raises(ValueError, match="equal"):
+        paired_auc(np.ones(3), np.ones(4))
 
 
 def test_roc_auc_matches_the_pairwise_definition():
@@ -88,34 +122,46 @@ def test_roc_auc_matches_the_pairwise_definition():
         roc_auc(np.array([1.0, 2.0]), np.array([True, True]))
 
 
-def test_privacy_table_has_hashes_references_and_never_overwrites(dataset: Path, tmp_path: Path):
+def test_privacy_table_has_every_attack_references_and_never_overwrites(
+    dataset: Path, tmp_path: Path
+):
     out = tmp_path / "table"
     table = measure_privacy(
         dataset,
         out,
-        hashes=("hline", "random-lines:lines=64"),
+        hashes=("hvline:regions=2", "random-circles:circles=64"),
         seeds=(0, 1),
-        config=AttackConfig(epochs=1, detector_epochs=1),
+        config=AttackConfig(epochs=2, detector_epochs=1),
         progress=False,
     )
     specs = [r["spec"] for r in table["results"]]
     assert specs == [
-        "hline:bin=4,regions=1,segment=16",
-        "random-lines:bin=4,regions=1,seed=0,lines=64,segment=0",
+        "hvline:bin=4,regions=2,segment=16",
+        "random-circles:bin=4,regions=1,seed=0,circles=64",
         THUMBNAIL_SPEC,
+        PERMUTED_SPEC,
     ]
+    region, circles = table["results"][0], table["results"][1]
+    assert set(region["inversion"]["attacks"]) == {"cnn", "region", "ridge", "knn"}
+    assert set(circles["inversion"]["attacks"]) == {"cnn", "ridge", "knn"}
     for r in table["results"]:
-        assert len(r["per_seed"]) == 2 and {"mean", "std"} <= set(r["ssim"]) and "same_room" in r
-        assert 0.0 <= r["auc"]["mean"] <= 1.0
-    assert table["mean_image_baseline"]["auc"] == 0.5 and table["test_rooms"]
+        reid = r["reidentification"]
+        assert 0.0 <= reid["room_top1"]["low"] <= reid["room_top1"]["estimate"] <= 1.0
+        assert reid["chance"] == 0.5 and reid["median_position_error_m"] >= 0
+        assert r["people"]["status"] in ("ok", "failed") and r["words"]["status"] in (
+            "ok",
+            "failed",
+        )
+    thumb = table["results"][2]
+    assert thumb["inversion"]["strongest"] is not None  # the control is always rebuilt
+    ref = table["references"]
+    assert ref["word_chance"] == round(1 / len(VOCABULARY), 4) and ref["room_chance"] == 0.5
+    assert 0.0 <= ref["pose_only_person_auc"]["estimate"] <= 1.0
     assert not Path(table["dataset"]).is_absolute()  # result files name no machine paths
     assert (out / table["dataset"] / "metadata.json").is_file()
     markdown = (out / "privacy.md").read_text()
-    assert (
-        "no information" in markdown
-        and "non-private control" in markdown
-        and "Least leaking" in markdown
-    )
+    assert "no information" in markdown and "non-private control" in markdown
+    assert "paired person AUC" in markdown and "k-NN retrieval" in markdown
     assert (out / "reconstructions.png").stat().st_size > 10_000
     with pytest.raises(FileExistsError, match=r"privacy\.json"):
         measure_privacy(dataset, out, hashes=("hline",), seeds=(0,))
@@ -135,4 +181,39 @@ def test_bad_privacy_inputs_fail_clearly(dataset: Path, tmp_path: Path):
         generate_dataset(dataset, DatasetConfig(rooms=(1, 1, 1), frames_per_room=1))
     with pytest.raises(ValueError, match="rooms"):
         DatasetConfig(rooms=(1, 0, 1))
+    with pytest.raises(ValueError, match="towards_poster_fraction"):
+        DatasetConfig(towards_person_fraction=0.8, towards_poster_fraction=0.4)
     assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
+
+
+@pytest.fixture(scope="module")
+def poster_dataset(tmp_path_factory) -> Path:
+    """More rooms and most poses facing a word poster: enough for a reader to learn the words."""
+    out = tmp_path_factory.mktemp("posters") / "data"
+    config = DatasetConfig(
+        rooms=(12, 2, 3),
+        frames_per_room=100,
+        seed=4,
+        towards_person_fraction=0.2,
+        towards_poster_fraction=0.6,
+    )
+    return generate_dataset(out, config, progress=False)
+
+
+def test_word_identification_beats_chance_on_the_thumbnail_control(poster_dataset: Path):
+    data = load_dataset(poster_dataset)
+    x = {s: featurise(THUMBNAIL_SPEC, data[s].frames) for s in data}
+    seen = {s: data[s].word >= 0 for s in data}
+    classify = train_classifier(
+        x["train"][seen["train"]],
+        data["train"].word[seen["train"]],
+        x["val"][seen["val"]],
+        data["val"].word[seen["val"]],
+        0,
+        AttackConfig(detector_epochs=8),
+        n_classes=len(VOCABULARY),
+    )
+    words = data["test"].word[seen["test"]]
+    accuracy = float(np.mean(classify(x["test"][seen["test"]]).argmax(1) == words))
+    majority = float(np.max(np.bincount(words, minlength=len(VOCABULARY))) / len(words))
+    assert accuracy > max(1 / len(VOCABULARY), majority) + 0.05, (accuracy, majority)

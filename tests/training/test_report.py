@@ -32,26 +32,28 @@ def test_privacy_utility_points_join_by_spec_and_keep_the_best_run(tmp_path: Pat
         _fake_run(tmp_path, "hline-150k-s0", "hline:bin=4,regions=1,segment=16", 0.9, False),
         _fake_run(tmp_path, "raw-s0", "none:height=64,width=64", 1.0, True),
     ]
+
+    def result(spec: str, psnr: float, reid: float, auc: float) -> dict:
+        return {
+            "spec": spec,
+            "inversion": {"strongest": "ridge", "attacks": {"ridge": {"psnr": {"estimate": psnr}}}},
+            "reidentification": {"room_top1": {"estimate": reid}},
+            "people": {"status": "ok", "paired_auc": {"estimate": auc}},
+        }
+
     privacy = {
         "results": [
-            {
-                "spec": "hline:bin=4,regions=1,segment=16",
-                "ssim": {"mean": 0.3},
-                "auc": {"mean": 0.7},
-            },
-            {
-                "spec": "vline:bin=4,regions=1,segment=16",
-                "ssim": {"mean": 0.2},
-                "auc": {"mean": 0.6},
-            },
+            result("hline:bin=4,regions=1,segment=16", 19.5, 0.9, 0.7),
+            result("vline:bin=4,regions=1,segment=16", 19.0, 0.8, 0.6),
         ]
     }
     points = privacy_utility_points(privacy, runs)
     assert points == [
         {
             "hash": "hline:bin=4,regions=1,segment=16",
-            "ssim": 0.3,
-            "auc": 0.7,
+            "psnr": 19.5,
+            "reid": 0.9,
+            "paired_auc": 0.7,
             "coverage": 0.9,
             "success": False,
             "run": "hline-150k-s0",

@@ -24,6 +24,13 @@ from privnav.sim.world import RoomSim
 SPLITS = ("train", "val", "test")
 VISIBLE_PIXELS = 30
 """A person counts as "in view" when hiding it changes at least this many pixels."""
+WORD_VISIBLE_PIXELS = 300
+"""A word poster counts as "in view" when it covers at least this many pixels (the whole poster
+at about 2.5 m, where its word is 6-10 pixels high)."""
+VOCABULARY = ("NO", "BANK", "HELLO", "SECRET", "PASSWORD", "MEDICATION")
+"""The words on the posters: private text a household would not want read (varied lengths)."""
+POSTERS_PER_ROOM = len(VOCABULARY)
+"""Every room shows every word once: the word in view cannot be guessed from the room."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -39,8 +46,14 @@ class DatasetConfig:
     width_px: int = 160
     off_track_fraction: float = 0.3
     """Share of poses anywhere in the free space of the room instead of on the lane."""
-    towards_person_fraction: float = 0.5
-    """Share of poses turned towards the person, so about half the frames show them."""
+    towards_person_fraction: float = 0.4
+    """Share of poses turned towards the person, so many frames show them."""
+    towards_poster_fraction: float = 0.3
+    """Share of poses turned towards a word poster, from 0.8-2.5 m away."""
+    camera_height_m: float = 0.16
+    """Lens height [m]: 0.16 is the car's; about 1.3 is a robot's chest, where faces are in view."""
+    camera_tilt_deg: float = 20.0
+    """Downward pitch of the camera [deg] (use ~0 at chest height)."""
 
     def __post_init__(self) -> None:
         if len(self.rooms) != 3 or any(r < 1 for r in self.rooms):
@@ -51,7 +64,12 @@ class DatasetConfig:
             raise ValueError(
                 f"DatasetConfig: frames_per_room must be >= 1; got {self.frames_per_room!r}"
             )
-        for key in ("off_track_fraction", "towards_person_fraction"):
+        if self.towards_person_fraction + self.towards_poster_fraction > 1.0:
+            raise ValueError(
+                "DatasetConfig: towards_person_fraction + towards_poster_fraction must be <= 1; got "
+                f"{self.towards_person_fraction} + {self.towards_poster_fraction}"
+            )
+        for key in ("off_track_fraction", "towards_person_fraction", "towards_poster_fraction"):
             if not 0.0 <= getattr(self, key) <= 1.0:
                 raise ValueError(
                     f"DatasetConfig: {key} must be in [0, 1]; got {getattr(self, key)!r}"
@@ -69,44 +87,85 @@ def random_room(room_seed: int, camera: CameraConfig) -> SceneConfig:
             (3, float(rng.uniform(0.1, 0.2)), float(rng.uniform(0, 2 * math.pi))),
         ),
     )
+    words = tuple(str(w) for w in rng.choice(VOCABULARY, POSTERS_PER_ROOM, replace=False))
     return SceneConfig(
         seed=room_seed,
         texture_richness=float(rng.uniform(0.3, 1.0)),
         n_obstacles=int(rng.integers(5, 12)),
         person=True,
+        word_posters=words,
         track=track,
         camera=camera,
     )
 
 
-def _poses(
-    sim: RoomSim, rng: np.random.Generator, n: int, config: DatasetConfig
-) -> list[tuple[float, float, float, bool]]:
+@dataclasses.dataclass(frozen=True)
+class Pose:
+    x_m: float
+    y_m: float
+    yaw_rad: float
+    on_track: bool
+    target: str
+    """What the pose was turned towards: "person", "poster" or "none" (the pose selection that
+    confounds "person in view")."""
+
+
+def _poses(sim: RoomSim, rng: np.random.Generator, n: int, config: DatasetConfig) -> list[Pose]:
     track, scene = sim.track, sim.scene
     person = person_pose(scene, track)
     person_s = track.project(*person).s_m
-    poses: list[tuple[float, float, float, bool]] = []
+    posters = [
+        sim.data.geom_xpos[sim.model.geom(f"poster_{i}").id][:2].copy()
+        for i in range(len(scene.word_posters))
+    ]
+    poses: list[Pose] = []
     while len(poses) < n:
         off_track = rng.random() < config.off_track_fraction
-        towards = rng.random() < config.towards_person_fraction
-        if off_track:
+        draw = rng.random()
+        target = (
+            "person"
+            if draw < config.towards_person_fraction
+            else "poster"
+            if draw < config.towards_person_fraction + config.towards_poster_fraction
+            else "none"
+        )
+        look_at = person if target == "person" else None
+        if target == "poster":
+            look_at = tuple(posters[int(rng.integers(len(posters)))])
+            angle = float(rng.uniform(-0.8, 0.8))  # in front of the wall, within ±45°
+            distance = float(rng.uniform(0.8, 2.5))
+            normal = -np.asarray(look_at) / max(float(np.linalg.norm(look_at)), 1e-9)
+            normal = np.array(
+                [
+                    normal[0] if abs(normal[0]) > abs(normal[1]) else 0.0,
+                    normal[1] if abs(normal[1]) >= abs(normal[0]) else 0.0,
+                ]
+            )
+            c, s_ = math.cos(angle), math.sin(angle)
+            direction = np.array([c * normal[0] - s_ * normal[1], s_ * normal[0] + c * normal[1]])
+            x, y = (np.asarray(look_at) + distance * direction).tolist()
+            yaw = 0.0
+        elif off_track:
             x = float(rng.uniform(-scene.room_x_m / 2 + 0.3, scene.room_x_m / 2 - 0.3))
             y = float(rng.uniform(-scene.room_y_m / 2 + 0.3, scene.room_y_m / 2 - 0.3))
             yaw = float(rng.uniform(-math.pi, math.pi))
         else:
             s = (
                 person_s - float(rng.uniform(0.5, 3.0))
-                if towards
+                if target == "person"
                 else float(rng.uniform(0, track.length_m))
             )
             x, y, yaw = track.pose_at(s, float(rng.uniform(-1, 1)) * track.half_width_m)
             yaw += float(rng.normal(0, 0.15))
-        if towards:
-            yaw = math.atan2(person[1] - y, person[0] - x) + float(rng.normal(0, 0.3))
+        if look_at is not None:
+            yaw = math.atan2(look_at[1] - y, look_at[0] - x) + float(rng.normal(0, 0.3))
+        if abs(x) > scene.room_x_m / 2 - 0.25 or abs(y) > scene.room_y_m / 2 - 0.25:
+            continue
         sim.set_car_pose(x, y, yaw)
         if sim.touching():  # inside furniture or a wall: not a pose a robot can take
             continue
-        poses.append((x, y, yaw, off_track))
+        on_track = not off_track and target != "poster"
+        poses.append(Pose(float(x), float(y), float(yaw), on_track, target))
     return poses
 
 
@@ -125,41 +184,75 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
     if (out / "metadata.json").exists():
         raise FileExistsError(f"{out} already holds a dataset; choose another --out")
     out.mkdir(parents=True, exist_ok=True)
-    camera = CameraConfig(height_px=config.height_px, width_px=config.width_px)
+    camera = CameraConfig(
+        height_px=config.height_px,
+        width_px=config.width_px,
+        mount_height_m=config.camera_height_m,
+        tilt_deg=config.camera_tilt_deg,
+    )
     rng = np.random.default_rng([config.seed, 11])
     room_index = 0
     counts: dict[str, Any] = {}
     total = sum(config.rooms) * config.frames_per_room
     bar = _progress(total, progress)
     for split, n_rooms in zip(SPLITS, config.rooms, strict=True):
-        frames, person, rooms, poses, on_track = [], [], [], [], []
+        columns: dict[str, list[Any]] = {
+            key: []
+            for key in (
+                "frames",
+                "hidden",
+                "person",
+                "room",
+                "pose",
+                "on_track",
+                "target",
+                "word",
+                "heading_error",
+            )
+        }
         for _ in range(n_rooms):
             room_seed = 1000 * config.seed + room_index
             room_index += 1
-            sim = RoomSim(random_room(room_seed, camera))
-            for x, y, yaw, off in _poses(sim, rng, config.frames_per_room, config):
-                sim.set_car_pose(x, y, yaw)
+            scene = random_room(room_seed, camera)
+            sim = RoomSim(scene)
+            for pose in _poses(sim, rng, config.frames_per_room, config):
+                sim.set_car_pose(pose.x_m, pose.y_m, pose.yaw_rad)
                 with_person = rgb_to_grey(sim.render_camera())
                 without = rgb_to_grey(sim.render_camera(hide_person=True))
-                frames.append(with_person)
-                person.append(int(np.count_nonzero(with_person != without)) >= VISIBLE_PIXELS)
-                rooms.append(room_seed)
-                poses.append((x, y, yaw))
-                on_track.append(not off)
+                seen = sim.visible_pixels("poster_")
+                name, pixels = max(seen.items(), key=lambda item: item[1])
+                word = (
+                    VOCABULARY.index(scene.word_posters[int(name.split("_")[1])])
+                    if pixels >= WORD_VISIBLE_PIXELS
+                    else -1
+                )
+                track_heading = sim.track.project(pose.x_m, pose.y_m).heading_rad
+                columns["frames"].append(with_person)
+                columns["hidden"].append(without)
+                columns["person"].append(
+                    int(np.count_nonzero(with_person != without)) >= VISIBLE_PIXELS
+                )
+                columns["room"].append(room_seed)
+                columns["pose"].append((pose.x_m, pose.y_m, pose.yaw_rad))
+                columns["on_track"].append(pose.on_track)
+                columns["target"].append(("none", "person", "poster").index(pose.target))
+                columns["word"].append(word)
+                columns["heading_error"].append(
+                    math.atan2(
+                        math.sin(pose.yaw_rad - track_heading),
+                        math.cos(pose.yaw_rad - track_heading),
+                    )
+                )
                 bar.update(1)
             sim.close()
         np.savez_compressed(
-            out / f"{split}.npz",
-            frames=np.stack(frames),
-            person=np.array(person),
-            room=np.array(rooms),
-            pose=np.array(poses),
-            on_track=np.array(on_track),
+            out / f"{split}.npz", allow_pickle=False, **{k: np.array(v) for k, v in columns.items()}
         )
         counts[split] = {
-            "frames": len(frames),
+            "frames": len(columns["frames"]),
             "rooms": n_rooms,
-            "person_in_view": int(np.sum(person)),
+            "person_in_view": int(np.sum(columns["person"])),
+            "word_in_view": int(np.sum(np.array(columns["word"]) >= 0)),
         }
     bar.close()
     metadata = {
@@ -169,6 +262,18 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
         "attacker can rebuild from hashes. Never an input to navigation.",
         "config": dataclasses.asdict(config),
         "frame_shape": [config.height_px, config.width_px],
+        "vocabulary": list(VOCABULARY),
+        "columns": {
+            "frames": "uint8 (N, H, W) grey camera frames",
+            "hidden": "the same poses rendered without the person (paired person test)",
+            "person": "bool: the person is in view (hiding it changes >= 30 pixels)",
+            "room": "room seed",
+            "pose": "(x, y, yaw) [m, m, rad]",
+            "on_track": "bool: a pose on the lane",
+            "target": "0 none, 1 turned towards the person, 2 towards a word poster",
+            "word": "index into vocabulary of the poster in view (>= 150 pixels), or -1",
+            "heading_error": "yaw minus the track's heading at the closest point [rad]",
+        },
         "splits": counts,
     }
     (out / "metadata.json").write_text(json.dumps(metadata, indent=2) + "\n")
@@ -183,9 +288,17 @@ def _progress(total: int, enabled: bool) -> Any:
 
 @dataclasses.dataclass(frozen=True)
 class Split:
+    """One split of an attack dataset (see ``metadata.json`` ``columns``)."""
+
     frames: NDArray[np.uint8]
     person: NDArray[np.bool_]
     room: NDArray[np.int64]
+    hidden: NDArray[np.uint8]
+    pose: NDArray[np.float64]
+    on_track: NDArray[np.bool_]
+    target: NDArray[np.int64]
+    word: NDArray[np.int64]
+    heading_error: NDArray[np.float64]
 
 
 def load_dataset(
@@ -215,8 +328,21 @@ def load_dataset(
         if not path.is_file():
             raise FileNotFoundError(f"{folder} is missing {split}.npz")
         with np.load(path) as data:
+            if "hidden" not in data:
+                raise ValueError(
+                    f"{path} is an attack dataset of privnav 0.1 (no paired person-hidden frames); "
+                    "make a new one with `privnav privacy dataset`"
+                )
             splits[split] = Split(
-                frames=data["frames"], person=data["person"].astype(bool), room=data["room"]
+                frames=data["frames"],
+                person=data["person"].astype(bool),
+                room=data["room"],
+                hidden=data["hidden"],
+                pose=data["pose"],
+                on_track=data["on_track"].astype(bool),
+                target=data["target"],
+                word=data["word"],
+                heading_error=data["heading_error"],
             )
         if len(splits[split].frames) == 0:
             raise ValueError(f"{path} holds no frames")

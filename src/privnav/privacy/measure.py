@@ -1,9 +1,24 @@
 """The privacy table: for every hash, how well attacks trained on other rooms do on unseen rooms.
 
-Two references frame each number: the *no-information* baseline (predict the training set's mean
-image; AUC 0.5) and a *non-private control* (a 16×16 thumbnail of the frame through the same
-attacks). A same-room attacker (trained on half the test rooms' frames, scored on the other
-half) is reported as an upper bound.
+Every number is an attack that demonstrably trained: each attack must beat its own baseline on
+its training set (:func:`privnav.privacy.attacks.gate`) or it is reported as FAILED, never as a
+privacy result. Per hash:
+
+* **inversion** — four attackers (a CNN decoder, a region-aware decoder for region hashes, ridge
+  regression, k-NN retrieval of training frames); the attacker keeps the strongest on the
+  validation rooms; PSNR and SSIM on the test rooms, each attack's own numbers beside.
+* **re-identification and localisation** — half of each test room's frames form a gallery, the
+  other half queries: top-1 room identification (chance 1 / rooms) and the position and heading
+  error of the retrieved frame (k-NN in hash space; a leak, and the waypoint issue's capability).
+* **people** — the paired test: the same pose with and without the person, scored by a detector
+  trained on other rooms (paired AUC; pose cannot help), beside the ordinary AUC and a pose-only
+  baseline that shows how much of the ordinary AUC the pose selection alone explains.
+* **text** — which word (of a fixed vocabulary) is on the poster in view: top-1 accuracy against
+  chance and the majority class.
+
+Two controls frame it: the 16×16 thumbnail and the same thumbnail with its pixels permuted
+(non-private: every attack must succeed on them). Intervals are 95 % bootstrap intervals that
+resample test rooms (there are only a few); CNN scores are averaged over the attack seeds first.
 """
 
 from __future__ import annotations
@@ -12,9 +27,11 @@ import concurrent.futures
 import dataclasses
 import json
 import logging
+import math
 import multiprocessing
 import os
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -22,33 +39,37 @@ import numpy as np
 from numpy.typing import NDArray
 from tqdm import tqdm
 
-from privnav.hashes import THESIS_HASHES, make_hash
+from privnav.hashes import THESIS_HASHES, HistogramHash, make_hash
 from privnav.privacy.attacks import (
+    PERMUTED_SPEC,
     THUMBNAIL_SPEC,
     AttackConfig,
-    detector_scores,
+    AttackDidNotTrain,
+    _cosine_neighbours,
+    _flat,
     featurise,
-    image_scores,
-    reconstruct,
+    image_scores_per_frame,
+    knn_attack,
+    paired_auc,
+    pose_baseline_scores,
+    ridge_attack,
     roc_auc,
     targets,
-    train_detector,
+    train_classifier,
     train_inverter,
 )
-from privnav.privacy.dataset import load_dataset
+from privnav.privacy.dataset import VOCABULARY, load_dataset
+from privnav.stats import bootstrap_ci, bootstrap_statistic
 
 logger = logging.getLogger(__name__)
 
 DEFAULT_HASHES = (
     *(spec for spec in THESIS_HASHES.values() if make_hash(spec).is_private),
     "random-lines:lines=256",
+    "random-circles:circles=256",
 )
-"""The thesis hashes (:data:`privnav.hashes.THESIS_HASHES`) and Taras et al.'s random lines."""
-
-
-def _stats(values: list[float]) -> dict[str, float]:
-    return {"mean": round(float(np.mean(values)), 4), "std": round(float(np.std(values)), 4)}
-
+"""The thesis hashes (:data:`privnav.hashes.THESIS_HASHES`) and Taras et al.'s random lines and circles."""
+CONTROLS = (THUMBNAIL_SPEC, PERMUTED_SPEC)
 
 _WORKER: dict[str, Any] = {}
 
@@ -64,49 +85,220 @@ def _init_worker(data_dir: str) -> None:
 
 
 def _attack_in_worker(
-    spec: str, seeds: tuple[int, ...], config: AttackConfig, same_room: bool
-) -> tuple[dict[str, Any], NDArray[np.uint8]]:
-    return _attack_one(spec, _WORKER["data"], _WORKER["y"], seeds, config, same_room)
+    spec: str, seeds: tuple[int, ...], config: AttackConfig
+) -> tuple[dict[str, Any], NDArray[np.uint8] | None]:
+    return attack_input(spec, _WORKER["data"], _WORKER["y"], seeds, config)
 
 
-def _attack_one(
+def _interval(values: NDArray[np.float64], rooms: NDArray[Any]) -> dict[str, float]:
+    return bootstrap_ci(values, rooms if len(set(rooms.tolist())) > 1 else None).to_json()
+
+
+def _image_attacks(
+    spec: str,
+    x: dict[str, NDArray[np.uint8]],
+    y: dict[str, NDArray[np.uint8]],
+    rooms: NDArray[Any],
+    seeds: tuple[int, ...],
+    config: AttackConfig,
+) -> tuple[dict[str, Any], NDArray[np.uint8] | None]:
+    h = make_hash(spec) if spec not in CONTROLS else None
+    regions = h.regions if isinstance(h, HistogramHash) else 1
+    makers: dict[str, Callable[[int], Callable[[NDArray[np.uint8]], NDArray[np.uint8]]]] = {
+        "cnn": lambda seed: train_inverter(
+            x["train"], y["train"], x["val"], y["val"], seed, config
+        ),
+        "ridge": lambda seed: ridge_attack(
+            x["train"], y["train"], x["val"], y["val"], config.gate_margin
+        ),
+        "knn": lambda seed: knn_attack(
+            x["train"], y["train"], x["val"], y["val"], config.gate_margin
+        ),
+    }
+    if regions > 1:
+        makers["region"] = lambda seed: train_inverter(
+            x["train"], y["train"], x["val"], y["val"], seed, config, regions=regions
+        )
+    attacks: dict[str, Any] = {}
+    recon: dict[str, NDArray[np.uint8]] = {}
+    for name, make in makers.items():
+        runs = seeds if name in ("cnn", "region") else seeds[:1]  # ridge and k-NN are deterministic
+        try:
+            val_psnr, test_ssim, test_psnr = [], [], []
+            for seed in runs:
+                invert = make(seed)
+                val_psnr.append(
+                    float(np.mean(image_scores_per_frame(invert(x["val"]), y["val"])[1]))
+                )
+                rebuilt = invert(x["test"])
+                ssim, psnr = image_scores_per_frame(rebuilt, y["test"])
+                test_ssim.append(ssim)
+                test_psnr.append(psnr)
+                if seed == runs[0]:
+                    recon[name] = rebuilt
+        except AttackDidNotTrain as error:
+            logger.warning("%s: %s", spec, error)
+            attacks[name] = {"status": "failed", "reason": str(error)}
+            continue
+        psnr_frames, ssim_frames = np.mean(test_psnr, 0), np.mean(test_ssim, 0)
+        attacks[name] = {
+            "status": "ok",
+            "val_psnr": round(float(np.mean(val_psnr)), 3),
+            "psnr": _interval(psnr_frames, rooms),
+            "ssim": _interval(ssim_frames, rooms),
+            "psnr_seed_std": round(float(np.std([p.mean() for p in test_psnr])), 3),
+        }
+    trained = {k: v for k, v in attacks.items() if v["status"] == "ok"}
+    best = max(trained, key=lambda k: trained[k]["val_psnr"]) if trained else None
+    return {"attacks": attacks, "strongest": best}, (recon[best] if best else None)
+
+
+def _reidentify(x: NDArray[np.uint8], x_train: NDArray[np.uint8], split: Any) -> dict[str, Any]:
+    """Gallery: even frames of each test room; queries: odd frames. k-NN (cosine, z-scored)."""
+    f_train = _flat(x_train)
+    mu, sd = f_train.mean(0), np.maximum(f_train.std(0), 1e-3)
+    z = (_flat(x) - mu) / sd
+    gallery = np.arange(len(z)) % 2 == 0
+    g, q = np.flatnonzero(gallery), np.flatnonzero(~gallery)
+    nearest = g[_cosine_neighbours(z[q], z[g], 1)[:, 0]]
+    rooms = split.room
+    correct = (rooms[nearest] == rooms[q]).astype(float)
+    pose = split.pose
+    position = np.linalg.norm(pose[nearest, :2] - pose[q, :2], axis=1)
+    heading = np.degrees(np.abs(np.angle(np.exp(1j * (pose[nearest, 2] - pose[q, 2])))))
+    return {
+        "room_top1": _interval(correct, rooms[q]),
+        "chance": round(1 / len(set(rooms.tolist())), 4),
+        "median_position_error_m": round(float(np.median(position)), 3),
+        "median_heading_error_deg": round(float(np.median(heading)), 1),
+        "median_position_error_same_room_m": (
+            round(float(np.median(position[correct == 1])), 3) if correct.any() else None
+        ),
+    }
+
+
+def _people(
+    spec: str,
+    x: dict[str, NDArray[np.uint8]],
+    data: dict[str, Any],
+    seeds: tuple[int, ...],
+    config: AttackConfig,
+) -> dict[str, Any]:
+    test = data["test"]
+    x_hidden = featurise(spec, test.hidden)
+    pairs = np.flatnonzero(test.person)  # poses where the person is in view
+    scores, hidden_scores = [], []
+    try:
+        for seed in seeds:
+            detect = train_classifier(
+                x["train"], data["train"].person, x["val"], data["val"].person, seed, config
+            )
+            scores.append(detect(x["test"]))
+            hidden_scores.append(detect(x_hidden))
+    except AttackDidNotTrain as error:
+        logger.warning("%s: %s", spec, error)
+        return {"status": "failed", "reason": str(error)}
+    s, sh = np.mean(scores, 0), np.mean(hidden_scores, 0)
+    rooms = test.room
+    return {
+        "status": "ok",
+        "paired_auc": bootstrap_statistic(
+            lambda i: (
+                paired_auc(s[pairs][np.isin(pairs, i)], sh[pairs][np.isin(pairs, i)])
+                if np.isin(pairs, i).any()
+                else _raise()
+            ),
+            rooms,
+        ).to_json(),
+        "auc": bootstrap_statistic(lambda i: roc_auc(s[i], test.person[i]), rooms).to_json(),
+        "n_pairs": len(pairs),
+    }
+
+
+def _raise() -> float:
+    raise ValueError("no pairs in this resample")
+
+
+def _words(
+    spec: str,
+    x: dict[str, NDArray[np.uint8]],
+    data: dict[str, Any],
+    seeds: tuple[int, ...],
+    config: AttackConfig,
+) -> dict[str, Any]:
+    masks = {split: data[split].word >= 0 for split in ("train", "val", "test")}
+    labels = {split: data[split].word[masks[split]] for split in masks}
+    try:
+        logits = []
+        for seed in seeds:
+            classify = train_classifier(
+                x["train"][masks["train"]],
+                labels["train"],
+                x["val"][masks["val"]],
+                labels["val"],
+                seed,
+                config,
+                n_classes=len(VOCABULARY),
+            )
+            logits.append(classify(x["test"][masks["test"]]))
+    except AttackDidNotTrain as error:
+        logger.warning("%s: %s", spec, error)
+        return {"status": "failed", "reason": str(error)}
+    correct = (np.mean(logits, 0).argmax(1) == labels["test"]).astype(float)
+    return {"status": "ok", "top1": _interval(correct, data["test"].room[masks["test"]])}
+
+
+def attack_input(
     spec: str,
     data: dict[str, Any],
     y: dict[str, NDArray[np.uint8]],
     seeds: tuple[int, ...],
     config: AttackConfig,
-    same_room: bool,
-) -> tuple[dict[str, Any], NDArray[np.uint8]]:
+) -> tuple[dict[str, Any], NDArray[np.uint8] | None]:
+    """Every attack on one input (a hash spec or a control); returns its results and the
+    strongest inversion's test reconstructions."""
+    start = time.time()
     x = {split: featurise(spec, data[split].frames) for split in ("train", "val", "test")}
-    per_seed, reconstructions = [], []
-    for seed in seeds:
-        inverter = train_inverter(x["train"], y["train"], x["val"], y["val"], seed, config)
-        recon = reconstruct(inverter, x["test"])
-        ssim, psnr = image_scores(recon, y["test"])
-        detector = train_detector(
-            x["train"], data["train"].person, x["val"], data["val"].person, seed, config
-        )
-        auc = roc_auc(detector_scores(detector, x["test"]), data["test"].person)
-        per_seed.append(
-            {"seed": seed, "ssim": round(ssim, 4), "psnr": round(psnr, 3), "auc": round(auc, 4)}
-        )
-        reconstructions.append(recon)
-        logger.info("%s seed %d: SSIM %.3f, PSNR %.2f dB, AUC %.3f", spec, seed, ssim, psnr, auc)
+    images, recon = _image_attacks(spec, x, y, data["test"].room, seeds, config)
     result: dict[str, Any] = {
         "spec": spec,
-        "ssim": _stats([r["ssim"] for r in per_seed]),
-        "psnr": _stats([r["psnr"] for r in per_seed]),
-        "auc": _stats([r["auc"] for r in per_seed]),
-        "per_seed": per_seed,
+        "role": "control" if spec in CONTROLS else "hash",
+        "inversion": images,
+        "reidentification": _reidentify(x["test"], x["train"], data["test"]),
+        "people": _people(spec, x, data, seeds, config),
+        "words": _words(spec, x, data, seeds, config),
     }
-    if same_room:  # upper bound: the attacker has seen the victim's rooms
-        fit, held = slice(0, None, 2), slice(1, None, 2)
-        inverter = train_inverter(
-            x["test"][fit], y["test"][fit], x["val"], y["val"], seeds[0], config
-        )
-        ssim, psnr = image_scores(reconstruct(inverter, x["test"][held]), y["test"][held])
-        result["same_room"] = {"ssim": round(ssim, 4), "psnr": round(psnr, 3)}
-    return result, reconstructions[0]
+    result["wall_time_s"] = round(time.time() - start, 1)
+    logger.info("%s done in %.0f s", spec, result["wall_time_s"])
+    return result, recon
+
+
+def _references(data: dict[str, Any], y: dict[str, NDArray[np.uint8]]) -> dict[str, Any]:
+    test = data["test"]
+    mean_image = np.rint(y["train"].astype(np.float64).mean(axis=0)).astype(np.uint8)
+    ssim, psnr = image_scores_per_frame(np.repeat(mean_image[None], len(y["test"]), 0), y["test"])
+    pose = {
+        split: np.c_[
+            np.sin(data[split].heading_error),
+            np.cos(data[split].heading_error),
+            data[split].on_track,
+        ]
+        for split in ("train", "test")
+    }
+    pose_scores = pose_baseline_scores(pose["train"], data["train"].person, pose["test"])
+    words = test.word[test.word >= 0]
+    train_words = data["train"].word[data["train"].word >= 0]
+    majority = int(np.bincount(train_words, minlength=len(VOCABULARY)).argmax())
+    return {
+        "mean_image": {"psnr": _interval(psnr, test.room), "ssim": _interval(ssim, test.room)},
+        "pose_only_person_auc": bootstrap_statistic(
+            lambda i: roc_auc(pose_scores[i], test.person[i]), test.room
+        ).to_json(),
+        "word_chance": round(1 / len(VOCABULARY), 4),
+        "word_majority": round(float(np.mean(words == majority)), 4),
+        "room_chance": round(1 / len(set(test.room.tolist())), 4),
+        "mean_image_array": mean_image,
+    }
 
 
 def measure_privacy(
@@ -115,16 +307,13 @@ def measure_privacy(
     hashes: tuple[str, ...] = DEFAULT_HASHES,
     seeds: tuple[int, ...] = (0, 1, 2),
     config: AttackConfig | None = None,
-    same_room: bool = True,
     workers: int = 0,
     progress: bool = True,
 ) -> dict[str, Any]:
-    """Attack every hash and the references; writes ``privacy.json``, ``privacy.md`` and the
+    """Attack every hash and the controls; writes ``privacy.json``, ``privacy.md`` and the
     reconstruction figure into ``out`` (which must not hold a privacy table yet).
 
-    Each input's attacks train in a worker process on one core (``workers``: 0 = one per core);
-    one torch process with two threads was 5× slower per epoch here than one with one thread
-    when the other core was busy.
+    Each input's attacks train in a worker process on one core (``workers``: 0 = one per core).
 
     Raises:
         ValueError: an unknown hash spec (before any work), or the raw image given as a hash.
@@ -134,7 +323,7 @@ def measure_privacy(
     specs = [make_hash(s).spec for s in hashes]  # fails early on a bad spec
     if any(not make_hash(s).is_private for s in specs):
         raise ValueError(
-            "measure_privacy: 'none' is the raw image, not a hash; the thumbnail control is always included"
+            "measure_privacy: 'none' is the raw image, not a hash; the thumbnail controls are always included"
         )
     if not seeds:
         raise ValueError("measure_privacy: seeds must not be empty")
@@ -145,25 +334,21 @@ def measure_privacy(
     data = load_dataset(data_dir)
     start = time.time()
     y = {split: targets(data[split].frames) for split in ("train", "val", "test")}
-    mean_image = np.rint(y["train"].astype(np.float64).mean(axis=0)).astype(np.uint8)
-    mean_ssim, mean_psnr = image_scores(np.repeat(mean_image[None], len(y["test"]), 0), y["test"])
-    inputs = [*specs, THUMBNAIL_SPEC]
+    references = _references(data, y)
+    mean_image = references.pop("mean_image_array")
+    inputs = [*specs, *CONTROLS]
     n_workers = max(1, min(workers or os.cpu_count() or 1, len(inputs)))
     context = multiprocessing.get_context("forkserver")
     with concurrent.futures.ProcessPoolExecutor(
         n_workers, mp_context=context, initializer=_init_worker, initargs=(str(data_dir),)
     ) as pool:
-        futures = [
-            pool.submit(_attack_in_worker, spec, tuple(seeds), config, same_room) for spec in inputs
-        ]
+        futures = [pool.submit(_attack_in_worker, spec, tuple(seeds), config) for spec in inputs]
         outcomes = [
             f.result() for f in tqdm(futures, desc="attacking", unit="input", disable=not progress)
         ]
-    results, reconstructions = [], {}
-    for spec, (result, recon) in zip(inputs, outcomes, strict=True):
-        result["role"] = "control" if spec == THUMBNAIL_SPEC else "hash"
-        results.append(result)
-        reconstructions[spec] = recon
+    results = [result for result, _ in outcomes]
+    reconstructions = {r["spec"]: recon for r, recon in outcomes if recon is not None}
+    _rank(results)
     table = {
         # relative to the table's folder: result files name no machine's absolute paths
         "dataset": os.path.relpath(Path(data_dir).resolve(), out.resolve()),
@@ -171,15 +356,19 @@ def measure_privacy(
         "n_train": len(y["train"]),
         "n_test": len(y["test"]),
         "person_rate_test": round(float(np.mean(data["test"].person)), 3),
+        "word_rate_test": round(float(np.mean(data["test"].word >= 0)), 3),
+        "vocabulary": list(VOCABULARY),
         "target_shape": list(y["test"].shape[1:]),
         "seeds": list(seeds),
         "attack": dataclasses.asdict(config),
-        "mean_image_baseline": {
-            "ssim": round(mean_ssim, 4),
-            "psnr": round(mean_psnr, 3),
-            "auc": 0.5,
-        },
+        "references": references,
         "results": results,
+        "failed_attacks": [
+            f"{r['spec']}: {name}"
+            for r in results
+            for name, a in r["inversion"]["attacks"].items()
+            if a["status"] == "failed"
+        ],
         "wall_time_s": round(time.time() - start, 1),
     }
     out.mkdir(parents=True, exist_ok=True)
@@ -191,38 +380,95 @@ def measure_privacy(
     return table
 
 
+def strongest(result: dict[str, Any]) -> dict[str, Any] | None:
+    """The strongest inversion attack's numbers (chosen on validation rooms), or None."""
+    name = result["inversion"]["strongest"]
+    return None if name is None else {"name": name, **result["inversion"]["attacks"][name]}
+
+
+def _rank(results: list[dict[str, Any]]) -> None:
+    """Rank hashes from most to least leaking by the strongest attack's PSNR; a hash whose
+    interval overlaps the one ranked above it shares its rank (ties ranked as ties)."""
+    hashes = [r for r in results if r["role"] == "hash"]
+    scored = sorted(
+        hashes,
+        key=lambda r: -(strongest(r) or {"psnr": {"estimate": -math.inf}})["psnr"]["estimate"],
+    )
+    rank, previous = 0, None
+    for i, r in enumerate(scored):
+        best = strongest(r)
+        if best is None:
+            r["rank"] = None
+            continue
+        if previous is None or best["psnr"]["high"] < previous["psnr"]["low"]:
+            rank = i + 1
+        r["rank"] = rank
+        previous = best
+
+
+def _ci(interval: dict[str, float] | None, digits: int = 2) -> str:
+    if not interval:
+        return "–"
+    return f"{interval['estimate']:.{digits}f} [{interval['low']:.{digits}f}, {interval['high']:.{digits}f}]"
+
+
 def privacy_markdown(table: dict[str, Any]) -> str:
-    """The table as Markdown, hashes ranked from least to most leaking (SSIM)."""
-    base = table["mean_image_baseline"]
-    rows = sorted(table["results"], key=lambda r: r["ssim"]["mean"])
+    """The table as Markdown: PSNR and identification accuracies first, 95 % intervals over rooms."""
+    ref = table["references"]
+    results = table["results"]
     lines = [
-        "# Privacy: what an attacker rebuilds from each hash",
+        "# Privacy: what attackers trained on other rooms recover from each hash",
         "",
         f"Attacks trained on {table['n_train']} frames of other rooms, scored on {table['n_test']} frames "
-        f"of {len(table['test_rooms'])} unseen rooms at {table['target_shape'][0]}x{table['target_shape'][1]} "
-        f"pixels; mean ± std over attack seeds {table['seeds']}. Person in view in "
-        f"{table['person_rate_test']:.0%} of test frames. Wall time {table['wall_time_s'] / 60:.1f} min.",
+        f"of {len(table['test_rooms'])} unseen rooms; inversion scored at {table['target_shape'][0]}x"
+        f"{table['target_shape'][1]} pixels. CNN attacks averaged over seeds {table['seeds']}; "
+        "[95 % bootstrap interval over test rooms]. Person in view in "
+        f"{table['person_rate_test']:.0%} of test frames, a word poster in {table['word_rate_test']:.0%}. "
+        f"Wall time {table['wall_time_s'] / 60:.1f} min.",
         "",
-        "| input | SSIM ↓ | PSNR (dB) ↓ | person AUC ↓ | same-room SSIM (upper bound) |",
-        "|---|---:|---:|---:|---:|",
-        f"| no information (training mean image) | {base['ssim']:.3f} | {base['psnr']:.2f} | 0.500 | |",
+        "| rank | input | inversion PSNR dB ↓ (strongest attack) | SSIM ↓ | room re-id top-1 ↓ | "
+        "median position error (m) ↑ | paired person AUC ↓ | person AUC ↓ | word top-1 ↓ |",
+        "|---:|---|---|---|---|---:|---|---|---|",
+        f"| | no information (training mean image; chance) | {_ci(ref['mean_image']['psnr'])} | "
+        f"{_ci(ref['mean_image']['ssim'], 3)} | {ref['room_chance']:.2f} | | 0.50 | "
+        f"pose only: {_ci(ref['pose_only_person_auc'])} | {ref['word_chance']:.2f} "
+        f"(majority {ref['word_majority']:.2f}) |",
     ]
-    for r in rows:
-        name = f"`{r['spec']}`" + (
-            " (non-private control: 16×16 thumbnail)" if r["role"] == "control" else ""
-        )
-        same = f"{r['same_room']['ssim']:.3f}" if "same_room" in r else ""
+    order = sorted(results, key=lambda r: (r["role"] == "control", r.get("rank") or 99))
+    for r in order:
+        best = strongest(r)
+        label = f"`{r['spec']}`" + (" (non-private control)" if r["role"] == "control" else "")
+        people, words, reid = r["people"], r["words"], r["reidentification"]
         lines.append(
-            f"| {name} | {r['ssim']['mean']:.3f} ± {r['ssim']['std']:.3f} | "
-            f"{r['psnr']['mean']:.2f} ± {r['psnr']['std']:.2f} | {r['auc']['mean']:.3f} ± {r['auc']['std']:.3f} | {same} |"
+            f"| {r.get('rank') or ''} | {label} | "
+            + (f"{_ci(best['psnr'])} ({best['name']})" if best else "**no attack trained**")
+            + f" | {_ci(best['ssim'], 3) if best else '–'} | {_ci(reid['room_top1'])} | "
+            f"{reid['median_position_error_m']:.2f} | "
+            + (_ci(people.get("paired_auc")) if people["status"] == "ok" else "FAILED")
+            + " | "
+            + (_ci(people.get("auc")) if people["status"] == "ok" else "FAILED")
+            + " | "
+            + (_ci(words.get("top1")) if words["status"] == "ok" else "FAILED")
+            + " |"
         )
-    hashes = [r for r in rows if r["role"] == "hash"]
-    if hashes:
-        lines += [
-            "",
-            f"Least leaking (SSIM): `{hashes[0]['spec']}`; most: `{hashes[-1]['spec']}`. "
-            "Lower is more private; the mean-image row is what an attacker gets with no information.",
-        ]
+    lines += [
+        "",
+        "## Each inversion attack (test PSNR dB; FAILED = did not beat the mean image on its own "
+        "training set, so it measures nothing)",
+        "",
+        "| input | CNN decoder | region decoder | ridge | k-NN retrieval |",
+        "|---|---|---|---|---|",
+    ]
+    for r in order:
+        cells = []
+        for name in ("cnn", "region", "ridge", "knn"):
+            a = r["inversion"]["attacks"].get(name)
+            cells.append(
+                "–" if a is None else "FAILED" if a["status"] == "failed" else _ci(a["psnr"])
+            )
+        lines.append(f"| `{r['spec']}` | " + " | ".join(cells) + " |")
+    if table["failed_attacks"]:
+        lines += ["", f"Failed attacks: {', '.join(table['failed_attacks'])}."]
     return "\n".join(lines) + "\n"
 
 

@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 from privnav.sim.layout import Obstacle, person_pose, place_obstacles, walker_paths
 from privnav.sim.scene import SceneConfig
-from privnav.sim.textures import floor_texture, wall_texture
+from privnav.sim.textures import floor_texture, wall_texture, word_texture
 from privnav.sim.track import Track
 
 # MJCF names, used by the simulator instead of indices.
@@ -27,6 +27,8 @@ CAR_GEOM_GROUP = 2
 PERSON_GEOM_PREFIX = "person"
 PERSON_GEOM_GROUP = 1
 """Geom group of the person-like figure, so a render can leave it out (visibility labels)."""
+POSTER_GEOM_PREFIX = "poster"
+"""Geoms ``poster_<i>`` of the word posters (``SceneConfig.word_posters``)."""
 WALKER_BODY_PREFIX = "walker"
 """Mocap bodies ``walker_<i>`` of the people walking beside the lane."""
 
@@ -136,6 +138,26 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
             f'<geom name="{PERSON_GEOM_PREFIX}_head" type="sphere" size="0.12" '
             f'pos="{_f((px, py, 1.68))}" rgba="0.9 0.72 0.6 1" {common}/>',
         ]
+    for i, word in enumerate(scene.word_posters):  # low on the walls, where a car camera looks
+        _, centre, normal, half_len = walls[int(rng.integers(4))]
+        along = (-normal[1], normal[0], 0.0)
+        u = (i + 0.5) / len(scene.word_posters) * 2 - 1 + float(rng.uniform(-0.15, 0.15))
+        u *= half_len - 0.5
+        pos = (
+            centre[0] + along[0] * u + normal[0] * 0.012,
+            centre[1] + along[1] * u + normal[1] * 0.012,
+            0.32,  # 12-52 cm above the floor: in view of a camera 16 cm high from ~1 m away
+        )
+        name = f"{POSTER_GEOM_PREFIX}_{i}"
+        textures[name] = word_texture(word)
+        assets.append(
+            f'<texture name="{name}" type="2d" builtin="flat" rgb1="1 1 1" width="256" height="128"/>'
+        )
+        assets.append(f'<material name="{name}" texture="{name}" texrepeat="1 1" specular="0"/>')
+        geoms.append(
+            f'<geom name="{name}" type="plane" pos="{_f(pos)}" size="0.4 0.2 1" '
+            f'xyaxes="{_f(along)} 0 0 1" material="{name}" contype="0" conaffinity="0"/>'
+        )
     bodies = []
     for i, path in enumerate(walker_paths(scene, track)):
         wx, wy = path.position(track, 0.0)

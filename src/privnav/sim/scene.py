@@ -105,6 +105,9 @@ class SceneConfig:
     wall_tint: tuple[float, float, float] = (1.0, 1.0, 1.0)
     """Multiplies the walls' base colours (per channel)."""
     light: LightConfig = dataclasses.field(default_factory=LightConfig)
+    word_posters: tuple[str, ...] = ()
+    """Words printed on white posters hung low on the walls (black text, Pillow's font): the
+    private text an attacker might read (privacy tests)."""
     floor_px_per_m: float = 200.0
     """Floor texture resolution [px/m]."""
     track: TrackConfig = dataclasses.field(default_factory=TrackConfig)

@@ -112,6 +112,28 @@ def _paint_curve(
     image[rows[inside], cols[inside]] = rgb
 
 
+def word_texture(word: str, size_px: tuple[int, int] = (128, 256), font_px: int = 36) -> RGB:
+    """A white poster ``(rows, cols, 3)`` with ``word`` in black, centred, at one font size.
+
+    Only the text differs between two posters (the same size for every word, as on printed
+    signs), so telling them apart means reading the word, or at least seeing how long it is.
+    """
+    from PIL import Image, ImageDraw, ImageFont
+
+    rows, cols = size_px
+    image = Image.new("RGB", (cols, rows), (245, 245, 240))
+    draw = ImageDraw.Draw(image)
+    font = ImageFont.load_default(size=font_px)
+    left, top, right, bottom = draw.textbbox((0, 0), word, font=font)
+    if right - left > cols:
+        raise ValueError(
+            f"word_texture: {word!r} is {right - left} px wide at {font_px} px; the poster is {cols}"
+        )
+    origin = ((cols - (right - left)) / 2 - left, (rows - (bottom - top)) / 2 - top)
+    draw.text(origin, word, fill=(15, 15, 15), font=font, stroke_width=2, stroke_fill=(15, 15, 15))
+    return np.asarray(image)
+
+
 def wall_texture(
     rng: np.random.Generator, size_px: tuple[int, int], richness: float, base: tuple[int, int, int]
 ) -> RGB:

@@ -103,6 +103,7 @@ class RoomSim:
         self._car_z = float(self.model.body(CAR_BODY).pos[2])
         self._camera_renderer: mujoco.Renderer | None = None
         self._top_renderer: mujoco.Renderer | None = None
+        self._segment_renderer: mujoco.Renderer | None = None
         self._camera_option = mujoco.MjvOption()
         self._camera_option.geomgroup[CAR_GEOM_GROUP] = 0  # the lens does not see its own car
         self._no_person_option = mujoco.MjvOption()
@@ -182,6 +183,26 @@ class RoomSim:
                     image[r[ok], c[ok]] = (255, 40, 200)
         return image
 
+    def visible_pixels(self, prefix: str) -> dict[str, int]:
+        """Pixels of the camera frame showing each geom whose name starts with ``prefix``.
+
+        A segmentation render of the camera (occlusion included); for dataset labels only.
+        """
+        cam = self.scene.camera
+        if self._segment_renderer is None:
+            self._segment_renderer = _make_renderer(self.model, cam.height_px, cam.width_px)
+            _fast_render_flags(self._segment_renderer.scene)
+            self._segment_renderer.enable_segmentation_rendering()
+        renderer = self._segment_renderer
+        renderer.update_scene(self.data, camera=FRONT_CAMERA, scene_option=self._camera_option)
+        ids = renderer.render()[..., 0]
+        counts = {}
+        for geom in range(self.model.ngeom):
+            name = self.model.geom(geom).name
+            if name.startswith(prefix):
+                counts[name] = int(np.count_nonzero(ids == geom))
+        return counts
+
     def top_view_pixels(
         self, xy_m: NDArray[np.float64]
     ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
@@ -199,10 +220,10 @@ class RoomSim:
 
     def close(self) -> None:
         """Free the GL contexts."""
-        for renderer in (self._camera_renderer, self._top_renderer):
+        for renderer in (self._camera_renderer, self._top_renderer, self._segment_renderer):
             if renderer is not None:
                 try:
                     renderer.close()
                 except Exception as error:  # its EGL display was terminated under it
                     logger.debug("could not close a renderer cleanly: %s", error)
-        self._camera_renderer = self._top_renderer = None
+        self._camera_renderer = self._top_renderer = self._segment_renderer = None
