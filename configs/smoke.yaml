@@ -5,6 +5,7 @@ seeds: [0]
 parallel: 2
 n_starts: 2
 eval_max_steps: 40
+suite: quick          # the held-out suite, 2 starts per condition
 train:
   n_envs: 1
   vec_env: dummy

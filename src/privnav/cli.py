@@ -150,6 +150,17 @@ def cmd_privacy_run(args: argparse.Namespace) -> None:
     )
 
 
+def cmd_export(args: argparse.Namespace) -> None:
+    from privnav.deploy import export_onnx, read_metadata
+
+    path = export_onnx(args.run, args.output, checkpoint=args.checkpoint)
+    meta = read_metadata(path)
+    print(
+        f"wrote {path}: {meta['hash']} on {meta['camera_height_px']}x{meta['camera_width_px']} "
+        "frames -> (steering, throttle)"
+    )
+
+
 def cmd_demo(args: argparse.Namespace) -> None:
     from privnav.demo import run_demo
 
@@ -383,6 +394,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_report)
 
     p = sub.add_parser(
+        "export", help="write a run's policy as ONNX (needs: pip install 'privnav[deploy]')"
+    )
+    p.add_argument("run", help="run folder with model.zip")
+    p.add_argument("-o", "--output", default="policy.onnx", help="ONNX file (default: %(default)s)")
+    p.add_argument("--checkpoint", default=None, help="a checkpoint zip of the run instead")
+    p.set_defaults(func=cmd_export)
+
+    p = sub.add_parser(
         "demo",
         help="the README's main job: pictures, a short hline training, its validation and report",
     )
@@ -406,7 +425,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     logging.getLogger("OpenGL").setLevel(logging.WARNING)
     try:
         args.func(args)
-    except (ValueError, TypeError, FileExistsError, FileNotFoundError) as error:
+    except (ValueError, TypeError, FileExistsError, FileNotFoundError, ImportError) as error:
         print(f"privnav {args.command}: {error}", file=sys.stderr)
         return 2
     return 0

@@ -46,6 +46,9 @@ def test_smoke_experiment_runs_the_whole_path_and_skips_finished_runs(tmp_path: 
     results = json.loads((root / "results.json").read_text())
     assert {r["run"] for r in results} == set(runs)
     assert all(json.loads((root / r / "eval.json").read_text())["n_starts"] == 2 for r in runs)
+    suite = json.loads((root / "raw-s0" / "suite_quick.json").read_text())
+    assert [c["name"] for c in suite["conditions"]][:2] == ["training room", "test rooms"]
+    assert "## Evaluation suite `quick`" in report and "mirror-blind" in report
 
     # a second call finds everything done: nothing is retrained
     stamps = {r: (root / r / "model.zip").stat().st_mtime_ns for r in runs}

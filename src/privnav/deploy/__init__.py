@@ -1,0 +1,12 @@
+"""Off the laptop: a trained policy as one ONNX file, and a donkeycar pilot part that runs it.
+
+``privnav export RUN -o policy.onnx`` writes the deterministic policy (uint8 hash observation →
+steering, throttle) with the hash spec, camera size and privnav version in the file's metadata;
+:class:`HashPilot` reads nothing else. Both need the optional extra: ``pip install "privnav[deploy]"``.
+"""
+
+from __future__ import annotations
+
+from privnav.deploy.onnx_policy import HashPilot, export_onnx, read_metadata
+
+__all__ = ["HashPilot", "export_onnx", "read_metadata"]

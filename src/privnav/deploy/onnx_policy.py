@@ -1,0 +1,176 @@
+"""ONNX export of a run's policy, and :class:`HashPilot`, the donkeycar part that drives with it."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+DEPLOY_HINT = 'pip install "privnav[deploy]"'
+METADATA_KEY = "privnav"
+"""The ONNX metadata_props key holding the JSON that describes the policy's sensor."""
+
+
+def _require(module: str) -> Any:
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise ImportError(f"privnav.deploy needs {module}: {DEPLOY_HINT}") from None
+
+
+def _policy_module(model: Any) -> Any:
+    """The deterministic SB3 actor as a plain torch module: uint8 (B, C, H, W) → (B, 2) actions."""
+    import torch
+    from torch import nn
+
+    policy = model.policy
+    low = torch.as_tensor(model.action_space.low, dtype=torch.float32)
+    high = torch.as_tensor(model.action_space.high, dtype=torch.float32)
+
+    class Actor(nn.Module):
+        low: torch.Tensor
+        high: torch.Tensor
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.features = policy.pi_features_extractor
+            self.latent = policy.mlp_extractor.policy_net
+            self.action = policy.action_net
+            self.register_buffer("low", low)
+            self.register_buffer("high", high)
+
+        def forward(self, observation: torch.Tensor) -> torch.Tensor:
+            x = observation.float() / 255.0  # SB3 normalises image observations so
+            mean = self.action(self.latent(self.features(x)))
+            return torch.maximum(torch.minimum(mean, self.high), self.low)  # predict() clips
+
+    return Actor().eval()
+
+
+def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | None = None) -> Path:
+    """Write a run's deterministic policy as ONNX, its sensor described in the metadata.
+
+    Args:
+        run_dir: a trained run folder (``config.yaml``, ``model.zip``).
+        out: the ``.onnx`` file to write (never overwritten).
+        checkpoint: a checkpoint zip of the run instead of ``model.zip``.
+
+    Returns:
+        The written path. The model takes ``observation`` uint8 ``(1, C, H, W)`` (the hash's
+        ``encode`` of a frame of the camera size in the metadata) and returns ``action`` float32
+        ``(1, 2)``: steering in [-1, 1], throttle in [0, 1].
+
+    Raises:
+        FileExistsError: ``out`` exists.
+        ImportError: onnx is not installed (the message gives the install command).
+    """
+    import torch
+
+    import privnav
+    from privnav.runs import load_model, load_run_config
+
+    onnx = _require("onnx")
+    out = Path(out)
+    if out.exists():
+        raise FileExistsError(f"{out} exists; choose another -o")
+    config = load_run_config(run_dir)
+    model = load_model(run_dir, Path(checkpoint) if checkpoint else None)
+    actor = _policy_module(model)
+    example = torch.zeros((1, *config.observation_shape), dtype=torch.uint8)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    torch.onnx.export(
+        actor,
+        (example,),
+        str(out),
+        input_names=["observation"],
+        output_names=["action"],
+        dynamo=False,
+    )
+    camera = config.env.scene_config().camera
+    metadata = {
+        "hash": config.hash,
+        "camera_height_px": camera.height_px,
+        "camera_width_px": camera.width_px,
+        "observation_shape": list(config.observation_shape),
+        "action": ["steering (-1 left .. +1 right)", "throttle (0 .. 1)"],
+        "control_hz": camera.fps,
+        "privnav_version": privnav.__version__,
+        "run": Path(run_dir).name,
+    }
+    proto = onnx.load(str(out))
+    entry = proto.metadata_props.add()
+    entry.key, entry.value = METADATA_KEY, json.dumps(metadata)
+    onnx.save(proto, str(out))
+    return out
+
+
+def read_metadata(path: str | Path) -> dict[str, Any]:
+    """The privnav metadata of an exported policy (hash spec, camera size, version)."""
+    onnx = _require("onnx")
+    proto = onnx.load(str(path), load_external_data=False)
+    for entry in proto.metadata_props:
+        if entry.key == METADATA_KEY:
+            result: dict[str, Any] = json.loads(entry.value)
+            return result
+    raise ValueError(f"{path} is not a privnav policy (no '{METADATA_KEY}' metadata)")
+
+
+class HashPilot:
+    """A donkeycar part: the camera's RGB frame in, (angle, throttle) out; the frame is hashed
+    at once and dropped.
+
+    Args:
+        path: a policy exported by ``privnav export``; the hash and camera size come from it.
+        threads: onnxruntime intra-op threads (1: leave the car's other parts a core).
+
+    In a donkeycar vehicle (``manage.py``), after the camera part::
+
+        from privnav.deploy import HashPilot
+        V.add(HashPilot("policy.onnx"), inputs=["cam/image_array"],
+              outputs=["pilot/angle", "pilot/throttle"], run_condition="run_pilot")
+
+    Only the hash ever reaches the policy or any attribute of the part: nothing image-sized is
+    kept between calls.
+    """
+
+    def __init__(self, path: str | Path, threads: int = 1) -> None:
+        from privnav.hashes import make_hash
+
+        ort = _require("onnxruntime")
+        self.metadata = read_metadata(path)
+        self.hash = make_hash(self.metadata["hash"])
+        self.frame_shape = (self.metadata["camera_height_px"], self.metadata["camera_width_px"])
+        options = ort.SessionOptions()
+        options.intra_op_num_threads = threads
+        options.inter_op_num_threads = 1
+        self._session = ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
+
+    def run(self, image_array: NDArray[np.uint8] | None) -> tuple[float, float]:
+        """One control step: ``cam/image_array`` (H, W, 3) uint8 RGB → (angle, throttle).
+
+        ``None`` (the camera has no frame yet) gives (0.0, 0.0): stand still.
+
+        Raises:
+            ValueError: a frame of another size than the policy was trained on.
+        """
+        from privnav.hashes import to_grey
+
+        if image_array is None:
+            return 0.0, 0.0
+        if tuple(np.shape(image_array)[:2]) != self.frame_shape:
+            raise ValueError(
+                f"HashPilot: the policy was trained on {self.frame_shape[0]}x{self.frame_shape[1]} "
+                f"frames; got {np.shape(image_array)}"
+            )
+        observation = self.hash.encode(to_grey(np.asarray(image_array), "HashPilot"))[None]
+        (action,) = self._session.run(["action"], {"observation": observation})
+        return float(action[0, 0]), float(action[0, 1])
+
+    def shutdown(self) -> None:
+        """donkeycar's part interface: release the session."""
+        self._session = None

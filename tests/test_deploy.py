@@ -1,0 +1,85 @@
+from __future__ import annotations
+
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from privnav.envs import ROOM_LOOP_ID
+
+pytest.importorskip("onnxruntime", reason='ONNX export needs: pip install "privnav[deploy]"')
+
+from privnav.deploy import HashPilot, export_onnx, read_metadata
+from privnav.runs import load_model
+from privnav.train import train
+from privnav.train_config import load_train_config
+
+SMALL = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory) -> Path:
+    config = load_train_config(
+        None,
+        hash="hvline:segment=8,regions=2",
+        total_steps=256,
+        n_envs=1,
+        vec_env="dummy",
+        checkpoint_every=256,
+        env=SMALL,
+        ppo={"n_steps": 128, "batch_size": 64, "n_epochs": 1},
+    )
+    return train(config, tmp_path_factory.mktemp("deploy") / "run")
+
+
+def _recorded(n: int = 40) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Camera frames (debug view, for the pilot) and the env's observations of the same steps."""
+    env = gym.make(ROOM_LOOP_ID, hash="hvline:segment=8,regions=2", debug_view=True, **SMALL)
+    obs, _ = env.reset(seed=0)
+    frames, observations = [], []
+    for i in range(n):
+        frames.append(env.unwrapped.sim.render_camera().copy())  # type: ignore[attr-defined]
+        observations.append(obs)
+        obs, *_ = env.step(np.array([0.3 * np.sin(i / 5), 0.6], np.float32))
+    env.close()
+    return frames, observations
+
+
+def test_onnx_actions_match_sb3_on_recorded_observations(run: Path, tmp_path: Path):
+    import onnxruntime as ort
+
+    path = export_onnx(run, tmp_path / "policy.onnx")
+    meta = read_metadata(path)
+    assert meta["hash"] == "hvline:bin=4,regions=2,segment=8"
+    assert (meta["camera_height_px"], meta["camera_width_px"]) == (48, 64)
+    model = load_model(run)
+    session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+    _, observations = _recorded()
+    for obs in observations:
+        onnx_action = session.run(["action"], {"observation": obs[None]})[0][0]
+        sb3_action, _ = model.predict(obs, deterministic=True)
+        assert np.max(np.abs(onnx_action - sb3_action)) <= 1e-5
+    with pytest.raises(FileExistsError):
+        export_onnx(run, path)
+
+
+def test_the_pilot_drives_as_the_policy_and_keeps_no_frame(run: Path, tmp_path: Path):
+    path = export_onnx(run, tmp_path / "policy.onnx")
+    pilot = HashPilot(path)
+    model = load_model(run)
+    frames, observations = _recorded(12)
+    for frame, obs in zip(frames, observations, strict=True):
+        angle, throttle = pilot.run(frame)
+        expected, _ = model.predict(obs, deterministic=True)
+        assert abs(angle - expected[0]) <= 1e-5 and abs(throttle - expected[1]) <= 1e-5
+        image_sized = [
+            name
+            for name, value in vars(pilot).items()
+            if isinstance(value, np.ndarray) and value.size >= frame.shape[0] * frame.shape[1]
+        ]
+        assert not image_sized
+    assert pilot.run(None) == (0.0, 0.0)
+    with pytest.raises(ValueError, match="48x64"):
+        pilot.run(np.zeros((120, 160, 3), np.uint8))
+    pilot.shutdown()
