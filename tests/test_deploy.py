@@ -83,3 +83,31 @@ def test_the_pilot_drives_as_the_policy_and_keeps_no_frame(run: Path, tmp_path: 
     with pytest.raises(ValueError, match="48x64"):
         pilot.run(np.zeros((120, 160, 3), np.uint8))
     pilot.shutdown()
+
+
+def test_training_on_carracing_through_hash_observation_produces_a_model(tmp_path: Path):
+    pytest.importorskip("Box2D", reason='CarRacing needs box2d: pip install "gymnasium[box2d]"')
+    import json
+    import subprocess
+    import sys
+
+    run = tmp_path / "car"
+    command = [
+        sys.executable, "-m", "privnav.cli", "train", "--env", "CarRacing-v3",
+        "--env-kwargs", '{"continuous": true, "max_episode_steps": 100}',
+        "--hash", "hline:segment=8,bin=16",
+        "--steps", "128", "--out", str(run), "--no-progress",
+        "--set", "features=cifar", "--set", "n_envs=1", "--set", "vec_env=dummy",
+        "--set", "ppo.n_steps=64", "--set", "ppo.batch_size=32", "--set", "ppo.n_epochs=1",
+    ]  # fmt: skip
+    result = subprocess.run(command, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert (run / "model.zip").is_file()
+    model = load_model(run)
+    assert model.observation_space.shape == (1, 16, 16)
+    assert model.action_space.shape == (3,)
+    from privnav.evaluate import evaluate_run
+
+    report = evaluate_run(run, n_starts=1)
+    assert isinstance(report, dict) and report["env_id"] == "CarRacing-v3"
+    assert json.loads((run / "eval.json").read_text())["n_episodes"] == 1

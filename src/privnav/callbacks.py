@@ -71,7 +71,7 @@ class RunLogCallback(BaseCallback):
         log_position = (step // len(infos)) % self.position_log_every == 0
         for i, info in enumerate(infos):
             self.max_cte[i] = max(self.max_cte[i], abs(info.get("cte", 0.0)))
-            if log_position:
+            if log_position and "pos" in info:  # privnav's room; other envs have no position
                 x, y = info["pos"]
                 self.position_rows.append(
                     {"timestep": step, "env": i, "x": round(x, 4), "y": round(y, 4)}

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -50,8 +51,15 @@ def cmd_train(args: argparse.Namespace) -> None:
             raise ValueError("--resume needs --out RUN_FOLDER (the run to continue)")
         config = load_run_config(args.out)
     else:
+        env_kwargs = json.loads(args.env_kwargs) if args.env_kwargs else None
         config = load_train_config(
-            args.config, args.set or [], hash=args.hash, total_steps=args.steps, seed=args.seed
+            args.config,
+            args.set or [],
+            hash=args.hash,
+            total_steps=args.steps,
+            seed=args.seed,
+            env_id=args.env,
+            env_kwargs=env_kwargs,
         )
     out = Path(args.out) if args.out else default_run_name(config)
     print(f"training {config.hash} for {config.total_steps} steps into {out}")
@@ -88,6 +96,12 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
         return
 
     evaluation = evaluate_run(args.run, n_starts=args.starts, max_steps=args.max_steps)
+    if isinstance(evaluation, dict):  # another env than privnav's room: episode returns
+        print(
+            f"mean return {evaluation['mean_return']:.1f} over {evaluation['n_episodes']} episodes"
+        )
+        print(f"wrote {args.run}/eval.json")
+        return
     for r in evaluation.starts:
         lap = f"lap {r.lap_time_s:.1f} s" if r.lap_time_s else "no lap"
         print(
@@ -252,6 +266,17 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--seed", type=int, default=None, help=f"seed (default: {train_defaults['seed']})"
+    )
+    p.add_argument(
+        "--env",
+        default=None,
+        help="any registered Gymnasium image env instead of privnav's room, e.g. CarRacing-v3 "
+        "(its frames go through HashObservation)",
+    )
+    p.add_argument(
+        "--env-kwargs",
+        default=None,
+        help="JSON keyword arguments of gym.make for --env, e.g. '{\"continuous\": true}'",
     )
     p.add_argument(
         "--config", default=None, help="YAML with TrainConfig fields (ppo: {...}, env: {...})"

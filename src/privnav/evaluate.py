@@ -288,6 +288,41 @@ def expert_policy(env_config: RoomLoopConfig, **kwargs: Any) -> Policy:
     return ExpertPolicy(env_config, **kwargs)
 
 
+def evaluate_returns(run_dir: Path, model: Any, config: Any, n_episodes: int) -> dict[str, Any]:
+    """A third-party env (laps are a RoomLoop notion): mean episode return of the deterministic
+    policy over ``n_episodes`` seeded episodes; writes ``eval.json``."""
+    from privnav.train import make_env
+
+    env = make_env(config)
+    returns, lengths = [], []
+    try:
+        for episode in range(n_episodes):
+            obs, _ = env.reset(seed=episode)
+            total, steps, done = 0.0, 0, False
+            while not done:
+                action, _ = model.predict(obs, deterministic=True)
+                obs, reward, terminated, truncated, _ = env.step(action)
+                total += float(reward)
+                steps += 1
+                done = terminated or truncated
+            returns.append(round(total, 3))
+            lengths.append(steps)
+    finally:
+        env.close()
+    report = {
+        "run": run_dir.name,
+        "hash": config.hash,
+        "env_id": config.env_id,
+        "n_episodes": n_episodes,
+        "mean_return": round(float(np.mean(returns)), 3),
+        "returns": returns,
+        "lengths": lengths,
+    }
+    (run_dir / "eval.json").write_text(json.dumps(report, indent=2) + "\n")
+    logger.info("%s: mean return %.1f over %d episodes", run_dir, report["mean_return"], n_episodes)
+    return report
+
+
 def evaluate_run(
     run_dir: str | Path, n_starts: int = N_STARTS, max_steps: int = MAX_STEPS
 ) -> Evaluation:
@@ -302,6 +337,8 @@ def evaluate_run(
     run_dir = Path(run_dir)
     config = load_run_config(run_dir)
     model = load_model(run_dir)
+    if not config.is_room_loop:
+        return evaluate_returns(run_dir, model, config, n_starts)  # type: ignore[return-value]
     evaluation = evaluate_policy(
         model_policy(model), config.hash, config.env, n_starts=n_starts, max_steps=max_steps
     )

@@ -18,7 +18,7 @@ import numpy as np
 
 from privnav.config import to_mapping
 from privnav.envs import ROOM_LOOP_ID, RoomLoopConfig
-from privnav.hashes import ImageHash
+from privnav.hashes import ImageHash, make_hash
 from privnav.runs import (
     EPISODE_FIELDS,
     POSITION_FIELDS,
@@ -41,7 +41,7 @@ if TYPE_CHECKING:
 logger = logging.getLogger(__name__)
 
 
-def make_env(
+def make_room_env(
     hash: str | ImageHash | None, env_config: RoomLoopConfig, monitor_file: Path | None = None
 ) -> gym.Env[Any, Any]:
     """The training env: ``privnav/RoomLoop-v0`` with this hash and task, in an SB3 ``Monitor``."""
@@ -56,9 +56,28 @@ def make_env(
     )
 
 
+def make_env(config: TrainConfig, monitor_file: Path | None = None) -> gym.Env[Any, Any]:
+    """The run's env: privnav's room, or ``config.env_id`` behind ``HashObservation``."""
+    if config.is_room_loop:
+        return make_room_env(config.hash, config.env, monitor_file)
+    from stable_baselines3.common.monitor import Monitor
+
+    from privnav.wrappers import HashObservation
+
+    try:
+        env = gym.make(config.env_id, **config.env_kwargs)
+    except gym.error.Error as error:
+        raise ValueError(f"TrainConfig: cannot make env_id={config.env_id!r}: {error}") from None
+    return Monitor(
+        HashObservation(env, make_hash(config.hash)),
+        filename=str(monitor_file) if monitor_file else None,
+        override_existing=False,
+    )
+
+
 def _env_factory(config: TrainConfig, monitor_file: Path) -> Callable[[], gym.Env[Any, Any]]:
     def factory() -> gym.Env[Any, Any]:
-        return make_env(config.hash, config.env, monitor_file)
+        return make_env(config, monitor_file)
 
     return factory
 
@@ -220,4 +239,12 @@ def train(
     return run_dir
 
 
-__all__ = ["PPOConfig", "RunExistsError", "TrainConfig", "make_env", "policy_kwargs_for", "train"]
+__all__ = [
+    "PPOConfig",
+    "RunExistsError",
+    "TrainConfig",
+    "make_env",
+    "make_room_env",
+    "policy_kwargs_for",
+    "train",
+]

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from privnav.config import apply_overrides, from_mapping, load_yaml
-from privnav.envs import RoomLoopConfig
+from privnav.envs import ROOM_LOOP_ID, RoomLoopConfig
 from privnav.hashes import make_hash
 
 VecEnvKind = Literal["subproc", "dummy"]
@@ -68,7 +68,13 @@ class TrainConfig:
     position_log_every: int = 5
     """Steps between logged positions of each env (for the positions-visited figure)."""
     env: RoomLoopConfig = dataclasses.field(default_factory=RoomLoopConfig)
-    """The room and the task: preset, scene overrides, max_cte_m, reward, max_steps, ..."""
+    """The room and the task: preset, scene overrides, max_cte_m, reward, max_steps, ...
+    (privnav's room only; ignored for another ``env_id``)."""
+    env_id: str = ROOM_LOOP_ID
+    """A registered Gymnasium env with an image observation (e.g. ``CarRacing-v3``); others than
+    privnav's room are wrapped in ``HashObservation`` and evaluated by mean episode return."""
+    env_kwargs: dict[str, Any] = dataclasses.field(default_factory=dict)
+    """Keyword arguments of ``gym.make`` for another ``env_id``."""
     ppo: PPOConfig = dataclasses.field(default_factory=PPOConfig)
 
     def __post_init__(self) -> None:
@@ -88,8 +94,20 @@ class TrainConfig:
         return make_hash(self.hash).is_private
 
     @property
+    def is_room_loop(self) -> bool:
+        """True for privnav's own room (laps, cte, the suite); False for a third-party env."""
+        return self.env_id == ROOM_LOOP_ID
+
+    @property
     def observation_shape(self) -> tuple[int, int, int]:
         """``(C, H, W)`` of the policy's input: the hash of the configured camera's frames."""
+        if not self.is_room_loop:
+            from privnav.train import make_env
+
+            env = make_env(self)
+            shape = env.observation_space.shape
+            env.close()
+            return (int(shape[0]), int(shape[1]), int(shape[2]))  # type: ignore[index]
         camera = self.env.scene_config().camera
         return make_hash(self.hash).output_shape(camera.height_px, camera.width_px)
 
