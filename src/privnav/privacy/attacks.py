@@ -335,6 +335,18 @@ def _flat(x: NDArray[np.uint8]) -> NDArray[np.float32]:
     return x.reshape(n, -1).astype(np.float32)
 
 
+def flat_scaler(x_train: NDArray[np.uint8]) -> Callable[[NDArray[np.uint8]], NDArray[np.float32]]:
+    """Pooled, flattened hash features (:func:`_flat`) z-scored with the training set's statistics."""
+    f = _flat(x_train)
+    mu, sd = f.mean(0), np.maximum(f.std(0), 1e-3)
+
+    def scale(x: NDArray[np.uint8]) -> NDArray[np.float32]:
+        out: NDArray[np.float32] = (_flat(x) - mu) / sd
+        return out
+
+    return scale
+
+
 RIDGE_ALPHAS = (1e-2, 1e-1, 1.0, 10.0, 100.0, 1e3, 1e4)
 """Ridge strengths tried (relative to the number of features); the best on validation wins."""
 
@@ -351,10 +363,9 @@ def ridge_attack(
     Raises:
         AttackDidNotTrain: its training MSE does not beat the mean image's.
     """
-    f = _flat(x)
-    mu, sd = f.mean(0), np.maximum(f.std(0), 1e-3)
-    z = ((f - mu) / sd).astype(np.float64)
-    zv = ((_flat(x_val) - mu) / sd).astype(np.float64)
+    scale = flat_scaler(x)
+    z = scale(x).astype(np.float64)
+    zv = scale(x_val).astype(np.float64)
     target = y.reshape(len(y), -1).astype(np.float64) / 255.0
     mean = target.mean(0)
     residual = target - mean
@@ -381,7 +392,7 @@ def ridge_attack(
     gate("ridge", train_mse, float(np.mean(residual**2)), margin)
 
     def invert(x_new: NDArray[np.uint8]) -> NDArray[np.uint8]:
-        zn = ((_flat(x_new) - mu) / sd).astype(np.float64)
+        zn = scale(x_new).astype(np.float64)
         out = (zn @ w + mean).reshape(len(x_new), *TARGET_SHAPE)
         return np.clip(np.rint(out * 255.0), 0, 255).astype(np.uint8)
 
@@ -419,9 +430,8 @@ def knn_attack(
     Raises:
         AttackDidNotTrain: its leave-one-out training MSE does not beat the mean image's.
     """
-    f = _flat(x)
-    mu, sd = f.mean(0), np.maximum(f.std(0), 1e-3)
-    z = (f - mu) / sd
+    scale = flat_scaler(x)
+    z = scale(x)
     target = y.astype(np.float32)
 
     def predict(
@@ -429,13 +439,13 @@ def knn_attack(
     ) -> NDArray[np.float32]:
         return target[_cosine_neighbours(query, z, k, exclude_self)].mean(axis=1)
 
-    zv = (_flat(x_val) - mu) / sd
+    zv = scale(x_val)
     k = min(KNN_KS, key=lambda k: float(np.mean((predict(zv, k) - y_val) ** 2)))
     loo = float(np.mean((predict(z, k, exclude_self=True) - target) ** 2))
     gate("k-NN retrieval", loo, float(np.mean((target - target.mean(0)) ** 2)), margin)
 
     def invert(x_new: NDArray[np.uint8]) -> NDArray[np.uint8]:
-        out = predict((_flat(x_new) - mu) / sd, k)
+        out = predict(scale(x_new), k)
         return np.clip(np.rint(out), 0, 255).astype(np.uint8)
 
     return invert

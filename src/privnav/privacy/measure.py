@@ -46,8 +46,8 @@ from privnav.privacy.attacks import (
     AttackConfig,
     AttackDidNotTrain,
     _cosine_neighbours,
-    _flat,
     featurise,
+    flat_scaler,
     image_scores_per_frame,
     knn_attack,
     paired_auc,
@@ -155,9 +155,7 @@ def _image_attacks(
 
 def _reidentify(x: NDArray[np.uint8], x_train: NDArray[np.uint8], split: Any) -> dict[str, Any]:
     """Gallery: even frames of each test room; queries: odd frames. k-NN (cosine, z-scored)."""
-    f_train = _flat(x_train)
-    mu, sd = f_train.mean(0), np.maximum(f_train.std(0), 1e-3)
-    z = (_flat(x) - mu) / sd
+    z = flat_scaler(x_train)(x)
     gallery = np.arange(len(z)) % 2 == 0
     g, q = np.flatnonzero(gallery), np.flatnonzero(~gallery)
     nearest = g[_cosine_neighbours(z[q], z[g], 1)[:, 0]]
