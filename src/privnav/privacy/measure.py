@@ -404,6 +404,10 @@ def _rank(results: list[dict[str, Any]]) -> None:
         previous = best
 
 
+def _metres(value: float | None) -> str:
+    return "–" if value is None else f"{value:.2f}"
+
+
 def _ci(interval: dict[str, float] | None, digits: int = 2) -> str:
     if not interval:
         return "–"
@@ -425,7 +429,7 @@ def privacy_markdown(table: dict[str, Any]) -> str:
         f"Wall time {table['wall_time_s'] / 60:.1f} min.",
         "",
         "| rank | input | inversion PSNR dB ↓ (strongest attack) | SSIM ↓ | room re-id top-1 ↓ | "
-        "median position error (m) ↑ | paired person AUC ↓ | person AUC ↓ | word top-1 ↓ |",
+        "position error, room right (m) ↑ | paired person AUC ↓ | person AUC ↓ | word top-1 ↓ |",
         "|---:|---|---|---|---|---:|---|---|---|",
         f"| | no information (training mean image; chance) | {_ci(ref['mean_image']['psnr'])} | "
         f"{_ci(ref['mean_image']['ssim'], 3)} | {ref['room_chance']:.2f} | | 0.50 | "
@@ -441,7 +445,7 @@ def privacy_markdown(table: dict[str, Any]) -> str:
             f"| {r.get('rank') or ''} | {label} | "
             + (f"{_ci(best['psnr'])} ({best['name']})" if best else "**no attack trained**")
             + f" | {_ci(best['ssim'], 3) if best else '–'} | {_ci(reid['room_top1'])} | "
-            f"{reid['median_position_error_m']:.2f} | "
+            f"{_metres(reid['median_position_error_same_room_m'])} | "
             + (_ci(people.get("paired_auc")) if people["status"] == "ok" else "FAILED")
             + " | "
             + (_ci(people.get("auc")) if people["status"] == "ok" else "FAILED")
