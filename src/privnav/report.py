@@ -139,12 +139,17 @@ def suite_tables(run_dirs: list[Path], suite: str) -> list[str]:
         )
     lines += ["", "### Per hash and condition", "", *detail, "", "### Per run", ""]
     lines += [
-        "| run | " + " | ".join(names) + " | wall (min) |",
-        "|---|" + "---:|" * (len(names) + 1),
+        "| run | " + " | ".join(names) + " | training (min) | suite (min) |",
+        "|---|" + "---:|" * (len(names) + 2),
     ]
     for d, r in results.items():
         rates = [f"{c['success']['estimate']:.2f}" for c in r["conditions"]]
-        lines.append(f"| {d.name} | " + " | ".join(rates) + f" | {r['wall_time_s'] / 60:.1f} |")
+        train_min = read_json(d, "training.json").get("wall_time_s", float("nan")) / 60
+        lines.append(
+            f"| {d.name} | "
+            + " | ".join(rates)
+            + f" | {train_min:.1f} | {r['wall_time_s'] / 60:.1f} |"
+        )
     lines.append("")
     lines += [f"![{d.name}]({d.name}/suite_{suite}.png)" for d in results]
     return lines

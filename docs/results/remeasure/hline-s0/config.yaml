@@ -1,0 +1,21 @@
+hash: hline:segment=16,bin=4
+total_steps: 75000
+seed: 0
+n_envs: 1
+vec_env: dummy
+features: nature
+torch_threads: 1
+checkpoint_every: 10000
+position_log_every: 5
+env: {}
+ppo:
+  n_steps: 2048
+  batch_size: 64
+  n_epochs: 10
+  learning_rate: 0.0003
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
