@@ -254,16 +254,11 @@ def evaluate_suite(
     return result
 
 
-def condition_names(suite: str) -> list[str]:
-    return [c.name for c in SUITES[suite]]
-
-
 __all__ = [
     "HELDOUT",
     "SUITES",
     "Condition",
     "condition_env",
-    "condition_names",
     "evaluate_suite",
     "evaluate_suite_policy",
     "summarise",

@@ -180,9 +180,6 @@ class Classifier(nn.Module):
         return out.squeeze(1) if self.n_classes == 1 else out
 
 
-Detector = Classifier
-
-
 @dataclasses.dataclass(frozen=True)
 class AttackConfig:
     """Training budget of every attack model."""

@@ -175,6 +175,25 @@ def _reidentify(x: NDArray[np.uint8], x_train: NDArray[np.uint8], split: Any) ->
     }
 
 
+def _seed_average(
+    spec: str,
+    seeds: tuple[int, ...],
+    fit: Callable[[int], Callable[[NDArray[np.uint8]], NDArray[np.float64]]],
+    inputs: list[NDArray[np.uint8]],
+) -> list[NDArray[np.float64]] | str:
+    """Each input's scores, averaged over one classifier per seed; the reason if one failed."""
+    outputs: list[list[NDArray[np.float64]]] = [[] for _ in inputs]
+    try:
+        for seed in seeds:
+            score = fit(seed)
+            for out, x in zip(outputs, inputs, strict=True):
+                out.append(score(x))
+    except AttackDidNotTrain as error:
+        logger.warning("%s: %s", spec, error)
+        return str(error)
+    return [np.mean(out, 0) for out in outputs]
+
+
 def _people(
     spec: str,
     x: dict[str, NDArray[np.uint8]],
@@ -183,38 +202,31 @@ def _people(
     config: AttackConfig,
 ) -> dict[str, Any]:
     test = data["test"]
-    x_hidden = featurise(spec, test.hidden)
-    pairs = np.flatnonzero(test.person)  # poses where the person is in view
-    scores, hidden_scores = [], []
-    try:
-        for seed in seeds:
-            detect = train_classifier(
-                x["train"], data["train"].person, x["val"], data["val"].person, seed, config
-            )
-            scores.append(detect(x["test"]))
-            hidden_scores.append(detect(x_hidden))
-    except AttackDidNotTrain as error:
-        logger.warning("%s: %s", spec, error)
-        return {"status": "failed", "reason": str(error)}
-    s, sh = np.mean(scores, 0), np.mean(hidden_scores, 0)
+    scores = _seed_average(
+        spec,
+        seeds,
+        lambda seed: train_classifier(
+            x["train"], data["train"].person, x["val"], data["val"].person, seed, config
+        ),
+        [x["test"], featurise(spec, test.hidden)],
+    )
+    if isinstance(scores, str):
+        return {"status": "failed", "reason": scores}
+    s, sh = scores
+
+    def paired(i: NDArray[np.int64]) -> float:
+        pairs = i[test.person[i]]  # poses where the person is in view (resampled rooms repeat)
+        if not len(pairs):
+            raise ValueError("no pairs in this resample")
+        return paired_auc(s[pairs], sh[pairs])
+
     rooms = test.room
     return {
         "status": "ok",
-        "paired_auc": bootstrap_statistic(
-            lambda i: (
-                paired_auc(s[pairs][np.isin(pairs, i)], sh[pairs][np.isin(pairs, i)])
-                if np.isin(pairs, i).any()
-                else _raise()
-            ),
-            rooms,
-        ).to_json(),
+        "paired_auc": bootstrap_statistic(paired, rooms).to_json(),
         "auc": bootstrap_statistic(lambda i: roc_auc(s[i], test.person[i]), rooms).to_json(),
-        "n_pairs": len(pairs),
+        "n_pairs": int(test.person.sum()),
     }
-
-
-def _raise() -> float:
-    raise ValueError("no pairs in this resample")
 
 
 def _words(
@@ -226,23 +238,23 @@ def _words(
 ) -> dict[str, Any]:
     masks = {split: data[split].word >= 0 for split in ("train", "val", "test")}
     labels = {split: data[split].word[masks[split]] for split in masks}
-    try:
-        logits = []
-        for seed in seeds:
-            classify = train_classifier(
-                x["train"][masks["train"]],
-                labels["train"],
-                x["val"][masks["val"]],
-                labels["val"],
-                seed,
-                config,
-                n_classes=len(VOCABULARY),
-            )
-            logits.append(classify(x["test"][masks["test"]]))
-    except AttackDidNotTrain as error:
-        logger.warning("%s: %s", spec, error)
-        return {"status": "failed", "reason": str(error)}
-    correct = (np.mean(logits, 0).argmax(1) == labels["test"]).astype(float)
+    logits = _seed_average(
+        spec,
+        seeds,
+        lambda seed: train_classifier(
+            x["train"][masks["train"]],
+            labels["train"],
+            x["val"][masks["val"]],
+            labels["val"],
+            seed,
+            config,
+            n_classes=len(VOCABULARY),
+        ),
+        [x["test"][masks["test"]]],
+    )
+    if isinstance(logits, str):
+        return {"status": "failed", "reason": logits}
+    correct = (logits[0].argmax(1) == labels["test"]).astype(float)
     return {"status": "ok", "top1": _interval(correct, data["test"].room[masks["test"]])}
 
 
