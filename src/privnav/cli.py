@@ -120,7 +120,13 @@ def cmd_experiment(args: argparse.Namespace) -> None:
     overrides = list(args.set or [])
     if args.seeds:
         overrides.append(f"seeds=[{args.seeds}]")
-    root = run_experiment(load_experiment(args.config, overrides), args.out, report=print)
+    root = run_experiment(
+        load_experiment(args.config, overrides),
+        args.out,
+        report=print,
+        backend=args.backend,
+        address=args.address,
+    )
     print(f"report: {root}/report.md")
 
 
@@ -187,6 +193,7 @@ def cmd_demo(args: argparse.Namespace) -> None:
 def build_parser() -> argparse.ArgumentParser:
     from privnav.demo import DEMO_CONFIG
     from privnav.evaluate import MAX_STEPS, N_STARTS
+    from privnav.experiment import BACKENDS
     from privnav.pictures import TRACK_PICTURE_HASHES
     from privnav.plots import DEFAULT_GAMMA
     from privnav.privacy import AttackConfig, DatasetConfig
@@ -332,6 +339,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--set", action="append", metavar="KEY=VALUE", help="override a field, e.g. steps=20000"
+    )
+    p.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        default="local",
+        help="where runs execute: a process pool here, or Ray Tune trials (needs privnav[ray]) "
+        "(default: %(default)s)",
+    )
+    p.add_argument(
+        "--address",
+        default=None,
+        help="with --backend ray: an existing Ray cluster (auto, ray://HOST:10001); "
+        "default: start a local Ray instance",
     )
     p.set_defaults(func=cmd_experiment)
 

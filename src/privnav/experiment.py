@@ -5,6 +5,11 @@ per run) and ``report.md``. Runs already finished (trained and evaluated) are sk
 interrupted ones resume. Each run trains and evaluates in a worker process of its own
 (:func:`privnav.train.train`, :func:`privnav.evaluate.evaluate_run`), as many at once as
 ``parallel`` says (0: one per CPU core), while this process prints one progress line per run.
+
+Two backends run the workers: ``local`` (a process pool on this machine, the default) and
+``ray`` (every run a Ray Tune trial, on a local Ray instance or an existing cluster; see
+:mod:`privnav.ray_backend`). Both read and write the same run folders, so they resume each
+other's sweeps and feed the same report.
 """
 
 from __future__ import annotations
@@ -68,9 +73,12 @@ class ExperimentConfig:
     n_starts: int = N_STARTS
     """Validation starts per run."""
     eval_max_steps: int = MAX_STEPS
+    """Time limit of each validation attempt [steps]."""
     suite: str | None = None
     """Also run this evaluation suite on every run (``heldout``, ``quick``; see privnav.suite)."""
-    """Time limit of each validation attempt [steps]."""
+    cpus_per_run: float = 0.0
+    """CPUs each run asks the ray backend for; 0 = what its TrainConfig uses (``n_envs`` env
+    processes with ``vec_env: subproc``, else one, and at least ``torch_threads``)."""
     train: dict[str, Any] = dataclasses.field(default_factory=dict)
     """TrainConfig overrides shared by every run (n_envs, vec_env, features, ppo, env, ...)."""
     runs: tuple[RunSpec, ...] = ()
@@ -84,6 +92,11 @@ class ExperimentConfig:
             raise ValueError(f"ExperimentConfig: run names must be unique; got {names}")
         if not self.seeds:
             raise ValueError("ExperimentConfig: seeds must not be empty")
+        if self.cpus_per_run < 0:
+            raise ValueError(
+                f"ExperimentConfig: cpus_per_run must be >= 0 (0 = from the train config); "
+                f"got {self.cpus_per_run}"
+            )
         from privnav.suite import SUITES
 
         if self.suite is not None and self.suite not in SUITES:
@@ -116,14 +129,31 @@ def load_experiment(path: str | Path, overrides: list[str] | None = None) -> Exp
     return from_mapping(ExperimentConfig, data, str(path))
 
 
+BACKENDS = ("local", "ray")
+"""Where the runs of an experiment execute: this machine's process pool, or Ray Tune."""
+
+
 @dataclasses.dataclass(frozen=True)
 class PlannedRun:
     label: str
     folder: Path
     config: TrainConfig
 
+    @property
+    def cpus(self) -> float:
+        """CPUs the run keeps busy: its env processes (subproc) or one, and its torch threads."""
+        envs = self.config.n_envs if self.config.vec_env == "subproc" else 1
+        return float(max(envs, self.config.torch_threads))
 
-def _run_one(
+
+def is_done(planned: PlannedRun, suite: str | None) -> bool:
+    """Trained, evaluated and (when the experiment has one) measured on the suite."""
+    return is_evaluated(planned.folder) and (
+        suite is None or (planned.folder / f"suite_{suite}.json").is_file()
+    )
+
+
+def run_one(
     planned: PlannedRun, n_starts: int, eval_max_steps: int, suite: str | None, log: Path
 ) -> dict[str, Any]:
     """Train (or resume) and evaluate one run; runs in a worker process, logging to ``log``."""
@@ -174,7 +204,40 @@ Reporter = Callable[[str], None]
 """Where progress lines go: ``logger.info`` by default, ``print`` in the CLI."""
 
 
-def _execute(
+def result_line(planned: PlannedRun, result: dict[str, Any]) -> str:
+    """The line printed when a run lands (both backends)."""
+    return (
+        f"{planned.label}: coverage {result['mean_coverage']:.2f}, "
+        f"laps {result['laps_completed']}/{result['n_starts']}"
+    )
+
+
+def failure(planned: PlannedRun, logs: Path, error: object) -> RuntimeError:
+    """The error raised when a run fails (both backends): names the run and its log."""
+    return RuntimeError(
+        f"run {planned.label} failed ({error}); its log: {logs / (planned.label + '.log')}"
+    )
+
+
+def progress_report(plan: list[PlannedRun], pending: list[PlannedRun], start: float) -> str | None:
+    """One line of overall ETA and one per active run, from the run folders; None if none runs.
+
+    Reads only files the runs write (``progress.json``, ``training.json``), so it works
+    whichever backend (and whichever machine) runs them, as long as the folders are reachable.
+    """
+    active = [p for p in pending if p.folder.exists()]
+    if not pending or not active:
+        return None
+    remaining = sum(_remaining_steps(p) for p in pending)
+    trained = sum(p.config.total_steps for p in plan) - remaining
+    elapsed = time.time() - start
+    rate = trained / elapsed if elapsed > 0 and trained > 0 else 0.0
+    eta = f"{remaining / rate / 60:.0f} min" if rate else "unknown"
+    lines = [_progress_line(p) for p in active if not is_evaluated(p.folder)]
+    return "\n".join([f"[{elapsed / 60:.1f} min] overall ETA {eta}", *lines])
+
+
+def _execute_local(
     plan: list[PlannedRun],
     config: ExperimentConfig,
     root: Path,
@@ -191,7 +254,7 @@ def _execute(
     with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
         futures = {
             pool.submit(
-                _run_one,
+                run_one,
                 p,
                 config.n_starts,
                 config.eval_max_steps,
@@ -210,23 +273,27 @@ def _execute(
                 try:
                     result = future.result()
                 except Exception as error:
-                    raise RuntimeError(
-                        f"run {planned.label} failed ({type(error).__name__}: {error}); "
-                        f"its log: {logs / (planned.label + '.log')}"
-                    ) from error
-                report(
-                    f"{planned.label}: coverage {result['mean_coverage']:.2f}, "
-                    f"laps {result['laps_completed']}/{result['n_starts']}"
-                )
-            active = [futures[f] for f in pending if futures[f].folder.exists()]
-            if pending and active:
-                remaining = sum(_remaining_steps(futures[f]) for f in pending)
-                trained = sum(p.config.total_steps for p in plan) - remaining
-                elapsed = time.time() - start
-                rate = trained / elapsed if elapsed > 0 and trained > 0 else 0.0
-                eta = f"{remaining / rate / 60:.0f} min" if rate else "unknown"
-                lines = [_progress_line(p) for p in active if not is_evaluated(p.folder)]
-                report("\n".join([f"[{elapsed / 60:.1f} min] overall ETA {eta}", *lines]))
+                    raise failure(planned, logs, f"{type(error).__name__}: {error}") from error
+                report(result_line(planned, result))
+            line = progress_report(plan, [futures[f] for f in pending], start)
+            if line is not None:
+                report(line)
+
+
+def _execute(
+    plan: list[PlannedRun],
+    config: ExperimentConfig,
+    root: Path,
+    report: Reporter,
+    backend: str,
+    address: str | None,
+) -> None:
+    if backend == "ray":
+        from privnav.ray_backend import execute_ray
+
+        execute_ray(plan, config, root, report, address=address)
+    else:
+        _execute_local(plan, config, root, report)
 
 
 def _rank_key(folder: Path) -> tuple[float, int, float]:
@@ -237,7 +304,11 @@ def _rank_key(folder: Path) -> tuple[float, int, float]:
 
 
 def run_experiment(
-    config: ExperimentConfig, out: str | Path = "runs", report: Reporter = logger.info
+    config: ExperimentConfig,
+    out: str | Path = "runs",
+    report: Reporter = logger.info,
+    backend: str = "local",
+    address: str | None = None,
 ) -> Path:
     """Run (or continue) an experiment; returns its folder, which holds ``report.md``.
 
@@ -245,7 +316,15 @@ def run_experiment(
         config: the experiment.
         out: parent folder of the experiment folder ``out/<name>``.
         report: receives progress lines (one per active run, every 30 s).
+        backend: ``local`` (a process pool here) or ``ray`` (Ray Tune trials; needs
+            ``privnav[ray]``).
+        address: the ray backend's cluster (``auto``, ``ray://host:10001``, ...); None starts a
+            local Ray instance. Only with ``backend="ray"``.
     """
+    if backend not in BACKENDS:
+        raise ValueError(f"run_experiment: backend must be one of {BACKENDS}; got {backend!r}")
+    if address is not None and backend != "ray":
+        raise ValueError(f"run_experiment: address={address!r} needs backend='ray'")
     from privnav.report import write_report
     from privnav.train import policy_kwargs_for
 
@@ -271,7 +350,7 @@ def run_experiment(
         for run in config.runs
         for seed in config.seeds
     ]
-    _execute(first, config, root, report)
+    _execute(first, config, root, report, backend, address)
     followups: list[PlannedRun] = []
     if config.followup is not None:
         hashed = [run for run in config.runs if config.train_config(run, 0).is_private]
@@ -291,7 +370,7 @@ def run_experiment(
             for run in ranked[: config.followup.top]
             for seed in config.seeds
         ]
-        _execute(followups, config, root, report)
+        _execute(followups, config, root, report, backend, address)
     previous_wall = read_json(root, "timing.json").get("wall_time_s", 0.0)
     write_json(root / "timing.json", {"wall_time_s": round(previous_wall + time.time() - start, 1)})
     write_report(root, [p.folder for p in first + followups], suite=config.suite)

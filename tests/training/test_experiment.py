@@ -14,7 +14,7 @@ from privnav.hashes import THESIS_HASHES, make_hash
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
 
-def test_smoke_experiment_runs_the_whole_path_and_skips_finished_runs(tmp_path: Path):
+def _smoke(out: Path, *backend: str) -> tuple[list[str], subprocess.CompletedProcess[str]]:
     command = [
         sys.executable,
         "-m",
@@ -22,14 +22,47 @@ def test_smoke_experiment_runs_the_whole_path_and_skips_finished_runs(tmp_path: 
         "experiment",
         str(CONFIGS / "smoke.yaml"),
         "--out",
-        str(tmp_path),
+        str(out),
+        *backend,
     ]
     result = subprocess.run(command, capture_output=True, text=True, timeout=900)
     assert result.returncode == 0, result.stderr[-3000:]
+    return command, result
+
+
+@pytest.fixture(scope="module")
+def local_smoke(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, list[str], str]:
+    """configs/smoke.yaml through the local backend, once for this module."""
+    out = tmp_path_factory.mktemp("local")
+    command, result = _smoke(out)
+    return out / "smoke", command, result.stdout
+
+
+def _files(root: Path) -> list[str]:
+    """The experiment's files that are not logs, tensorboard events (named by pid) or Ray's own."""
+    return sorted(
+        str(f.relative_to(root))
+        for f in root.rglob("*")
+        if f.is_file()
+        and f.relative_to(root).parts[0] not in ("logs", "ray")
+        and "tb" not in f.parts
+    )
+
+
+def _results(root: Path) -> list[dict[str, object]]:
+    return [
+        {k: v for k, v in r.items() if k != "wall_min"}
+        for r in json.loads((root / "results.json").read_text())
+    ]
+
+
+def test_smoke_experiment_runs_the_whole_path_and_skips_finished_runs(
+    local_smoke: tuple[Path, list[str], str],
+):
+    root, command, stdout = local_smoke
     # live progress on the terminal: the plan, then each run's result as it lands
-    assert "running 3 run(s), 2 at a time" in result.stdout
-    assert "raw-s0: coverage" in result.stdout and "report:" in result.stdout
-    root = tmp_path / "smoke"
+    assert "running 3 run(s), 2 at a time" in stdout
+    assert "raw-s0: coverage" in stdout and "report:" in stdout
     assert (root / "logs" / "raw-s0.log").stat().st_size > 0
     runs = sorted(p.name for p in root.iterdir() if (p / "config.yaml").is_file())
     # three runs, then the best hash again for longer
@@ -76,3 +109,41 @@ def test_experiment_configs_are_checked_before_anything_runs(tmp_path: Path):
     assert (
         thesis.steps == 75_000 and thesis.followup is not None and thesis.followup.steps == 150_000
     )
+
+
+def test_the_ray_backend_runs_the_smoke_sweep_into_the_same_files_and_resumes_it(
+    tmp_path: Path, local_smoke: tuple[Path, list[str], str]
+):
+    pytest.importorskip("ray.tune")
+    _, result = _smoke(tmp_path, "--backend", "ray")
+    assert "running 3 run(s) as Ray Tune trials (1 CPU each, " in result.stdout
+    assert "hline-s0: coverage" in result.stdout and "Number of trials" not in result.stdout
+    root, local = tmp_path / "smoke", local_smoke[0]
+    assert _files(root) == _files(local)
+    assert _results(root) == _results(local)  # same seeds, same numbers, whichever backend
+    headings = [
+        [line for line in (r / "report.md").read_text().splitlines() if line.startswith("#")]
+        for r in (root, local)
+    ]
+    assert headings[0] == headings[1]
+
+    # an interrupted sweep: one run lost its evaluation; the next call finishes only that run
+    (root / "raw-s0" / "eval.json").unlink()
+    stamps = {r: (root / r / "model.zip").stat().st_mtime_ns for r in ("raw-s0", "hline-s0")}
+    _, again = _smoke(tmp_path, "--backend", "ray")
+    assert "running 1 run(s) as Ray Tune trials" in again.stdout
+    assert "raw-s0: coverage" in again.stdout and "hline-s0: coverage" not in again.stdout
+    assert (root / "raw-s0" / "eval.json").is_file()
+    assert stamps == {r: (root / r / "model.zip").stat().st_mtime_ns for r in stamps}
+
+
+def test_a_bad_backend_or_address_is_refused_by_name(tmp_path: Path):
+    from privnav.experiment import run_experiment
+
+    config = load_experiment(CONFIGS / "smoke.yaml")
+    with pytest.raises(ValueError, match=r"backend must be one of \('local', 'ray'\); got 'slurm'"):
+        run_experiment(config, tmp_path, backend="slurm")
+    with pytest.raises(ValueError, match="address='auto' needs backend='ray'"):
+        run_experiment(config, tmp_path, address="auto")
+    with pytest.raises(ConfigError, match="cpus_per_run must be >= 0"):
+        load_experiment(CONFIGS / "smoke.yaml", ["cpus_per_run=-1"])
