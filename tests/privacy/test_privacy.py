@@ -22,12 +22,14 @@ from privnav.privacy.attacks import (
     featurise,
     image_scores,
     knn_attack,
+    knn_classifier,
     ridge_attack,
     targets,
     train_classifier,
     train_inverter,
 )
 from privnav.privacy.dataset import VOCABULARY
+from privnav.sim.textures import SCREEN_PICTURES
 
 
 @pytest.fixture(scope="module")
@@ -53,6 +55,12 @@ def test_dataset_is_split_by_room_and_says_it_holds_raw_frames(dataset: Path):
         changed = np.count_nonzero(split.frames != split.hidden, axis=(1, 2))
         assert np.all(changed[split.person] >= 30) and np.all(changed[~split.person] < 30)
         assert (split.word >= 0).mean() > 0.1 and split.word.max() < len(VOCABULARY)
+        assert 0 <= split.screen.max() < len(SCREEN_PICTURES)  # the screen in view somewhere
+    # the screen in view in >= 5 % of frames, showing each of its pictures
+    screens = np.concatenate([d.screen for d in data.values()])
+    assert np.mean(screens >= 0) > 0.05
+    assert set(screens[screens >= 0].tolist()) == set(range(len(SCREEN_PICTURES)))
+    assert metadata["screen_pictures"] == list(SCREEN_PICTURES)
 
 
 def _mean_baseline(y: dict[str, np.ndarray]) -> tuple[float, float]:
@@ -96,6 +104,15 @@ def test_the_sanity_gate_fires_on_a_constant_input_instead_of_reporting_the_mean
     with pytest.raises(AttackDidNotTrain, match="classifier"):
         train_classifier(
             constant["train"], data["train"].person, constant["val"], data["val"].person, 0, config
+        )
+    words = {s: data[s].word[data[s].word >= 0] for s in data}
+    with pytest.raises(AttackDidNotTrain, match="k-NN reader"):
+        knn_classifier(
+            constant["train"][data["train"].word >= 0],
+            words["train"],
+            constant["val"][data["val"].word >= 0],
+            words["val"],
+            len(VOCABULARY),
         )
 
 
@@ -148,20 +165,22 @@ def test_privacy_table_has_every_attack_references_and_never_overwrites(
         reid = r["reidentification"]
         assert 0.0 <= reid["room_top1"]["low"] <= reid["room_top1"]["estimate"] <= 1.0
         assert reid["chance"] == 0.5 and reid["median_position_error_m"] >= 0
-        assert r["people"]["status"] in ("ok", "failed") and r["words"]["status"] in (
-            "ok",
-            "failed",
-        )
+        assert r["people"]["status"] in ("ok", "failed")
+        for reading in (r["words"], r["screens"]):
+            assert set(reading["readers"]) == {"cnn", "knn"}
+            assert reading["status"] == "failed" or reading["reader"] in ("cnn", "knn")
     thumb = table["results"][2]
     assert thumb["inversion"]["strongest"] is not None  # the control is always rebuilt
     ref = table["references"]
     assert ref["word_chance"] == round(1 / len(VOCABULARY), 4) and ref["room_chance"] == 0.5
+    assert ref["screen_chance"] == 0.25
     assert 0.0 <= ref["pose_only_person_auc"]["estimate"] <= 1.0
     assert not Path(table["dataset"]).is_absolute()  # result files name no machine paths
     assert (out / table["dataset"] / "metadata.json").is_file()
     markdown = (out / "privacy.md").read_text()
     assert "no information" in markdown and "non-private control" in markdown
     assert "paired person AUC" in markdown and "k-NN retrieval" in markdown
+    assert "screen top-1" in markdown
     assert (out / "reconstructions.png").stat().st_size > 10_000
     with pytest.raises(FileExistsError, match=r"privacy\.json"):
         measure_privacy(dataset, out, hashes=("hline",), seeds=(0,))
@@ -188,14 +207,17 @@ def test_bad_privacy_inputs_fail_clearly(dataset: Path, tmp_path: Path):
 
 @pytest.fixture(scope="module")
 def poster_dataset(tmp_path_factory) -> Path:
-    """More rooms and most poses facing a word poster: enough for a reader to learn the words."""
+    """More rooms, most poses facing a word poster or the screen from 1.5-2.5 m (closer, the car's
+    low, down-tilted camera cuts the words off): enough for a reader to learn."""
     out = tmp_path_factory.mktemp("posters") / "data"
     config = DatasetConfig(
         rooms=(12, 2, 3),
         frames_per_room=100,
         seed=4,
-        towards_person_fraction=0.2,
+        towards_person_fraction=0.1,
         towards_poster_fraction=0.6,
+        towards_screen_fraction=0.3,
+        wall_distance_m=(1.5, 2.5),
     )
     return generate_dataset(out, config, progress=False)
 
@@ -210,10 +232,35 @@ def test_word_identification_beats_chance_on_the_thumbnail_control(poster_datase
         x["val"][seen["val"]],
         data["val"].word[seen["val"]],
         0,
-        AttackConfig(detector_epochs=8),
+        AttackConfig(detector_epochs=20),
         n_classes=len(VOCABULARY),
     )
     words = data["test"].word[seen["test"]]
     accuracy = float(np.mean(classify(x["test"][seen["test"]]).argmax(1) == words))
     majority = float(np.max(np.bincount(words, minlength=len(VOCABULARY))) / len(words))
     assert accuracy > max(1 / len(VOCABULARY), majority) + 0.05, (accuracy, majority)
+
+
+@pytest.mark.parametrize("reader", ["cnn", "knn"])
+def test_the_screen_picture_is_identified_above_chance_on_the_thumbnail_control(
+    poster_dataset: Path, reader: str
+):
+    data = load_dataset(poster_dataset)
+    x = {s: featurise(THUMBNAIL_SPEC, data[s].frames) for s in data}
+    seen = {s: data[s].screen >= 0 for s in data}
+    args = (
+        x["train"][seen["train"]],
+        data["train"].screen[seen["train"]],
+        x["val"][seen["val"]],
+        data["val"].screen[seen["val"]],
+    )
+    n = len(SCREEN_PICTURES)
+    classify = (
+        train_classifier(*args, 0, AttackConfig(detector_epochs=20), n_classes=n)
+        if reader == "cnn"
+        else knn_classifier(*args, n)
+    )
+    shown = data["test"].screen[seen["test"]]
+    accuracy = float(np.mean(classify(x["test"][seen["test"]]).argmax(1) == shown))
+    majority = float(np.max(np.bincount(shown, minlength=n)) / len(shown))
+    assert accuracy > max(1 / n, majority) + 0.05, (accuracy, majority, len(shown))

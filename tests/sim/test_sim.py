@@ -18,6 +18,7 @@ from privnav.sim import (
 )
 from privnav.sim.layout import place_obstacles
 from privnav.sim.mjcf import WALLS
+from privnav.sim.textures import SCREEN_PICTURES
 
 
 @pytest.fixture(scope="module")
@@ -202,3 +203,27 @@ def test_rendering_recovers_when_another_library_terminated_the_egl_display():
     again = RoomSim(make_scene("empty"))
     np.testing.assert_array_equal(again.render_camera(), first)
     again.close()
+
+
+def test_the_screen_shows_one_picture_at_a_time_and_only_the_screen_changes():
+    scene = SceneConfig(screen=True, n_obstacles=0)
+    room = RoomSim(scene)
+    bezel = room.model.geom_pos[room.model.geom("tv_bezel").id][:2]
+    inward = -np.sign(bezel) * (np.abs(bezel) == np.abs(bezel).max())  # the wall it hangs on
+    x, y = bezel + 1.8 * inward
+    room.set_car_pose(float(x), float(y), math.atan2(-inward[1], -inward[0]))
+    frames = []
+    for k in range(len(SCREEN_PICTURES)):
+        room.show_picture(k)
+        frames.append(room.render_camera())
+        seen = room.visible_pixels("screen_")
+        assert room.picture == k and seen[f"screen_{k}"] > 500
+        assert all(seen[f"screen_{j}"] == 0 for j in range(len(SCREEN_PICTURES)) if j != k)
+    changed = [np.any(frames[0] != f, axis=2) for f in frames[1:]]
+    assert all(c.any() for c in changed)  # each picture looks different ...
+    rows = np.flatnonzero(np.any(np.logical_or.reduce(changed), axis=1))
+    assert rows.max() - rows.min() < 0.6 * frames[0].shape[0]  # ... and only on the screen
+    with pytest.raises(ValueError, match=r"index must be in 0\.\.3; got 4"):
+        room.show_picture(4)
+    with pytest.raises(ValueError, match="has no screen"):
+        RoomSim(SceneConfig()).show_picture(0)

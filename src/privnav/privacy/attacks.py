@@ -448,6 +448,39 @@ def knn_attack(
     return invert
 
 
+def knn_classifier(
+    x: NDArray[np.uint8],
+    labels: NDArray[np.integer[Any]],
+    x_val: NDArray[np.uint8],
+    labels_val: NDArray[np.integer[Any]],
+    n_classes: int,
+    margin: float = 0.01,
+) -> Callable[[NDArray[np.uint8]], NDArray[np.float64]]:
+    """A reader without training: the vote of the nearest training hashes (cosine, z-scored).
+
+    Returns hash → class votes ``(N, n_classes)``; ``k`` is chosen on validation rooms.
+
+    Raises:
+        AttackDidNotTrain: its leave-one-out error on the training set does not beat the
+            majority class's.
+    """
+    scale = flat_scaler(x)
+    z, labels = scale(x), np.asarray(labels, np.int64)
+
+    def votes(
+        query: NDArray[np.float32], k: int, exclude_self: bool = False
+    ) -> NDArray[np.float64]:
+        near = labels[_cosine_neighbours(query, z, k, exclude_self)]
+        return np.stack([(near == c).mean(1) for c in range(n_classes)], axis=1)
+
+    zv = scale(x_val)
+    k = max(KNN_KS, key=lambda k: float(np.mean(votes(zv, k).argmax(1) == labels_val)))
+    loo_error = float(np.mean(votes(z, k, exclude_self=True).argmax(1) != labels))
+    majority_error = 1.0 - float(np.bincount(labels, minlength=n_classes).max() / len(labels))
+    gate(f"k-NN reader ({n_classes} classes)", loo_error, majority_error, margin)
+    return lambda x_new: votes(scale(x_new), k)
+
+
 def train_classifier(
     x: NDArray[np.uint8],
     labels: NDArray[np.integer[Any]] | NDArray[np.bool_],

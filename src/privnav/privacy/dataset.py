@@ -17,7 +17,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from privnav.sim.layout import person_pose
+from privnav.sim.mjcf import SCREEN_GEOM_PREFIX
 from privnav.sim.scene import CameraConfig, SceneConfig
+from privnav.sim.textures import SCREEN_PICTURES
 from privnav.sim.track import TrackConfig
 from privnav.sim.world import RoomSim
 
@@ -31,6 +33,8 @@ VOCABULARY = ("NO", "BANK", "HELLO", "SECRET", "PASSWORD", "MEDICATION")
 """The words on the posters: private text a household would not want read (varied lengths)."""
 POSTERS_PER_ROOM = len(VOCABULARY)
 """Every room shows every word once: the word in view cannot be guessed from the room."""
+SCREEN_VISIBLE_PIXELS = 300
+"""The screen counts as "in view" when its picture covers at least this many pixels."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -48,8 +52,13 @@ class DatasetConfig:
     """Share of poses anywhere in the free space of the room instead of on the lane."""
     towards_person_fraction: float = 0.4
     """Share of poses turned towards the person, so many frames show them."""
-    towards_poster_fraction: float = 0.3
-    """Share of poses turned towards a word poster, from 0.8-2.5 m away."""
+    towards_poster_fraction: float = 0.25
+    """Share of poses turned towards a word poster."""
+    towards_screen_fraction: float = 0.15
+    wall_distance_m: tuple[float, float] = (0.8, 2.5)
+    """Range of distances [m] to the poster or screen a pose is turned towards."""
+    """Share of poses turned towards the wall screen. The screen's picture
+    changes every frame (uniformly among ``SCREEN_PICTURES``), so it is independent of the room."""
     camera_height_m: float = 0.16
     """Lens height [m]: 0.16 is the car's; about 1.3 is a robot's chest, where faces are in view."""
     camera_tilt_deg: float = 20.0
@@ -64,12 +73,29 @@ class DatasetConfig:
             raise ValueError(
                 f"DatasetConfig: frames_per_room must be >= 1; got {self.frames_per_room!r}"
             )
-        if self.towards_person_fraction + self.towards_poster_fraction > 1.0:
+        towards = (
+            self.towards_person_fraction
+            + self.towards_poster_fraction
+            + self.towards_screen_fraction
+        )
+        if towards > 1.0:
             raise ValueError(
-                "DatasetConfig: towards_person_fraction + towards_poster_fraction must be <= 1; got "
-                f"{self.towards_person_fraction} + {self.towards_poster_fraction}"
+                "DatasetConfig: towards_person_fraction + towards_poster_fraction + "
+                f"towards_screen_fraction must be <= 1; got {self.towards_person_fraction} + "
+                f"{self.towards_poster_fraction} + {self.towards_screen_fraction}"
             )
-        for key in ("off_track_fraction", "towards_person_fraction", "towards_poster_fraction"):
+        near, far = self.wall_distance_m
+        if not 0.3 <= near <= far:
+            raise ValueError(
+                f"DatasetConfig: wall_distance_m must be (near, far) with 0.3 <= near <= far [m]; "
+                f"got {self.wall_distance_m!r}"
+            )
+        for key in (
+            "off_track_fraction",
+            "towards_person_fraction",
+            "towards_poster_fraction",
+            "towards_screen_fraction",
+        ):
             if not 0.0 <= getattr(self, key) <= 1.0:
                 raise ValueError(
                     f"DatasetConfig: {key} must be in [0, 1]; got {getattr(self, key)!r}"
@@ -94,6 +120,7 @@ def random_room(room_seed: int, camera: CameraConfig) -> SceneConfig:
         n_obstacles=int(rng.integers(5, 12)),
         person=True,
         word_posters=words,
+        screen=True,
         track=track,
         camera=camera,
     )
@@ -106,8 +133,12 @@ class Pose:
     yaw_rad: float
     on_track: bool
     target: str
-    """What the pose was turned towards: "person", "poster" or "none" (the pose selection that
-    confounds "person in view")."""
+    """What the pose was turned towards: "person", "poster", "screen" or "none" (the pose
+    selection that confounds "person in view")."""
+
+
+TARGETS = ("none", "person", "poster", "screen")
+"""The ``target`` column's codes."""
 
 
 def _poses(sim: RoomSim, rng: np.random.Generator, n: int, config: DatasetConfig) -> list[Pose]:
@@ -118,22 +149,30 @@ def _poses(sim: RoomSim, rng: np.random.Generator, n: int, config: DatasetConfig
         sim.data.geom_xpos[sim.model.geom(f"poster_{i}").id][:2].copy()
         for i in range(len(scene.word_posters))
     ]
+    screen = sim.model.geom_pos[sim.model.geom("tv_bezel").id][:2].copy() if scene.screen else None
     poses: list[Pose] = []
     while len(poses) < n:
         off_track = rng.random() < config.off_track_fraction
         draw = rng.random()
+        shares = np.cumsum(
+            [
+                config.towards_person_fraction,
+                config.towards_poster_fraction,
+                config.towards_screen_fraction if screen is not None else 0.0,
+            ]
+        )
         target = (
-            "person"
-            if draw < config.towards_person_fraction
-            else "poster"
-            if draw < config.towards_person_fraction + config.towards_poster_fraction
+            TARGETS[1 + int(np.searchsorted(shares, draw, side="right"))]
+            if draw < shares[-1]
             else "none"
         )
         look_at = person if target == "person" else None
-        if target == "poster":
-            look_at = tuple(posters[int(rng.integers(len(posters)))])
+        if target in ("poster", "screen"):
+            wall_point = posters[int(rng.integers(len(posters)))] if target == "poster" else screen
+            assert wall_point is not None  # "screen" is drawn only in rooms with one
+            look_at = tuple(wall_point)
             angle = float(rng.uniform(-0.8, 0.8))  # in front of the wall, within ±45°
-            distance = float(rng.uniform(0.8, 2.5))
+            distance = float(rng.uniform(*config.wall_distance_m))
             normal = -np.asarray(look_at) / max(float(np.linalg.norm(look_at)), 1e-9)
             normal = np.array(
                 [
@@ -164,7 +203,7 @@ def _poses(sim: RoomSim, rng: np.random.Generator, n: int, config: DatasetConfig
         sim.set_car_pose(x, y, yaw)
         if sim.touching():  # inside furniture or a wall: not a pose a robot can take
             continue
-        on_track = not off_track and target != "poster"
+        on_track = not off_track and target not in ("poster", "screen")
         poses.append(Pose(float(x), float(y), float(yaw), on_track, target))
     return poses
 
@@ -172,8 +211,9 @@ def _poses(sim: RoomSim, rng: np.random.Generator, n: int, config: DatasetConfig
 def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = True) -> Path:
     """Render the train/val/test splits into ``out`` (``<split>.npz`` and ``metadata.json``).
 
-    Each ``.npz`` holds ``frames`` uint8 ``(N, H, W)``, ``person`` bool ``(N,)`` (a person is in
-    view), ``room`` int ``(N,)``, ``pose`` float ``(N, 3)`` (x, y, yaw) and ``on_track`` bool.
+    Each ``.npz`` holds the columns listed in ``metadata.json`` (``frames`` uint8 ``(N, H, W)``,
+    ``hidden``, ``person``, ``room``, ``pose``, ``on_track``, ``target``, ``word``, ``screen``,
+    ``heading_error``). Each frame's screen picture is drawn at random, from a stream of its own.
 
     Raises:
         FileExistsError: ``out`` already holds a dataset (datasets are never overwritten).
@@ -191,6 +231,7 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
         tilt_deg=config.camera_tilt_deg,
     )
     rng = np.random.default_rng([config.seed, 11])
+    pictures = np.random.default_rng([config.seed, 13])  # the screen's: poses do not depend on it
     room_index = 0
     counts: dict[str, Any] = {}
     total = sum(config.rooms) * config.frames_per_room
@@ -207,6 +248,7 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
                 "on_track",
                 "target",
                 "word",
+                "screen",
                 "heading_error",
             )
         }
@@ -217,6 +259,7 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
             sim = RoomSim(scene)
             for pose in _poses(sim, rng, config.frames_per_room, config):
                 sim.set_car_pose(pose.x_m, pose.y_m, pose.yaw_rad)
+                sim.show_picture(int(pictures.integers(len(SCREEN_PICTURES))))
                 with_person = rgb_to_grey(sim.render_camera())
                 without = rgb_to_grey(sim.render_camera(hide_person=True))
                 seen = sim.visible_pixels("poster_")
@@ -226,6 +269,7 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
                     if pixels >= WORD_VISIBLE_PIXELS
                     else -1
                 )
+                on_screen = sum(sim.visible_pixels(SCREEN_GEOM_PREFIX + "_").values())
                 track_heading = sim.track.project(pose.x_m, pose.y_m).heading_rad
                 columns["frames"].append(with_person)
                 columns["hidden"].append(without)
@@ -235,8 +279,9 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
                 columns["room"].append(room_seed)
                 columns["pose"].append((pose.x_m, pose.y_m, pose.yaw_rad))
                 columns["on_track"].append(pose.on_track)
-                columns["target"].append(("none", "person", "poster").index(pose.target))
+                columns["target"].append(TARGETS.index(pose.target))
                 columns["word"].append(word)
+                columns["screen"].append(sim.picture if on_screen >= SCREEN_VISIBLE_PIXELS else -1)
                 columns["heading_error"].append(
                     math.atan2(
                         math.sin(pose.yaw_rad - track_heading),
@@ -253,6 +298,7 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
             "rooms": n_rooms,
             "person_in_view": int(np.sum(columns["person"])),
             "word_in_view": int(np.sum(np.array(columns["word"]) >= 0)),
+            "screen_in_view": int(np.sum(np.array(columns["screen"]) >= 0)),
         }
     bar.close()
     metadata = {
@@ -263,6 +309,7 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
         "config": dataclasses.asdict(config),
         "frame_shape": [config.height_px, config.width_px],
         "vocabulary": list(VOCABULARY),
+        "screen_pictures": list(SCREEN_PICTURES),
         "columns": {
             "frames": "uint8 (N, H, W) grey camera frames",
             "hidden": "the same poses rendered without the person (paired person test)",
@@ -270,8 +317,10 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
             "room": "room seed",
             "pose": "(x, y, yaw) [m, m, rad]",
             "on_track": "bool: a pose on the lane",
-            "target": "0 none, 1 turned towards the person, 2 towards a word poster",
-            "word": "index into vocabulary of the poster in view (>= 150 pixels), or -1",
+            "target": "0 none, 1 turned towards the person, 2 a word poster, 3 the screen",
+            "word": f"index into vocabulary of the poster in view (>= {WORD_VISIBLE_PIXELS} pixels), or -1",
+            "screen": "index into screen_pictures of the picture on the screen in view "
+            f"(>= {SCREEN_VISIBLE_PIXELS} pixels), or -1",
             "heading_error": "yaw minus the track's heading at the closest point [rad]",
         },
         "splits": counts,
@@ -298,6 +347,7 @@ class Split:
     on_track: NDArray[np.bool_]
     target: NDArray[np.int64]
     word: NDArray[np.int64]
+    screen: NDArray[np.int64]
     heading_error: NDArray[np.float64]
 
 
@@ -328,9 +378,10 @@ def load_dataset(
         if not path.is_file():
             raise FileNotFoundError(f"{folder} is missing {split}.npz")
         with np.load(path) as data:
-            if "hidden" not in data:
+            if "screen" not in data:
                 raise ValueError(
-                    f"{path} is an attack dataset of privnav 0.1 (no paired person-hidden frames); "
+                    f"{path} is an older attack dataset (no "
+                    f"{'screen' if 'hidden' in data else 'paired person-hidden frames'}); "
                     "make a new one with `privnav privacy dataset`"
                 )
             splits[split] = Split(
@@ -342,6 +393,7 @@ def load_dataset(
                 on_track=data["on_track"].astype(bool),
                 target=data["target"],
                 word=data["word"],
+                screen=data["screen"],
                 heading_error=data["heading_error"],
             )
         if len(splits[split].frames) == 0:

@@ -13,8 +13,9 @@ privacy result. Per hash:
 * **people** — the paired test: the same pose with and without the person, scored by a detector
   trained on other rooms (paired AUC; pose cannot help), beside the ordinary AUC and a pose-only
   baseline that shows how much of the ordinary AUC the pose selection alone explains.
-* **text** — which word (of a fixed vocabulary) is on the poster in view: top-1 accuracy against
-  chance and the majority class.
+* **text and screens** — which word (of a fixed vocabulary) is on the poster in view, and which
+  of four pictures the wall screen shows: top-1 accuracy against chance and the majority class.
+  Two readers (a CNN classifier, a k-NN vote); the attacker keeps the better on validation rooms.
 
 Two controls frame it: the 16×16 thumbnail and the same thumbnail with its pixels permuted
 (non-private: every attack must succeed on them). Intervals are 95 % bootstrap intervals that
@@ -50,6 +51,7 @@ from privnav.privacy.attacks import (
     flat_scaler,
     image_scores_per_frame,
     knn_attack,
+    knn_classifier,
     paired_auc,
     pose_baseline_scores,
     ridge_attack,
@@ -59,6 +61,7 @@ from privnav.privacy.attacks import (
     train_inverter,
 )
 from privnav.privacy.dataset import VOCABULARY, load_dataset
+from privnav.sim.textures import SCREEN_PICTURES
 from privnav.stats import bootstrap_ci, bootstrap_statistic
 
 logger = logging.getLogger(__name__)
@@ -229,33 +232,59 @@ def _people(
     }
 
 
-def _words(
+def _read(
     spec: str,
     x: dict[str, NDArray[np.uint8]],
     data: dict[str, Any],
     seeds: tuple[int, ...],
     config: AttackConfig,
+    column: str,
+    n_classes: int,
 ) -> dict[str, Any]:
-    masks = {split: data[split].word >= 0 for split in ("train", "val", "test")}
-    labels = {split: data[split].word[masks[split]] for split in masks}
-    logits = _seed_average(
+    """Which class (word, picture) is in view: the better of a CNN and a k-NN reader on the
+    validation rooms, scored on the test rooms' frames that show one."""
+    labels = {s: getattr(data[s], column) for s in ("train", "val", "test")}
+    masks = {s: labels[s] >= 0 for s in labels}
+    xs = {s: x[s][masks[s]] for s in labels}
+    ys = {s: labels[s][masks[s]] for s in labels}
+    readers: dict[str, dict[str, Any]] = {}
+    scores: dict[str, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+    cnn = _seed_average(
         spec,
         seeds,
         lambda seed: train_classifier(
-            x["train"][masks["train"]],
-            labels["train"],
-            x["val"][masks["val"]],
-            labels["val"],
-            seed,
-            config,
-            n_classes=len(VOCABULARY),
+            xs["train"], ys["train"], xs["val"], ys["val"], seed, config, n_classes=n_classes
         ),
-        [x["test"][masks["test"]]],
+        [xs["val"], xs["test"]],
     )
-    if isinstance(logits, str):
-        return {"status": "failed", "reason": logits}
-    correct = (logits[0].argmax(1) == labels["test"]).astype(float)
-    return {"status": "ok", "top1": _interval(correct, data["test"].room[masks["test"]])}
+    if isinstance(cnn, str):
+        readers["cnn"] = {"status": "failed", "reason": cnn}
+    else:
+        scores["cnn"] = (cnn[0], cnn[1])
+    try:
+        knn = knn_classifier(
+            xs["train"], ys["train"], xs["val"], ys["val"], n_classes, config.gate_margin
+        )
+        scores["knn"] = (knn(xs["val"]), knn(xs["test"]))
+    except AttackDidNotTrain as error:
+        logger.warning("%s: %s", spec, error)
+        readers["knn"] = {"status": "failed", "reason": str(error)}
+    rooms = data["test"].room[masks["test"]]
+    for name, (val, test) in scores.items():
+        readers[name] = {
+            "status": "ok",
+            "val_top1": round(float(np.mean(val.argmax(1) == ys["val"])), 4),
+            "top1": _interval((test.argmax(1) == ys["test"]).astype(float), rooms),
+        }
+    trained = [name for name in readers if readers[name]["status"] == "ok"]
+    if not trained:
+        return {
+            "status": "failed",
+            "reason": "; ".join(r["reason"] for r in readers.values()),
+            "readers": readers,
+        }
+    best = max(trained, key=lambda name: readers[name]["val_top1"])
+    return {"status": "ok", "reader": best, "top1": readers[best]["top1"], "readers": readers}
 
 
 def attack_input(
@@ -276,7 +305,8 @@ def attack_input(
         "inversion": images,
         "reidentification": _reidentify(x["test"], x["train"], data["test"]),
         "people": _people(spec, x, data, seeds, config),
-        "words": _words(spec, x, data, seeds, config),
+        "words": _read(spec, x, data, seeds, config, "word", len(VOCABULARY)),
+        "screens": _read(spec, x, data, seeds, config, "screen", len(SCREEN_PICTURES)),
     }
     result["wall_time_s"] = round(time.time() - start, 1)
     logger.info("%s done in %.0f s", spec, result["wall_time_s"])
@@ -296,16 +326,22 @@ def _references(data: dict[str, Any], y: dict[str, NDArray[np.uint8]]) -> dict[s
         for split in ("train", "test")
     }
     pose_scores = pose_baseline_scores(pose["train"], data["train"].person, pose["test"])
-    words = test.word[test.word >= 0]
-    train_words = data["train"].word[data["train"].word >= 0]
-    majority = int(np.bincount(train_words, minlength=len(VOCABULARY)).argmax())
+
+    def majority(column: str, n_classes: int) -> float:
+        train = getattr(data["train"], column)
+        most = int(np.bincount(train[train >= 0], minlength=n_classes).argmax())
+        shown = getattr(test, column)
+        return round(float(np.mean(shown[shown >= 0] == most)), 4)
+
     return {
         "mean_image": {"psnr": _interval(psnr, test.room), "ssim": _interval(ssim, test.room)},
         "pose_only_person_auc": bootstrap_statistic(
             lambda i: roc_auc(pose_scores[i], test.person[i]), test.room
         ).to_json(),
         "word_chance": round(1 / len(VOCABULARY), 4),
-        "word_majority": round(float(np.mean(words == majority)), 4),
+        "word_majority": majority("word", len(VOCABULARY)),
+        "screen_chance": round(1 / len(SCREEN_PICTURES), 4),
+        "screen_majority": majority("screen", len(SCREEN_PICTURES)),
         "room_chance": round(1 / len(set(test.room.tolist())), 4),
         "mean_image_array": mean_image,
     }
@@ -367,7 +403,9 @@ def measure_privacy(
         "n_test": len(y["test"]),
         "person_rate_test": round(float(np.mean(data["test"].person)), 3),
         "word_rate_test": round(float(np.mean(data["test"].word >= 0)), 3),
+        "screen_rate_test": round(float(np.mean(data["test"].screen >= 0)), 3),
         "vocabulary": list(VOCABULARY),
+        "screen_pictures": list(SCREEN_PICTURES),
         "target_shape": list(y["test"].shape[1:]),
         "seeds": list(seeds),
         "attack": dataclasses.asdict(config),
@@ -426,6 +464,12 @@ def _ci(interval: dict[str, float] | None, digits: int = 2) -> str:
     return f"{interval['estimate']:.{digits}f} [{interval['low']:.{digits}f}, {interval['high']:.{digits}f}]"
 
 
+def _reader_cell(result: dict[str, Any]) -> str:
+    if result["status"] != "ok":
+        return "FAILED"
+    return f"{_ci(result['top1'])} ({result['reader']})"
+
+
 def privacy_markdown(table: dict[str, Any]) -> str:
     """The table as Markdown: PSNR and identification accuracies first, 95 % intervals over rooms."""
     ref = table["references"]
@@ -437,16 +481,20 @@ def privacy_markdown(table: dict[str, Any]) -> str:
         f"of {len(table['test_rooms'])} unseen rooms; inversion scored at {table['target_shape'][0]}x"
         f"{table['target_shape'][1]} pixels. CNN attacks averaged over seeds {table['seeds']}; "
         "[95 % bootstrap interval over test rooms]. Person in view in "
-        f"{table['person_rate_test']:.0%} of test frames, a word poster in {table['word_rate_test']:.0%}. "
+        f"{table['person_rate_test']:.0%} of test frames, a word poster in {table['word_rate_test']:.0%}, "
+        f"the screen in {table.get('screen_rate_test', 0):.0%}. Word and screen readers: the better "
+        "of a CNN and a k-NN vote on validation rooms. "
         f"Wall time {table['wall_time_s'] / 60:.1f} min.",
         "",
         "| rank | input | inversion PSNR dB ↓ (strongest attack) | SSIM ↓ | room re-id top-1 ↓ | "
-        "position error, room right (m) ↑ | paired person AUC ↓ | person AUC ↓ | word top-1 ↓ |",
-        "|---:|---|---|---|---|---:|---|---|---|",
+        "position error, room right (m) ↑ | paired person AUC ↓ | person AUC ↓ | word top-1 ↓ | "
+        "screen top-1 ↓ |",
+        "|---:|---|---|---|---|---:|---|---|---|---|",
         f"| | no information (training mean image; chance) | {_ci(ref['mean_image']['psnr'])} | "
         f"{_ci(ref['mean_image']['ssim'], 3)} | {ref['room_chance']:.2f} | | 0.50 | "
         f"pose only: {_ci(ref['pose_only_person_auc'])} | {ref['word_chance']:.2f} "
-        f"(majority {ref['word_majority']:.2f}) |",
+        f"(majority {ref['word_majority']:.2f}) | {ref['screen_chance']:.2f} "
+        f"(majority {ref['screen_majority']:.2f}) |",
     ]
     order = sorted(results, key=lambda r: (r["role"] == "control", r.get("rank") or 99))
     for r in order:
@@ -462,7 +510,9 @@ def privacy_markdown(table: dict[str, Any]) -> str:
             + " | "
             + (_ci(people.get("auc")) if people["status"] == "ok" else "FAILED")
             + " | "
-            + (_ci(words.get("top1")) if words["status"] == "ok" else "FAILED")
+            + _reader_cell(words)
+            + " | "
+            + _reader_cell(r["screens"])
             + " |"
         )
     lines += [

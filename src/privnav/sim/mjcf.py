@@ -11,7 +11,13 @@ from numpy.typing import NDArray
 
 from privnav.sim.layout import Obstacle, person_pose, place_obstacles, walker_paths
 from privnav.sim.scene import SceneConfig
-from privnav.sim.textures import floor_texture, wall_texture, word_texture
+from privnav.sim.textures import (
+    SCREEN_PICTURES,
+    floor_texture,
+    screen_picture,
+    wall_texture,
+    word_texture,
+)
 from privnav.sim.track import Track
 
 # MJCF names, used by the simulator instead of indices.
@@ -29,6 +35,11 @@ PERSON_GEOM_GROUP = 1
 """Geom group of the person-like figure, so a render can leave it out (visibility labels)."""
 POSTER_GEOM_PREFIX = "poster"
 """Geoms ``poster_<i>`` of the word posters (``SceneConfig.word_posters``)."""
+SCREEN_GEOM_PREFIX = "screen"
+"""Geoms ``screen_<k>``, one per picture of ``SCREEN_PICTURES``; the one on sits on the wall, the
+others under the floor (``RoomSim.show_picture`` moves them)."""
+SCREEN_OFF_Z_M = -2.0
+"""Height of the screens that are off: under the floor, out of every camera's view."""
 WALKER_BODY_PREFIX = "walker"
 """Mocap bodies ``walker_<i>`` of the people walking beside the lane."""
 
@@ -170,6 +181,34 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
             f'<geom type="capsule" size="0.18" fromto="0 0 0.95 0 0 1.4" rgba="{shirt} 1" {common}/>'
             f'<geom type="sphere" size="0.12" pos="0 0 1.68" rgba="0.9 0.72 0.6 1" {common}/></body>'
         )
+    if scene.screen:  # drawn last, so rooms without a screen keep their random stream
+        _, centre, normal, half_len = walls[int(rng.integers(4))]
+        along = (-normal[1], normal[0], 0.0)
+        u = float(rng.uniform(-1, 1)) * (half_len - 0.6)
+        x, y = centre[0] + along[0] * u, centre[1] + along[1] * u
+        geoms.append(  # the TV's dark bezel, just in front of the wall
+            f'<geom name="tv_bezel" type="box" size="0.38 0.23 0.01" '
+            f'pos="{_f((x + normal[0] * 0.015, y + normal[1] * 0.015, 0.3))}" '
+            f'xyaxes="{_f(along)} 0 0 1" rgba="0.05 0.05 0.05 1" contype="0" conaffinity="0"/>'
+        )
+        for k, picture in enumerate(SCREEN_PICTURES):
+            name = f"{SCREEN_GEOM_PREFIX}_{k}"
+            textures[name] = screen_picture(picture)
+            rows, cols = textures[name].shape[:2]
+            assets.append(
+                f'<texture name="{name}" type="2d" builtin="flat" rgb1="0 0 0" '
+                f'width="{cols}" height="{rows}"/>'
+            )
+            assets.append(
+                f'<material name="{name}" texture="{name}" texrepeat="1 1" specular="0" '
+                'emission="0.6"/>'  # a screen gives light: less dependent on the room's
+            )
+            z = 0.3 if k == 0 else SCREEN_OFF_Z_M
+            geoms.append(
+                f'<geom name="{name}" type="plane" size="0.35 0.2 1" '
+                f'pos="{_f((x + normal[0] * 0.027, y + normal[1] * 0.027, z))}" '
+                f'xyaxes="{_f(along)} 0 0 1" material="{name}" contype="0" conaffinity="0"/>'
+            )
     light = scene.light
     sun = ""
     if light.sun > 0:

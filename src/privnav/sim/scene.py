@@ -108,6 +108,10 @@ class SceneConfig:
     word_posters: tuple[str, ...] = ()
     """Words printed on white posters hung low on the walls (black text, Pillow's font): the
     private text an attacker might read (privacy tests)."""
+    screen: bool = False
+    """A wall screen (a 70x40 cm TV, low on a wall) whose picture changes: one of
+    ``privnav.sim.textures.SCREEN_PICTURES`` at a time, set with ``RoomSim.show_picture``
+    (privacy tests)."""
     floor_px_per_m: float = 200.0
     """Floor texture resolution [px/m]."""
     track: TrackConfig = dataclasses.field(default_factory=TrackConfig)

@@ -134,6 +134,59 @@ def word_texture(word: str, size_px: tuple[int, int] = (128, 256), font_px: int 
     return np.asarray(image)
 
 
+SCREEN_PICTURES = ("video call", "bank statement", "family photo", "chart")
+"""What the wall screen can show: four private pictures of different kinds (a face on a call, a
+page of figures, a photo of people outdoors, a bar chart)."""
+
+
+def screen_picture(name: str, size_px: tuple[int, int] = (96, 160)) -> RGB:
+    """One of :data:`SCREEN_PICTURES` as an RGB image ``(rows, cols, 3)``, drawn with Pillow.
+
+    The four differ in layout and brightness, not only in detail, so a camera 2 m away still
+    sees which is on: the attack asks whether a hash keeps that.
+    """
+    from PIL import Image, ImageDraw
+
+    if name not in SCREEN_PICTURES:
+        raise ValueError(f"screen_picture: name must be one of {SCREEN_PICTURES}; got {name!r}")
+    rows, cols = size_px
+    image = Image.new("RGB", (cols, rows), (0, 0, 0))
+    draw = ImageDraw.Draw(image)
+    w, h = cols, rows
+    if name == "video call":  # a face filling a dark frame, a small self-view in the corner
+        draw.rectangle((0, 0, w, h), fill=(40, 44, 52))
+        draw.ellipse((0.30 * w, 0.12 * h, 0.70 * w, 0.95 * h), fill=(222, 180, 150))
+        draw.chord((0.28 * w, 0.05 * h, 0.72 * w, 0.60 * h), 180, 360, fill=(60, 40, 25))
+        for ex in (0.42, 0.58):
+            draw.ellipse(((ex - 0.03) * w, 0.45 * h, (ex + 0.03) * w, 0.53 * h), fill=(30, 30, 30))
+        draw.arc((0.42 * w, 0.62 * h, 0.58 * w, 0.80 * h), 20, 160, fill=(140, 40, 40), width=3)
+        draw.rectangle((0.78 * w, 0.72 * h, 0.97 * w, 0.95 * h), fill=(120, 150, 190))
+    elif name == "bank statement":  # a white page: a header bar, rows of figures
+        draw.rectangle((0, 0, w, h), fill=(250, 250, 248))
+        draw.rectangle((0, 0, w, 0.16 * h), fill=(20, 60, 140))
+        for i, y in enumerate(np.linspace(0.26, 0.9, 8)):
+            draw.rectangle(
+                (0.06 * w, y * h, (0.35 + 0.04 * (i % 3)) * w, y * h + 3), fill=(40, 40, 40)
+            )
+            draw.rectangle((0.70 * w, y * h, 0.94 * w, y * h + 3), fill=(40, 40, 40))
+    elif name == "family photo":  # sky over grass, two people
+        draw.rectangle((0, 0, w, 0.6 * h), fill=(120, 180, 235))
+        draw.rectangle((0, 0.6 * h, w, h), fill=(70, 150, 60))
+        draw.ellipse((0.80 * w, 0.06 * h, 0.92 * w, 0.26 * h), fill=(255, 230, 90))
+        for x0, shirt in ((0.25, (200, 40, 40)), (0.45, (240, 200, 40))):
+            draw.ellipse((x0 * w, 0.25 * h, (x0 + 0.09) * w, 0.42 * h), fill=(222, 180, 150))
+            draw.rectangle(((x0 - 0.02) * w, 0.42 * h, (x0 + 0.11) * w, 0.80 * h), fill=shirt)
+    else:  # chart: dark axes, four coloured bars on white
+        draw.rectangle((0, 0, w, h), fill=(255, 255, 255))
+        draw.line((0.1 * w, 0.1 * h, 0.1 * w, 0.9 * h), fill=(0, 0, 0), width=3)
+        draw.line((0.1 * w, 0.9 * h, 0.95 * w, 0.9 * h), fill=(0, 0, 0), width=3)
+        colours = ((230, 90, 30), (40, 120, 200), (60, 170, 80), (150, 60, 170))
+        for i, (top, colour) in enumerate(zip((0.55, 0.25, 0.7, 0.4), colours, strict=True)):
+            x0 = 0.18 + 0.19 * i
+            draw.rectangle((x0 * w, top * h, (x0 + 0.12) * w, 0.9 * h), fill=colour)
+    return np.asarray(image)
+
+
 def wall_texture(
     rng: np.random.Generator, size_px: tuple[int, int], richness: float, base: tuple[int, int, int]
 ) -> RGB:

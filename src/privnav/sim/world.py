@@ -33,11 +33,14 @@ from privnav.sim.mjcf import (
     CAR_JOINT,
     FRONT_CAMERA,
     PERSON_GEOM_GROUP,
+    SCREEN_GEOM_PREFIX,
+    SCREEN_OFF_Z_M,
     TOP_CAMERA,
     WALKER_BODY_PREFIX,
     build_scene,
 )
 from privnav.sim.scene import SceneConfig
+from privnav.sim.textures import SCREEN_PICTURES
 from privnav.sim.track import Track
 
 logger = logging.getLogger(__name__)
@@ -109,7 +112,28 @@ class RoomSim:
         self._no_person_option = mujoco.MjvOption()
         self._no_person_option.geomgroup[CAR_GEOM_GROUP] = 0
         self._no_person_option.geomgroup[PERSON_GEOM_GROUP] = 0
+        self._screens = [
+            self.model.geom(f"{SCREEN_GEOM_PREFIX}_{k}").id
+            for k in range(len(SCREEN_PICTURES) if scene.screen else 0)
+        ]
+        self._screen_z = float(self.model.geom_pos[self._screens[0], 2]) if self._screens else 0.0
+        self.picture: int | None = 0 if scene.screen else None
+        """Index into ``SCREEN_PICTURES`` of what the screen shows (None: no screen)."""
         self.set_car_pose(*self.track.pose_at(0.0))
+
+    # -- the wall screen ----------------------------------------------------------------------
+    def show_picture(self, index: int) -> None:
+        """Put picture ``index`` of ``SCREEN_PICTURES`` on the screen (applied at once)."""
+        if not self._screens:
+            raise ValueError("show_picture: this room has no screen (SceneConfig.screen=False)")
+        if not 0 <= index < len(self._screens):
+            raise ValueError(
+                f"show_picture: index must be in 0..{len(self._screens) - 1}; got {index!r}"
+            )
+        for k, geom in enumerate(self._screens):
+            self.model.geom_pos[geom, 2] = self._screen_z if k == index else SCREEN_OFF_Z_M
+        self.picture = index
+        mujoco.mj_kinematics(self.model, self.data)
 
     # -- the people walking beside the lane ---------------------------------------------------
     def set_time(self, time_s: float) -> None:
