@@ -181,6 +181,56 @@ def cmd_export(args: argparse.Namespace) -> None:
     )
 
 
+def _room(args: argparse.Namespace) -> dict[str, Any]:
+    return {"preset": args.preset} if args.preset != "default" else {}
+
+
+def cmd_waypoints_map(args: argparse.Namespace) -> None:
+    from privnav.waypoints import DriveSpec, save_map
+    from privnav.waypoints.evaluate import build_map
+
+    place_map = build_map(
+        args.hash, _room(args), DriveSpec(throttle=args.throttle), waypoints_file=args.waypoints
+    )
+    path = save_map(place_map, args.out)
+    print(
+        f"wrote {path}: {len(place_map.s_m)} places ({place_map.hash}; no frames), "
+        f"{len(place_map.waypoints)} waypoints: {', '.join(w.name for w in place_map.waypoints)}"
+    )
+
+
+def cmd_waypoints_eval(args: argparse.Namespace) -> None:
+    from privnav.waypoints import MATCHERS, load_map
+    from privnav.waypoints.evaluate import evaluate_map, waypoints_markdown
+    from privnav.waypoints.figures import write_figures
+
+    out = Path(args.out)
+    if (out / "waypoints.json").exists():
+        raise FileExistsError(f"{out} already holds waypoints.json; choose another --out")
+    place_map = load_map(args.map)
+    result = evaluate_map(place_map, matchers=args.matcher or MATCHERS)
+    localisations, laps = result.pop("_localisations"), result.pop("_laps")
+    query = list(laps)[1 if len(laps) > 1 else 0]
+    write_figures(out, place_map, localisations, laps[query].hashes)
+    table = {"results": [result], "wall_time_s": 0.0}
+    (out / "waypoints.json").write_text(json.dumps(table, indent=2) + "\n")
+    (out / "waypoints.md").write_text(waypoints_markdown(table))
+    for condition in result["conditions"]:
+        for matcher, scores in condition["matchers"].items():
+            print(
+                f"{condition['name']:>16} {matcher:>8}: recall@1 (0.5 m) {scores['recall@1_0.5m']:.3f}, "
+                f"waypoints {scores['waypoints_detected']}"
+            )
+    print(f"wrote {out}/waypoints.json, waypoints.md and figures")
+
+
+def cmd_waypoints_table(args: argparse.Namespace) -> None:
+    from privnav.waypoints.evaluate import waypoint_table
+
+    table = waypoint_table(args.hash or ["hline"], args.out, _room(args))
+    print(f"wrote {args.out}/waypoints.md ({table['wall_time_s'] / 60:.1f} min)")
+
+
 def cmd_demo(args: argparse.Namespace) -> None:
     from privnav.demo import run_demo
 
@@ -200,6 +250,7 @@ def build_parser() -> argparse.ArgumentParser:
     from privnav.sim import PRESETS
     from privnav.suite import SUITES
     from privnav.train_config import TrainConfig
+    from privnav.waypoints import MATCHERS
 
     train_defaults = _defaults(TrainConfig, "hash", "total_steps", "seed")
     dataset = _defaults(
@@ -424,6 +475,47 @@ def build_parser() -> argparse.ArgumentParser:
         help="epochs of each person detector (default: %(default)s)",
     )
     p.set_defaults(func=cmd_privacy_run)
+
+    waypoints = sub.add_parser(
+        "waypoints", help="semantic waypoints: a private map of hashes, place recognition"
+    )
+    wsub = waypoints.add_subparsers(dest="waypoints_command", required=True, metavar="STEP")
+    p = wsub.add_parser("map", help="drive one expert lap; store its hashes as a map (no frames)")
+    p.add_argument("--hash", default="hline", help="hash spec (default: %(default)s)")
+    p.add_argument("--out", required=True, help="map file (.npz; never overwritten)")
+    p.add_argument(
+        "--preset", default="default", choices=list(PRESETS), help="room (default: %(default)s)"
+    )
+    p.add_argument(
+        "--waypoints",
+        default=None,
+        help="YAML list of {name, s_m}: your own waypoints (default: derived from the room)",
+    )
+    p.add_argument(
+        "--throttle", type=float, default=0.6, help="expert throttle (default: %(default)s)"
+    )
+    p.set_defaults(func=cmd_waypoints_map)
+    p = wsub.add_parser(
+        "eval", help="drive query laps (other starts, lines, speeds, light, people); score"
+    )
+    p.add_argument("map", help="map file from `privnav waypoints map`")
+    p.add_argument("--out", required=True, help="output folder (must not hold waypoints.json)")
+    p.add_argument(
+        "--matcher",
+        action="append",
+        choices=list(MATCHERS),
+        help="matcher (repeatable; default: all)",
+    )
+    p.set_defaults(func=cmd_waypoints_eval)
+    p = wsub.add_parser(
+        "table", help="map and evaluate several hashes and the 16x16 thumbnail baseline"
+    )
+    p.add_argument("--hash", action="append", default=None, help="hash spec (repeatable)")
+    p.add_argument("--out", required=True, help="output folder (must not hold waypoints.json)")
+    p.add_argument(
+        "--preset", default="default", choices=list(PRESETS), help="room (default: %(default)s)"
+    )
+    p.set_defaults(func=cmd_waypoints_table)
 
     p = sub.add_parser("report", help="(re)write report.md of an experiment folder")
     p.add_argument("experiment", help="experiment folder, e.g. runs/thesis")

@@ -25,10 +25,16 @@ class PurePursuitDriver:
         car: the car's geometry (wheelbase, steering limit).
         lookahead_m: distance to the target point [m].
         throttle: constant throttle in [0, 1].
+        offset_m: follow the line this far left of the centreline (negative: right) [m].
     """
 
     def __init__(
-        self, track: Track, car: CarConfig, lookahead_m: float = 0.35, throttle: float = 0.6
+        self,
+        track: Track,
+        car: CarConfig,
+        lookahead_m: float = 0.35,
+        throttle: float = 0.6,
+        offset_m: float = 0.0,
     ) -> None:
         if not lookahead_m > 0:
             raise ValueError(f"PurePursuitDriver: lookahead_m must be > 0; got {lookahead_m!r}")
@@ -38,6 +44,7 @@ class PurePursuitDriver:
         self.car = car
         self.lookahead_m = lookahead_m
         self.throttle = throttle
+        self.offset_m = offset_m
 
     def act(
         self, pos: tuple[float, float] | NDArray[np.float64], yaw_rad: float
@@ -47,7 +54,7 @@ class PurePursuitDriver:
         rear_x = float(pos[0]) - half_base * math.cos(yaw_rad)
         rear_y = float(pos[1]) - half_base * math.sin(yaw_rad)
         s = self.track.project(rear_x, rear_y).s_m
-        tx, ty, _ = self.track.pose_at(s + self.lookahead_m)
+        tx, ty, _ = self.track.pose_at(s + self.lookahead_m, self.offset_m)
         alpha = math.atan2(ty - rear_y, tx - rear_x) - yaw_rad
         distance = math.hypot(tx - rear_x, ty - rear_y)
         delta = math.atan2(2.0 * self.car.wheelbase_m * math.sin(alpha), distance)

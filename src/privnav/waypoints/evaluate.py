@@ -1,0 +1,246 @@
+"""Make a map from one lap, drive query laps under other conditions, score every matcher.
+
+``privnav waypoints map`` / ``eval`` / ``table`` call :func:`build_map`, :func:`evaluate_map`
+and :func:`waypoint_table`. Every query lap is driven by the privileged expert (the question is
+where the robot is, not whether it can drive), from another start than the map lap.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from privnav.config import merge
+from privnav.hashes import make_hash
+from privnav.waypoints.mapping import DriveSpec, Lap, PlaceMap, drive_lap, load_map, save_map
+from privnav.waypoints.matchers import MATCHERS
+from privnav.waypoints.places import Waypoint, derive_waypoints, load_waypoints
+from privnav.waypoints.recognise import (
+    localisation_scores,
+    localise,
+    waypoint_scores,
+)
+
+logger = logging.getLogger(__name__)
+
+THUMBNAIL = "none:height=16,width=16"
+"""The raw-frame baseline: a 16x16 thumbnail through the same matchers (not private)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class QueryCondition:
+    name: str
+    drive: DriveSpec
+    scene: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+    """Scene overrides of this condition (light, walkers)."""
+
+
+def _light(factor: float) -> dict[str, Any]:
+    from privnav.sim.scene import LightConfig
+
+    light = LightConfig()
+    return {
+        "light": {
+            "ambient": min(1.0, light.ambient * factor),
+            "diffuse": min(1.0, light.diffuse * factor),
+        }
+    }
+
+
+OTHER_START = 0.37
+CONDITIONS: tuple[QueryCondition, ...] = (
+    QueryCondition("map lap", DriveSpec()),
+    QueryCondition("other start", DriveSpec(start=OTHER_START)),
+    QueryCondition("offset +0.1 m", DriveSpec(start=OTHER_START, offset_m=0.1)),
+    QueryCondition("offset -0.1 m", DriveSpec(start=OTHER_START, offset_m=-0.1)),
+    QueryCondition("slow (0.7x)", DriveSpec(start=OTHER_START, throttle=0.42)),
+    QueryCondition("fast (1.3x)", DriveSpec(start=OTHER_START, throttle=0.78)),
+    QueryCondition("dim", DriveSpec(start=OTHER_START), _light(0.5)),
+    QueryCondition("bright", DriveSpec(start=OTHER_START), _light(1.5)),
+    QueryCondition("people walking", DriveSpec(start=OTHER_START), {"walkers": 4}),
+)
+"""Query laps: the map lap itself (a sanity check: recall 1), then other starts, lines, speeds,
+light and people. Lighting assumes the preset's default light."""
+
+
+def build_map(
+    hash: str,
+    room: Mapping[str, Any] | None = None,
+    drive: DriveSpec | None = None,
+    waypoints_file: str | Path | None = None,
+) -> PlaceMap:
+    """Drive the reference lap with the expert and keep its hashes and arc lengths.
+
+    Args:
+        hash: the camera's hash spec.
+        room: ``RoomLoopConfig`` fields of the room (``preset``, ``scene``).
+        drive: the reference lap (default: from the start line, on the centreline, 1 m/s).
+        waypoints_file: the user's own waypoints (YAML) instead of the derived ones.
+
+    Raises:
+        RuntimeError: the expert did not close the lap.
+    """
+    from privnav.config import from_mapping
+    from privnav.envs import RoomLoopConfig
+    from privnav.sim import Track
+
+    spec = make_hash(hash).spec
+    room = dict(room or {})
+    scene = from_mapping(RoomLoopConfig, room, "room").scene_config()
+    track = Track(scene.track)
+    lap = drive_lap(spec, room, drive)
+    if not lap.completed:
+        raise RuntimeError(f"build_map: the reference lap did not close ({len(lap.s_m)} frames)")
+    waypoints: Sequence[Waypoint] = (
+        load_waypoints(waypoints_file, track.length_m)
+        if waypoints_file is not None
+        else derive_waypoints(scene, track)
+    )
+    return PlaceMap(spec, lap.hashes, lap.s_m, track.length_m, tuple(waypoints), room)
+
+
+def _query_room(place_map: PlaceMap, condition: QueryCondition) -> dict[str, Any]:
+    room = dict(place_map.room)
+    if condition.scene:
+        room["scene"] = merge(dict(room.get("scene") or {}), dict(condition.scene))
+    return room
+
+
+def evaluate_map(
+    place_map: PlaceMap,
+    conditions: Sequence[QueryCondition] = CONDITIONS,
+    matchers: Sequence[str] = MATCHERS,
+) -> dict[str, Any]:
+    """Drive each condition's query lap and score each matcher on it.
+
+    Returns ``{"hash", "conditions": [{"name", "frames", "matchers": {name: scores}}], ...}``
+    with localisation scores (recall@1 within 0.25/0.5 m, median error, recall at 100 %
+    precision) and per-waypoint detection, plus, for figures and not JSON, each
+    (condition, matcher)'s localisation (``"_localisations"``) and each query lap (``"_laps"``).
+    """
+    rows, localisations, laps = [], {}, {}
+    for condition in conditions:
+        lap: Lap = drive_lap(place_map.hash, _query_room(place_map, condition), condition.drive)
+        laps[condition.name] = lap
+        entry: dict[str, Any] = {
+            "name": condition.name,
+            "frames": len(lap.s_m),
+            "lap_completed": lap.completed,
+            "max_abs_cte_m": round(float(np.max(np.abs(lap.cte_m))), 3),
+            "matchers": {},
+        }
+        for matcher in matchers:
+            start = time.perf_counter()
+            result = localise(place_map, lap, matcher)
+            per_frame_ms = 1000 * (time.perf_counter() - start) / len(lap.s_m)
+            waypoints = waypoint_scores(place_map, result)
+            detected = [w for w in waypoints if w["detected"]]
+            precisions = [w["precision"] for w in waypoints if w["precision"] is not None]
+            entry["matchers"][matcher] = {
+                **localisation_scores(result),
+                "waypoints_detected": f"{len(detected)}/{len(waypoints)}",
+                "min_waypoint_precision": min(precisions) if precisions else None,
+                "median_delay_m": (
+                    round(float(np.median([w["delay_m"] for w in detected])), 3)
+                    if detected
+                    else None
+                ),
+                "waypoints": waypoints,
+                "ms_per_frame": round(per_frame_ms, 3),
+            }
+            localisations[(condition.name, matcher)] = result
+        rows.append(entry)
+    return {
+        "hash": place_map.hash,
+        "map_frames": len(place_map.s_m),
+        "track_length_m": round(place_map.track_length_m, 3),
+        "waypoints": [dataclasses.asdict(w) for w in place_map.waypoints],
+        "conditions": rows,
+        "_localisations": localisations,
+        "_laps": laps,
+    }
+
+
+def _write(out: Path, name: str, data: Any) -> None:
+    (out / name).write_text(json.dumps(data, indent=2) + "\n")
+
+
+def waypoint_table(
+    hashes: Sequence[str],
+    out: str | Path,
+    room: Mapping[str, Any] | None = None,
+    conditions: Sequence[QueryCondition] = CONDITIONS,
+    matchers: Sequence[str] = MATCHERS,
+    baseline: bool = True,
+) -> dict[str, Any]:
+    """Map and evaluate every hash (and the thumbnail baseline) in one room; writes
+    ``waypoints.json``, ``waypoints.md``, each map (``maps/``) and figures into ``out``.
+
+    Raises:
+        FileExistsError: ``out`` already holds a table (results are never overwritten).
+    """
+    from privnav.waypoints.figures import write_figures
+
+    out = Path(out)
+    if (out / "waypoints.json").exists():
+        raise FileExistsError(f"{out} already holds waypoints.json; choose another --out")
+    specs = [make_hash(h).spec for h in hashes]  # fails on a bad spec before any driving
+    if baseline and THUMBNAIL not in specs:
+        specs.append(make_hash(THUMBNAIL).spec)
+    (out / "maps").mkdir(parents=True, exist_ok=True)
+    start = time.time()
+    results = []
+    for spec in specs:
+        safe = spec.replace(":", "_").replace(",", "_").replace("=", "")
+        path = out / "maps" / f"{safe}.npz"
+        place_map = load_map(path) if path.exists() else build_map(spec, room)
+        if not path.exists():
+            save_map(place_map, path)
+        result = evaluate_map(place_map, conditions, matchers)
+        localisations, laps = result.pop("_localisations"), result.pop("_laps")
+        result["map_file"] = str(path.relative_to(out))
+        results.append(result)
+        query = conditions[1].name if len(conditions) > 1 else conditions[0].name
+        write_figures(out / "figures" / safe, place_map, localisations, laps[query].hashes)
+        logger.info("%s done", spec)
+    table = {"results": results, "wall_time_s": round(time.time() - start, 1)}
+    _write(out, "waypoints.json", table)
+    (out / "waypoints.md").write_text(waypoints_markdown(table))
+    return table
+
+
+def waypoints_markdown(table: Mapping[str, Any]) -> str:
+    """Matcher × hash × condition: recall@1 at 0.5 m (and 0.25 m), recall at 100 % precision,
+    waypoints detected, their worst precision."""
+    lines = [
+        "# Where am I on the loop? Place recognition from hashes",
+        "",
+        "Map: one expert lap from the start line on the centreline; queries: one expert lap per "
+        "condition from another start (the map lap itself first, as a check). recall@1: share of "
+        "query frames whose best match lies within 0.5 m (0.25 m) along the loop; R@P100: recall "
+        "at 100 % precision (thresholding the match confidence); waypoints: detected / all, "
+        f"worst per-waypoint precision. Wall time {table['wall_time_s'] / 60:.1f} min.",
+        "",
+        "| hash | matcher | condition | recall@1 0.5 m | 0.25 m | median error m | R@P100 | "
+        "waypoints | worst precision | ms/frame |",
+        "|---|---|---|---:|---:|---:|---:|---|---:|---:|",
+    ]
+    for result in table["results"]:
+        for condition in result["conditions"]:
+            for matcher, s in condition["matchers"].items():
+                worst = s["min_waypoint_precision"]
+                lines.append(
+                    f"| `{result['hash']}` | {matcher} | {condition['name']} | "
+                    f"{s['recall@1_0.5m']:.3f} | {s['recall@1_0.25m']:.3f} | "
+                    f"{s['median_error_m']:.2f} | {s['recall_at_100%_precision_0.5m']:.3f} | "
+                    f"{s['waypoints_detected']} | {'–' if worst is None else f'{worst:.2f}'} | "
+                    f"{s['ms_per_frame']:.2f} |"
+                )
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,142 @@
+"""Place recognition on a map of hashes: where along the loop is the robot?
+
+* :class:`NearestNeighbour` — cosine similarity between the query hash and every map hash, after
+  per-bin standardisation learned from the map lap.
+* :class:`SequenceMatcher` — SeqSLAM-style: the last ``length`` frames must match a stretch of
+  the map laid out by the car's own odometry (distance driven per frame), which averages out
+  single-frame aliasing.
+
+Both are online (one query frame at a time, as the robot drives) and return an
+:class:`Estimate`: the arc length of the best match and a confidence (how much better the best
+match is than the best one more than ``exclusion_m`` away along the loop), which the
+precision-recall curves threshold.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections import deque
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from privnav.waypoints.mapping import PlaceMap
+from privnav.waypoints.places import loop_distance
+
+MatcherName = Literal["nn", "sequence"]
+MATCHERS: tuple[MatcherName, ...] = ("nn", "sequence")
+EXCLUSION_M = 1.0
+"""The runner-up for the confidence is the best match at least this far away [m]."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Estimate:
+    s_m: float
+    """Arc length of the best-matching map place [m]."""
+    confidence: float
+    """Best score minus the best score more than ``EXCLUSION_M`` away (0 = ambiguous)."""
+    index: int
+    """Index of that map place."""
+
+
+class Features:
+    """Hash → unit vector: flattened, standardised per bin with the map's statistics."""
+
+    def __init__(self, map_hashes: NDArray[np.uint8]) -> None:
+        flat = map_hashes.reshape(len(map_hashes), -1).astype(np.float32)
+        self.mean = flat.mean(axis=0)
+        self.scale = 1.0 / np.maximum(flat.std(axis=0), 1.0)  # bins that never vary stay small
+        self.map = self(map_hashes)
+
+    def __call__(self, hashes: NDArray[np.uint8]) -> NDArray[np.float32]:
+        x = (hashes.reshape(len(hashes), -1).astype(np.float32) - self.mean) * self.scale
+        norm = np.linalg.norm(x, axis=1, keepdims=True)
+        out: NDArray[np.float32] = x / np.maximum(norm, 1e-6)
+        return out
+
+
+class NearestNeighbour:
+    """The map place whose hash is most similar (cosine) to the query's."""
+
+    def __init__(self, place_map: PlaceMap, exclusion_m: float = EXCLUSION_M) -> None:
+        self.map = place_map
+        self.features = Features(place_map.hashes)
+        self.exclusion_m = exclusion_m
+        self._far = (
+            loop_distance(place_map.s_m[:, None], place_map.s_m[None, :], place_map.track_length_m)
+            > exclusion_m
+        )
+
+    def reset(self) -> None:
+        """Forget the past (a new lap); this matcher keeps none."""
+
+    def similarities(self, hash: NDArray[np.uint8]) -> NDArray[np.float32]:
+        """Cosine similarity of one hash ``(C, H, W)`` to every map place, ``(N,)``."""
+        sims: NDArray[np.float32] = self.features.map @ self.features(hash[None])[0]
+        return sims
+
+    def _estimate(self, scores: NDArray[np.float64] | NDArray[np.float32]) -> Estimate:
+        best = int(np.argmax(scores))
+        far = scores[self._far[best]]
+        runner_up = float(far.max()) if len(far) else float(np.min(scores))
+        return Estimate(float(self.map.s_m[best]), float(scores[best]) - runner_up, best)
+
+    def update(self, hash: NDArray[np.uint8], odometry_m: float = 0.0) -> Estimate:
+        """Match the next query frame (``odometry_m``: distance driven since the last one)."""
+        return self._estimate(self.similarities(hash))
+
+
+class SequenceMatcher(NearestNeighbour):
+    """The map stretch that best explains the last ``length`` frames, spaced by odometry.
+
+    For a candidate current place ``j`` at arc length ``s_j``, the frame ``k`` steps back is
+    compared with the map place nearest ``s_j - d_k`` (``d_k``: distance driven since it), and
+    the ``length`` similarities are averaged.
+    """
+
+    def __init__(
+        self, place_map: PlaceMap, length: int = 10, exclusion_m: float = EXCLUSION_M
+    ) -> None:
+        if length < 1:
+            raise ValueError(f"SequenceMatcher: length must be >= 1; got {length!r}")
+        super().__init__(place_map, exclusion_m)
+        self.length = length
+        order = np.argsort(place_map.s_m, kind="stable")
+        self._sorted_s = place_map.s_m[order]
+        self._order = order
+        self.reset()
+
+    def reset(self) -> None:
+        self._sims: deque[NDArray[np.float32]] = deque(maxlen=self.length)
+        self._steps: deque[float] = deque(maxlen=self.length)
+
+    def _nearest_place(self, s: NDArray[np.float64]) -> NDArray[np.int64]:
+        length = self.map.track_length_m
+        s = s % length
+        right = np.searchsorted(self._sorted_s, s) % len(self._sorted_s)
+        left = (right - 1) % len(self._sorted_s)
+        pick_right = loop_distance(self._sorted_s[right], s, length) < loop_distance(
+            self._sorted_s[left], s, length
+        )
+        nearest: NDArray[np.int64] = self._order[np.where(pick_right, right, left)]
+        return nearest
+
+    def update(self, hash: NDArray[np.uint8], odometry_m: float = 0.0) -> Estimate:
+        self._sims.appendleft(self.similarities(hash))
+        self._steps.appendleft(float(odometry_m))
+        # distance back to frame k: the odometry of frames 0..k-1 (frame 0 is the newest)
+        back = np.concatenate([[0.0], np.cumsum(list(self._steps))[:-1]])
+        scores = np.zeros(len(self.map.s_m))
+        for sims, d in zip(self._sims, back, strict=True):
+            scores += sims[self._nearest_place(self.map.s_m - d)]
+        return self._estimate(scores / len(self._sims))
+
+
+def make_matcher(name: str, place_map: PlaceMap, length: int = 10) -> NearestNeighbour:
+    """A matcher by name: ``nn`` or ``sequence`` (``length`` frames)."""
+    if name == "nn":
+        return NearestNeighbour(place_map)
+    if name == "sequence":
+        return SequenceMatcher(place_map, length)
+    raise ValueError(f"make_matcher: unknown matcher {name!r}; valid: {', '.join(MATCHERS)}")

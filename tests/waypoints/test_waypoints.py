@@ -1,0 +1,157 @@
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from privnav.envs import ROOM_LOOP_ID
+from privnav.hashes import make_hash
+from privnav.sim import SceneConfig, Track, TrackConfig
+from privnav.sim.scene import make_scene
+from privnav.waypoints import (
+    DriveSpec,
+    PlaceMap,
+    WaypointInfo,
+    WaypointRecogniser,
+    derive_waypoints,
+    drive_lap,
+    load_map,
+    load_waypoints,
+    localise,
+    loop_distance,
+    save_map,
+)
+from privnav.waypoints.evaluate import CONDITIONS, build_map, evaluate_map
+from privnav.waypoints.recognise import localisation_scores
+
+
+def test_an_ellipse_has_two_left_turns_at_the_ends_of_its_long_axis_and_no_furniture():
+    scene = SceneConfig(
+        n_obstacles=0, track=TrackConfig(scale_x_m=3.0, scale_y_m=2.2, harmonics=())
+    )
+    track = Track(scene.track)
+    places = derive_waypoints(scene, track)
+    turns = [w for w in places if w.kind == "turn"]
+    # curvature a/b^2 = 0.62 /m (radius 1.6 m) at the long axis' ends; b/a^2 (4.1 m) at the others
+    assert [w.name for w in turns] == ["turn 1 (left) apex", "turn 2 (left) apex"]
+    apexes = np.array([w.s_m for w in turns])
+    assert np.all(loop_distance(apexes, np.array([0.0, track.length_m / 2]), track.length_m) < 0.1)
+    assert places[0].name == "start line" and not [w for w in places if w.kind == "furniture"]
+
+
+def test_the_default_room_names_the_furniture_the_lane_passes_and_no_other():
+    scene = make_scene("default")
+    track = Track(scene.track)
+    passed = {
+        w.name.removeprefix("passing the ")
+        for w in derive_waypoints(scene, track)
+        if w.kind == "furniture"
+    }
+    from privnav.sim.layout import place_obstacles
+
+    for obstacle in place_obstacles(scene, track):
+        gap = np.linalg.norm(track.points[:, None] - obstacle.footprint()[None], axis=2).min()
+        assert (obstacle.name in passed) == (gap < 0.6), (obstacle.name, gap)
+    assert passed  # the default room has furniture beside its lane
+
+
+def test_user_waypoints_load_from_yaml_and_bad_ones_name_the_problem(tmp_path: Path):
+    path = tmp_path / "mine.yaml"
+    path.write_text("- {name: dock, s_m: 0.0}\n- {name: kitchen doorway, s_m: 7.4}\n")
+    assert [(w.name, w.s_m, w.kind) for w in load_waypoints(path, 18.5)] == [
+        ("dock", 0.0, "user"),
+        ("kitchen doorway", 7.4, "user"),
+    ]
+    path.write_text("- {name: far away, s_m: 30}\n")
+    with pytest.raises(ValueError, match=r"'far away'.*s_m must be in \[0, 18.50\).*got 30"):
+        load_waypoints(path, 18.5)
+    path.write_text("- {name: x, where: 3}\n")
+    with pytest.raises(ValueError, match="exactly the keys name and s_m"):
+        load_waypoints(path, 18.5)
+
+
+@pytest.fixture(scope="module")
+def hline_map() -> PlaceMap:
+    return build_map("hline")
+
+
+def test_the_map_lap_itself_is_recognised_everywhere(hline_map: PlaceMap):
+    lap = drive_lap(hline_map.hash, drive=DriveSpec())
+    for matcher in ("nn", "sequence"):
+        scores = localisation_scores(localise(hline_map, lap, matcher))
+        assert scores["recall@1_0.25m"] == 1.0 and scores["median_error_m"] == 0.0, matcher
+
+
+def test_recall_collapses_on_a_shuffled_map(hline_map: PlaceMap):
+    lap = drive_lap(hline_map.hash, drive=DriveSpec(start=0.37))
+    honest = localisation_scores(localise(hline_map, lap, "sequence"))
+    order = np.random.default_rng(0).permutation(len(hline_map.s_m))
+    shuffled = dataclasses.replace(hline_map, s_m=hline_map.s_m[order])  # places lose their hashes
+    broken = localisation_scores(localise(shuffled, lap, "sequence"))
+    assert honest["recall@1_0.5m"] > 0.95 and broken["recall@1_0.5m"] < 0.2, (honest, broken)
+
+
+def test_the_map_file_holds_hashes_and_arc_lengths_only_and_is_never_overwritten(
+    hline_map: PlaceMap, tmp_path: Path
+):
+    path = save_map(hline_map, tmp_path / "map.npz")
+    with np.load(path) as data:
+        assert sorted(data.files) == ["hashes", "header", "s_m"]
+        header = json.loads(str(data["header"]))
+        hashes = data["hashes"]
+    assert header["contains_raw_frames"] is False
+    space = make_hash(hline_map.hash).observation_space(120, 160)
+    assert hashes.shape[1:] == space.shape and hashes.dtype == np.uint8  # hash-shaped, no frame
+    # every stored place is exactly what the camera's hash emits at that point of the lap
+    env = gym.make(ROOM_LOOP_ID, hash=hline_map.hash)
+    obs, _ = env.reset(options={"start": 0.0})
+    assert np.array_equal(hashes[0], obs)
+    env.close()
+    again = load_map(path)
+    assert np.array_equal(again.hashes, hline_map.hashes) and again.waypoints == hline_map.waypoints
+    with pytest.raises(FileExistsError, match="never overwritten"):
+        save_map(hline_map, path)
+    thumbnail = dataclasses.replace(hline_map, hash="none:height=16,width=16")
+    with np.load(save_map(thumbnail, tmp_path / "thumb.npz")) as data:
+        assert json.loads(str(data["header"]))["contains_raw_frames"] is True  # said, not hidden
+
+
+def test_the_recogniser_announces_waypoints_in_info_while_driving(hline_map: PlaceMap):
+    from privnav.sim import PurePursuitDriver
+
+    env = WaypointInfo(gym.make(ROOM_LOOP_ID, hash=hline_map.hash), WaypointRecogniser(hline_map))
+    room = env.unwrapped
+    expert = PurePursuitDriver(room.track, room.scene_config.car)
+    _, info = env.reset(options={"start": 0.37})
+    announced, errors = set(), []
+    for _ in range(300):
+        *_, info = env.step(expert.act(info["pos"], info["yaw"]))
+        wp = info["waypoint"]
+        errors.append(
+            float(loop_distance(np.array(wp["s_m"]), info["s"], hline_map.track_length_m))
+        )
+        if wp["name"] is not None:
+            announced.add(wp["name"])
+    env.close()
+    assert np.median(errors) < 0.1
+    passed = {w.name for w in hline_map.waypoints if 0.37 * 18.47 + 1 < w.s_m < 0.37 * 18.47 + 8}
+    assert passed and passed <= announced, (passed, announced)
+    with pytest.raises(ValueError, match="must be the map's"):
+        WaypointInfo(gym.make(ROOM_LOOP_ID, hash="vline"), WaypointRecogniser(hline_map))
+
+
+def test_evaluate_reports_every_condition_and_matcher(hline_map: PlaceMap):
+    result = evaluate_map(hline_map, CONDITIONS[:2])
+    assert [c["name"] for c in result["conditions"]] == ["map lap", "other start"]
+    for condition in result["conditions"]:
+        assert set(condition["matchers"]) == {"nn", "sequence"} and condition["lap_completed"]
+        for scores in condition["matchers"].values():
+            assert (
+                scores["waypoints_detected"]
+                == f"{len(hline_map.waypoints)}/{len(hline_map.waypoints)}"
+            )
+            assert {w["name"] for w in scores["waypoints"]} == {w.name for w in hline_map.waypoints}
