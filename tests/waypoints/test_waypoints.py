@@ -155,3 +155,18 @@ def test_evaluate_reports_every_condition_and_matcher(hline_map: PlaceMap):
                 == f"{len(hline_map.waypoints)}/{len(hline_map.waypoints)}"
             )
             assert {w["name"] for w in scores["waypoints"]} == {w.name for w in hline_map.waypoints}
+
+
+def test_the_orb_bag_of_words_baseline_localises_raw_frames():
+    pytest.importorskip("cv2")
+    from privnav.waypoints.matchers import OrbBow
+
+    raw_map = build_map("none")  # raw frames: the conventional baseline, never a privnav map
+    features = OrbBow(raw_map.hashes)
+    assert features.map.shape == (len(raw_map.s_m), 256)
+    lap = drive_lap("none", drive=DriveSpec(start=0.37, offset_m=0.1))
+    scores = localisation_scores(localise(raw_map, lap, "sequence", features))
+    assert scores["recall@1_0.5m"] > 0.9, scores
+    shuffled = dataclasses.replace(raw_map, s_m=np.roll(raw_map.s_m, len(raw_map.s_m) // 2))
+    broken = localisation_scores(localise(shuffled, lap, "sequence", features))
+    assert broken["recall@1_0.5m"] < 0.2, broken  # it is the frames that localise, not chance

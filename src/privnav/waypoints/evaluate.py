@@ -32,6 +32,9 @@ logger = logging.getLogger(__name__)
 
 THUMBNAIL = "none:height=16,width=16"
 """The raw-frame baseline: a 16x16 thumbnail through the same matchers (not private)."""
+RAW = "none"
+"""The full grey frame, for the ORB bag-of-words baseline (not private)."""
+ORB_LABEL = "ORB bag of words (raw 120x160 frames)"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -117,8 +120,13 @@ def evaluate_map(
     place_map: PlaceMap,
     conditions: Sequence[QueryCondition] = CONDITIONS,
     matchers: Sequence[str] = MATCHERS,
+    features: Any = None,
+    label: str | None = None,
 ) -> dict[str, Any]:
     """Drive each condition's query lap and score each matcher on it.
+
+    ``features``: what the matchers compare (default: the standardised hash; :class:`OrbBow`
+    for the ORB baseline on a raw-frame map); ``label``: the input's name in the table.
 
     Returns ``{"hash", "conditions": [{"name", "frames", "matchers": {name: scores}}], ...}``
     with localisation scores (recall@1 within 0.25/0.5 m, median error, recall at 100 %
@@ -138,7 +146,7 @@ def evaluate_map(
         }
         for matcher in matchers:
             start = time.perf_counter()
-            result = localise(place_map, lap, matcher)
+            result = localise(place_map, lap, matcher, features)
             per_frame_ms = 1000 * (time.perf_counter() - start) / len(lap.s_m)
             waypoints = waypoint_scores(place_map, result)
             detected = [w for w in waypoints if w["detected"]]
@@ -159,6 +167,8 @@ def evaluate_map(
         rows.append(entry)
     return {
         "hash": place_map.hash,
+        "input": label or place_map.hash,
+        "private": make_hash(place_map.hash).is_private,
         "map_frames": len(place_map.s_m),
         "track_length_m": round(place_map.track_length_m, 3),
         "waypoints": [dataclasses.asdict(w) for w in place_map.waypoints],
@@ -178,42 +188,55 @@ def waypoint_table(
     room: Mapping[str, Any] | None = None,
     conditions: Sequence[QueryCondition] = CONDITIONS,
     matchers: Sequence[str] = MATCHERS,
-    baseline: bool = True,
+    baselines: bool = True,
 ) -> dict[str, Any]:
-    """Map and evaluate every hash (and the thumbnail baseline) in one room; writes
-    ``waypoints.json``, ``waypoints.md``, each map (``maps/``) and figures into ``out``.
+    """Map and evaluate every hash in one room, and (``baselines``) the raw-frame baselines: the
+    16x16 thumbnail through the same matchers and ORB with a bag of words; writes
+    ``waypoints.json``, ``waypoints.md``, each hash's map (``maps/``; the baselines' maps hold
+    raw pixels and are not written) and figures (``figures/<input>/``) into ``out``.
 
     Raises:
         FileExistsError: ``out`` already holds a table (results are never overwritten).
     """
     from privnav.waypoints.figures import write_figures
+    from privnav.waypoints.matchers import OrbBow
 
     out = Path(out)
     if (out / "waypoints.json").exists():
         raise FileExistsError(f"{out} already holds waypoints.json; choose another --out")
-    specs = [make_hash(h).spec for h in hashes]  # fails on a bad spec before any driving
-    if baseline and THUMBNAIL not in specs:
-        specs.append(make_hash(THUMBNAIL).spec)
+    inputs: list[tuple[str, str]] = [(make_hash(h).spec, "") for h in hashes]  # fail early
+    if baselines:
+        inputs += [(make_hash(THUMBNAIL).spec, ""), (make_hash(RAW).spec, ORB_LABEL)]
     (out / "maps").mkdir(parents=True, exist_ok=True)
     start = time.time()
     results = []
-    for spec in specs:
-        safe = spec.replace(":", "_").replace(",", "_").replace("=", "")
+    for spec, label in inputs:
+        name = label.split(" (")[0] if label else spec
+        safe = name.replace(":", "_").replace(",", "_").replace("=", "").replace(" ", "-")
         path = out / "maps" / f"{safe}.npz"
         place_map = load_map(path) if path.exists() else build_map(spec, room)
-        if not path.exists():
+        private = make_hash(spec).is_private
+        if private and not path.exists():
             save_map(place_map, path)
-        result = evaluate_map(place_map, conditions, matchers)
+        features = OrbBow(place_map.hashes) if label == ORB_LABEL else None
+        result = evaluate_map(place_map, conditions, matchers, features, label or None)
         localisations, laps = result.pop("_localisations"), result.pop("_laps")
-        result["map_file"] = str(path.relative_to(out))
+        result["map_file"] = str(path.relative_to(out)) if private else None
         results.append(result)
         query = conditions[1].name if len(conditions) > 1 else conditions[0].name
-        write_figures(out / "figures" / safe, place_map, localisations, laps[query].hashes)
-        logger.info("%s done", spec)
+        similarity = laps[query].hashes if features is None else None
+        write_figures(out / "figures" / safe, place_map, localisations, similarity)
+        logger.info("%s done", name)
     table = {"results": results, "wall_time_s": round(time.time() - start, 1)}
     _write(out, "waypoints.json", table)
     (out / "waypoints.md").write_text(waypoints_markdown(table))
     return table
+
+
+def _label(result: Mapping[str, Any]) -> str:
+    name = result.get("input", result["hash"])
+    shown = f"`{name}`" if name == result["hash"] else name
+    return shown if result.get("private", True) else f"{shown} (raw, not private)"
 
 
 def waypoints_markdown(table: Mapping[str, Any]) -> str:
@@ -228,7 +251,7 @@ def waypoints_markdown(table: Mapping[str, Any]) -> str:
         "at 100 % precision (thresholding the match confidence); waypoints: detected / all, "
         f"worst per-waypoint precision. Wall time {table['wall_time_s'] / 60:.1f} min.",
         "",
-        "| hash | matcher | condition | recall@1 0.5 m | 0.25 m | median error m | R@P100 | "
+        "| input | matcher | condition | recall@1 0.5 m | 0.25 m | median error m | R@P100 | "
         "waypoints | worst precision | ms/frame |",
         "|---|---|---|---:|---:|---:|---:|---|---:|---:|",
     ]
@@ -237,7 +260,7 @@ def waypoints_markdown(table: Mapping[str, Any]) -> str:
             for matcher, s in condition["matchers"].items():
                 worst = s["min_waypoint_precision"]
                 lines.append(
-                    f"| `{result['hash']}` | {matcher} | {condition['name']} | "
+                    f"| {_label(result)} | {matcher} | {condition['name']} | "
                     f"{s['recall@1_0.5m']:.3f} | {s['recall@1_0.25m']:.3f} | "
                     f"{s['median_error_m']:.2f} | {s['recall_at_100%_precision_0.5m']:.3f} | "
                     f"{s['waypoints_detected']} | {'–' if worst is None else f'{worst:.2f}'} | "

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections import deque
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -41,7 +41,11 @@ class Estimate:
 
 
 class Features:
-    """Hash → unit vector: flattened, standardised per bin with the map's statistics."""
+    """Hash → unit vector: flattened, standardised per bin with the map's statistics.
+
+    The matchers take any object with this interface: ``map`` (the map places' unit vectors,
+    ``(N, D)``) and a call from a batch of observations to unit vectors (see :class:`OrbBow`).
+    """
 
     def __init__(self, map_hashes: NDArray[np.uint8]) -> None:
         flat = map_hashes.reshape(len(map_hashes), -1).astype(np.float32)
@@ -59,9 +63,11 @@ class Features:
 class NearestNeighbour:
     """The map place whose hash is most similar (cosine) to the query's."""
 
-    def __init__(self, place_map: PlaceMap, exclusion_m: float = EXCLUSION_M) -> None:
+    def __init__(
+        self, place_map: PlaceMap, exclusion_m: float = EXCLUSION_M, features: Any = None
+    ) -> None:
         self.map = place_map
-        self.features = Features(place_map.hashes)
+        self.features = features if features is not None else Features(place_map.hashes)
         self.exclusion_m = exclusion_m
         self._far = (
             loop_distance(place_map.s_m[:, None], place_map.s_m[None, :], place_map.track_length_m)
@@ -69,7 +75,10 @@ class NearestNeighbour:
         )
 
     def reset(self) -> None:
-        """Forget the past (a new lap); this matcher keeps none."""
+        """Forget the past (a new lap)."""
+        reset = getattr(self.features, "reset", None)
+        if reset is not None:
+            reset()
 
     def similarities(self, hash: NDArray[np.uint8]) -> NDArray[np.float32]:
         """Cosine similarity of one hash ``(C, H, W)`` to every map place, ``(N,)``."""
@@ -96,11 +105,15 @@ class SequenceMatcher(NearestNeighbour):
     """
 
     def __init__(
-        self, place_map: PlaceMap, length: int = 10, exclusion_m: float = EXCLUSION_M
+        self,
+        place_map: PlaceMap,
+        length: int = 10,
+        exclusion_m: float = EXCLUSION_M,
+        features: Any = None,
     ) -> None:
         if length < 1:
             raise ValueError(f"SequenceMatcher: length must be >= 1; got {length!r}")
-        super().__init__(place_map, exclusion_m)
+        super().__init__(place_map, exclusion_m, features)
         self.length = length
         order = np.argsort(place_map.s_m, kind="stable")
         self._sorted_s = place_map.s_m[order]
@@ -108,6 +121,7 @@ class SequenceMatcher(NearestNeighbour):
         self.reset()
 
     def reset(self) -> None:
+        super().reset()
         self._sims: deque[NDArray[np.float32]] = deque(maxlen=self.length)
         self._steps: deque[float] = deque(maxlen=self.length)
 
@@ -133,10 +147,68 @@ class SequenceMatcher(NearestNeighbour):
         return self._estimate(scores / len(self._sims))
 
 
-def make_matcher(name: str, place_map: PlaceMap, length: int = 10) -> NearestNeighbour:
-    """A matcher by name: ``nn`` or ``sequence`` (``length`` frames)."""
+def make_matcher(
+    name: str, place_map: PlaceMap, length: int = 10, features: Any = None
+) -> NearestNeighbour:
+    """A matcher by name: ``nn`` or ``sequence`` (``length`` frames), on ``features`` (default:
+    the standardised hash, :class:`Features`)."""
     if name == "nn":
-        return NearestNeighbour(place_map)
+        return NearestNeighbour(place_map, features=features)
     if name == "sequence":
-        return SequenceMatcher(place_map, length)
+        return SequenceMatcher(place_map, length, features=features)
     raise ValueError(f"make_matcher: unknown matcher {name!r}; valid: {', '.join(MATCHERS)}")
+
+
+class OrbBow:
+    """The conventional baseline on raw frames: ORB keypoints, a bag of visual words, tf-idf.
+
+    The vocabulary (k-means on the map lap's descriptors, in bit space) and the idf weights
+    come from the map lap; each frame becomes a unit tf-idf vector, matched like a hash. Needs
+    OpenCV (``pip install 'privnav[baselines]'``) and raw grey frames ``(N, 1, H, W)``.
+    """
+
+    def __init__(self, map_frames: NDArray[np.uint8], words: int = 256, seed: int = 0) -> None:
+        import cv2
+
+        self._cv2 = cv2
+        # small frames: smaller patches than ORB's default 31, so the borders keep keypoints
+        self.orb = cv2.ORB.create(nfeatures=300, nlevels=4, edgeThreshold=12, patchSize=12)
+        descriptors = [self._describe(f) for f in map_frames]
+        bits = np.unpackbits(np.vstack([d for d in descriptors if len(d)]), axis=1)
+        rng = np.random.default_rng(seed)
+        sample = bits[rng.permutation(len(bits))[:20000]].astype(np.float32)
+        cv2.setRNGSeed(seed)
+        criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30, 0.5)
+        _, _, centres = cv2.kmeans(sample, words, None, criteria, 2, cv2.KMEANS_PP_CENTERS)
+        self.centres = centres.astype(np.float32)
+        counts = np.stack([self._words(d) for d in descriptors])
+        self.idf = np.log(len(counts) / (1.0 + (counts > 0).sum(axis=0))).astype(np.float32)
+        self.map = self._vectors(counts)
+
+    def _describe(self, frame: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        image = np.ascontiguousarray(frame.reshape(frame.shape[-2:]))
+        _, descriptors = self.orb.detectAndCompute(image, None)
+        return (
+            np.zeros((0, 32), np.uint8)
+            if descriptors is None
+            else np.asarray(descriptors, np.uint8)
+        )
+
+    def _words(self, descriptors: NDArray[np.uint8]) -> NDArray[np.float32]:
+        counts = np.zeros(len(self.centres), np.float32)
+        if len(descriptors):
+            bits = np.unpackbits(descriptors, axis=1).astype(np.float32)
+            distance = (bits**2).sum(1)[:, None] - 2 * bits @ self.centres.T
+            distance += (self.centres**2).sum(1)[None, :]
+            np.add.at(counts, distance.argmin(axis=1), 1.0)
+        return counts
+
+    def _vectors(self, counts: NDArray[np.float32]) -> NDArray[np.float32]:
+        tfidf = counts / np.maximum(counts.sum(axis=1, keepdims=True), 1.0) * self.idf
+        out: NDArray[np.float32] = tfidf / np.maximum(
+            np.linalg.norm(tfidf, axis=1, keepdims=True), 1e-9
+        )
+        return out
+
+    def __call__(self, frames: NDArray[np.uint8]) -> NDArray[np.float32]:
+        return self._vectors(np.stack([self._words(self._describe(f)) for f in frames]))

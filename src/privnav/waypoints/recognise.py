@@ -26,6 +26,7 @@ class WaypointRecogniser:
         matcher: ``nn`` or ``sequence`` (see :mod:`privnav.waypoints.matchers`).
         min_confidence: announce nothing below this match confidence.
         radius_m: announce a waypoint while the estimate is within this of it.
+        features: what the matcher compares (default: the standardised hash).
     """
 
     def __init__(
@@ -34,9 +35,10 @@ class WaypointRecogniser:
         matcher: str = "sequence",
         min_confidence: float = 0.0,
         radius_m: float = ANNOUNCE_RADIUS_M,
+        features: Any = None,
     ) -> None:
         self.map = place_map
-        self.matcher: NearestNeighbour = make_matcher(matcher, place_map)
+        self.matcher: NearestNeighbour = make_matcher(matcher, place_map, features=features)
         self.min_confidence = min_confidence
         self.radius_m = radius_m
         self._waypoint_s = np.array([w.s_m for w in place_map.waypoints])
@@ -107,9 +109,10 @@ class Localisation:
         return loop_distance(self.s_hat, self.s_true, self.track_length_m)
 
 
-def localise(place_map: PlaceMap, lap: Lap, matcher: str) -> Localisation:
-    """Run a fresh matcher over a query lap, one frame at a time, as the robot would."""
-    m = make_matcher(matcher, place_map)
+def localise(place_map: PlaceMap, lap: Lap, matcher: str, features: Any = None) -> Localisation:
+    """Run a fresh matcher over a query lap, one frame at a time, as the robot would
+    (``features``: see :class:`~privnav.waypoints.matchers.Features`)."""
+    m = make_matcher(matcher, place_map, features=features)
     estimates = [m.update(h, d) for h, d in zip(lap.hashes, lap.odometry_m, strict=True)]
     return Localisation(
         lap.s_m,
