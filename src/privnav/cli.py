@@ -227,7 +227,13 @@ def cmd_waypoints_eval(args: argparse.Namespace) -> None:
 def cmd_waypoints_table(args: argparse.Namespace) -> None:
     from privnav.waypoints.evaluate import waypoint_table
 
-    table = waypoint_table(args.hash or ["hline"], args.out, _room(args))
+    table = waypoint_table(
+        args.hash or ["hline"],
+        args.out,
+        _room(args),
+        n_other_rooms=args.other_rooms,
+        embedding=args.embedding or (),
+    )
     print(f"wrote {args.out}/waypoints.md ({table['wall_time_s'] / 60:.1f} min)")
 
 
@@ -510,10 +516,24 @@ def build_parser() -> argparse.ArgumentParser:
     p = wsub.add_parser(
         "table", help="map and evaluate several hashes and the 16x16 thumbnail baseline"
     )
-    p.add_argument("--hash", action="append", default=None, help="hash spec (repeatable)")
+    p.add_argument(
+        "--hash", action="append", default=None, help="hash spec (repeatable; default: hline)"
+    )
     p.add_argument("--out", required=True, help="output folder (must not hold waypoints.json)")
     p.add_argument(
         "--preset", default="default", choices=list(PRESETS), help="room (default: %(default)s)"
+    )
+    p.add_argument(
+        "--other-rooms",
+        type=int,
+        default=5,
+        help="test rooms each mapped and queried as well (default: %(default)s)",
+    )
+    p.add_argument(
+        "--embedding",
+        action="append",
+        default=None,
+        help="hash also matched through a learned embedding trained on training rooms (repeatable)",
     )
     p.set_defaults(func=cmd_waypoints_table)
 

@@ -170,3 +170,16 @@ def test_the_orb_bag_of_words_baseline_localises_raw_frames():
     shuffled = dataclasses.replace(raw_map, s_m=np.roll(raw_map.s_m, len(raw_map.s_m) // 2))
     broken = localisation_scores(localise(shuffled, lap, "sequence", features))
     assert broken["recall@1_0.5m"] < 0.2, broken  # it is the frames that localise, not chance
+
+
+def test_the_learned_embedding_trains_on_training_rooms_and_embeds_a_map(hline_map: PlaceMap):
+    from privnav.waypoints.embedding import EmbeddingConfig, train_embedding
+
+    embedding, summary = train_embedding("hline", EmbeddingConfig(n_rooms=2, steps=120, dim=16))
+    assert summary["loss_last_100"] < 0.5 * summary["loss_chance"], summary
+    features = embedding.features_for(hline_map)
+    assert features.map.shape == (len(hline_map.s_m), 16)
+    assert np.allclose(np.linalg.norm(features.map, axis=1), 1.0, atol=1e-5)
+    lap = drive_lap(hline_map.hash, drive=DriveSpec(start=0.37))
+    scores = localisation_scores(localise(hline_map, lap, "sequence", features))
+    assert scores["recall@1_0.5m"] > 0.5, scores  # a room it never saw, same line and light

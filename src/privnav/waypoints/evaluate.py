@@ -35,6 +35,7 @@ THUMBNAIL = "none:height=16,width=16"
 RAW = "none"
 """The full grey frame, for the ORB bag-of-words baseline (not private)."""
 ORB_LABEL = "ORB bag of words (raw 120x160 frames)"
+EMBEDDING_LABEL = "+ learned embedding"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -178,6 +179,56 @@ def evaluate_map(
     }
 
 
+OTHER_ROOMS_DRIVE = DriveSpec(start=OTHER_START, offset_m=0.1, throttle=0.7)
+"""The query lap in each other room: another start, line and speed than its map lap."""
+
+
+def other_rooms(
+    hash: str,
+    n_rooms: int = 5,
+    matchers: Sequence[str] = MATCHERS,
+    features_for: Any = None,
+) -> dict[str, Any]:
+    """Each of the first ``n_rooms`` test rooms (``privnav.sim.rooms``) gets its own map lap and
+    one query lap (:data:`OTHER_ROOMS_DRIVE`): does the method, not one room, localise?
+
+    Returns per matcher the mean recall@1 within 0.5 m with a 95 % bootstrap interval over
+    rooms, and each room's scores. ``features_for``: map → features (the ORB baseline).
+    """
+    from privnav.config import to_mapping
+    from privnav.sim.rooms import random_scene, room_ids
+    from privnav.stats import bootstrap_ci
+
+    per_room: dict[str, list[dict[str, float]]] = {m: [] for m in matchers}
+    ids = room_ids("test", n_rooms)
+    for room_id in ids:
+        room = {"scene": to_mapping(random_scene(room_id))}
+        place_map = build_map(hash, room)
+        features = features_for(place_map) if features_for is not None else None
+        lap = drive_lap(place_map.hash, room, OTHER_ROOMS_DRIVE)
+        for matcher in matchers:
+            per_room[matcher].append(
+                {
+                    "room": room_id,
+                    **localisation_scores(localise(place_map, lap, matcher, features)),
+                }
+            )
+    summary = {}
+    for matcher, rows in per_room.items():
+        recall = np.array([r["recall@1_0.5m"] for r in rows])
+        summary[matcher] = {
+            "recall@1_0.5m": bootstrap_ci(recall).to_json(),
+            "rooms": rows,
+        }
+    return {"rooms": ids, "drive": dataclasses.asdict(OTHER_ROOMS_DRIVE), "matchers": summary}
+
+
+def _orb_features(place_map: PlaceMap) -> Any:
+    from privnav.waypoints.matchers import OrbBow
+
+    return OrbBow(place_map.hashes)
+
+
 def _write(out: Path, name: str, data: Any) -> None:
     (out / name).write_text(json.dumps(data, indent=2) + "\n")
 
@@ -189,39 +240,72 @@ def waypoint_table(
     conditions: Sequence[QueryCondition] = CONDITIONS,
     matchers: Sequence[str] = MATCHERS,
     baselines: bool = True,
+    n_other_rooms: int = 5,
+    embedding: Sequence[str] = (),
 ) -> dict[str, Any]:
     """Map and evaluate every hash in one room, and (``baselines``) the raw-frame baselines: the
     16x16 thumbnail through the same matchers and ORB with a bag of words; writes
     ``waypoints.json``, ``waypoints.md``, each hash's map (``maps/``; the baselines' maps hold
-    raw pixels and are not written) and figures (``figures/<input>/``) into ``out``.
+    raw pixels and are not written) and figures (``figures/<input>/``) into ``out``. Each input
+    is also mapped and queried in ``n_other_rooms`` test rooms (:func:`other_rooms`; 0: not).
+    The hashes in ``embedding`` are evaluated a second time through a learned embedding
+    trained on training rooms (:mod:`privnav.waypoints.embedding`).
 
     Raises:
         FileExistsError: ``out`` already holds a table (results are never overwritten).
     """
     from privnav.waypoints.figures import write_figures
-    from privnav.waypoints.matchers import OrbBow
 
     out = Path(out)
     if (out / "waypoints.json").exists():
         raise FileExistsError(f"{out} already holds waypoints.json; choose another --out")
     inputs: list[tuple[str, str]] = [(make_hash(h).spec, "") for h in hashes]  # fail early
+    inputs += [(make_hash(h).spec, EMBEDDING_LABEL) for h in embedding]
     if baselines:
         inputs += [(make_hash(THUMBNAIL).spec, ""), (make_hash(RAW).spec, ORB_LABEL)]
     (out / "maps").mkdir(parents=True, exist_ok=True)
     start = time.time()
     results = []
+    embeddings: dict[str, Any] = {}
     for spec, label in inputs:
-        name = label.split(" (")[0] if label else spec
-        safe = name.replace(":", "_").replace(",", "_").replace("=", "").replace(" ", "-")
+        if label == EMBEDDING_LABEL:
+            from privnav.waypoints.embedding import train_embedding
+
+            embeddings[spec], summary = train_embedding(spec)
+            logger.info("embedding for %s trained: %s", spec, summary)
+        name = (
+            f"{spec} {label}"
+            if label == EMBEDDING_LABEL
+            else label.split(" (")[0]
+            if label
+            else spec
+        )
+        safe = (
+            name.replace(":", "_")
+            .replace(",", "_")
+            .replace("=", "")
+            .replace(" ", "-")
+            .replace("+", "")
+        )
         path = out / "maps" / f"{safe}.npz"
         place_map = load_map(path) if path.exists() else build_map(spec, room)
         private = make_hash(spec).is_private
-        if private and not path.exists():
+        if private and label != EMBEDDING_LABEL and not path.exists():
             save_map(place_map, path)
-        features = OrbBow(place_map.hashes) if label == ORB_LABEL else None
-        result = evaluate_map(place_map, conditions, matchers, features, label or None)
+        features_for: Any = None
+        if label == ORB_LABEL:
+            features_for = _orb_features
+        elif label == EMBEDDING_LABEL:
+            features_for = embeddings[spec].features_for
+        features = features_for(place_map) if features_for is not None else None
+        shown = f"`{spec}` {label}" if label == EMBEDDING_LABEL else label or None
+        result = evaluate_map(place_map, conditions, matchers, features, shown)
+        if label == EMBEDDING_LABEL:
+            result["embedding"] = summary
         localisations, laps = result.pop("_localisations"), result.pop("_laps")
         result["map_file"] = str(path.relative_to(out)) if private else None
+        if n_other_rooms:
+            result["other_rooms"] = other_rooms(spec, n_other_rooms, matchers, features_for)
         results.append(result)
         query = conditions[1].name if len(conditions) > 1 else conditions[0].name
         similarity = laps[query].hashes if features is None else None
@@ -266,4 +350,23 @@ def waypoints_markdown(table: Mapping[str, Any]) -> str:
                     f"{s['waypoints_detected']} | {'–' if worst is None else f'{worst:.2f}'} | "
                     f"{s['ms_per_frame']:.2f} |"
                 )
+    with_rooms = [r for r in table["results"] if "other_rooms" in r]
+    if with_rooms:
+        rooms = with_rooms[0]["other_rooms"]
+        lines += [
+            "",
+            f"## Other rooms, each with its own map ({len(rooms['rooms'])} test rooms)",
+            "",
+            "Each room: one map lap, one query lap from another start, 0.1 m off the centre line, "
+            "at 1.2x the speed. recall@1 within 0.5 m, mean over rooms [95 % bootstrap interval].",
+            "",
+            "| input | " + " | ".join(rooms["matchers"]) + " |",
+            "|---|" + "---|" * len(rooms["matchers"]),
+        ]
+        for r in with_rooms:
+            cells = []
+            for scores in r["other_rooms"]["matchers"].values():
+                ci = scores["recall@1_0.5m"]
+                cells.append(f"{ci['estimate']:.3f} [{ci['low']:.3f}, {ci['high']:.3f}]")
+            lines.append(f"| {_label(r)} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

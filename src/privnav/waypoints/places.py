@@ -108,7 +108,7 @@ def load_waypoints(path: str | Path, track_length_m: float) -> list[Waypoint]:
     return sorted(places, key=lambda w: w.s_m)
 
 
-def loop_distance(a: np.ndarray, b: np.ndarray | float, length_m: float) -> np.ndarray:
+def loop_distance(a: np.ndarray, b: np.ndarray | float, length_m: float | np.ndarray) -> np.ndarray:
     """Distance along a loop of ``length_m`` between arc lengths, the short way round [m].
 
     >>> float(loop_distance(np.array(0.5), 18.0, 18.5))
