@@ -102,6 +102,23 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
         )
         print(f"wrote {args.run}/eval.json")
         return
+    if args.waypoints:
+        from privnav.waypoints.validation import evaluate_run_waypoints
+
+        result = evaluate_run_waypoints(
+            args.run, args.waypoints, n_starts=args.starts, max_steps=args.max_steps
+        )
+        for start in result["starts"]:
+            said = ", ".join(
+                f"{e['name']} at s={e['true_s_m']:.1f} m (true {e['waypoint_s_m']:.1f})"
+                + ("" if e["correct"] else " WRONG")
+                for e in start["announced"]
+            )
+            print(f"start {start['start']:.3f} waypoints: {said or 'none'}")
+        print(
+            f"{result['correct']}/{result['announcements']} announcements correct; "
+            f"wrote {args.run}/waypoints.json and waypoints.png"
+        )
     for r in evaluation.starts:
         lap = f"lap {r.lap_time_s:.1f} s" if r.lap_time_s else "no lap"
         print(
@@ -379,6 +396,13 @@ def build_parser() -> argparse.ArgumentParser:
         choices=list(SUITES),
         help="run an evaluation suite instead (held-out rooms, plain, mirrored, light, people): "
         "suite_<name>.json and .png",
+    )
+    p.add_argument(
+        "--waypoints",
+        default=None,
+        metavar="MAP",
+        help="also drive the validation laps with a waypoint recogniser on this map (from "
+        "`privnav waypoints map`, same hash): waypoints.json and waypoints.png",
     )
     p.set_defaults(func=cmd_evaluate)
 

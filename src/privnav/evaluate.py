@@ -129,6 +129,7 @@ def drive_attempt(
     options: dict[str, Any],
     track_wheels: bool = False,
     stall_steps: int | None = None,
+    on_step: Callable[[dict[str, Any]], None] | None = None,
 ) -> Drive:
     """Reset ``env`` with ``options`` and let ``policy`` drive one lap (or until it fails).
 
@@ -136,6 +137,7 @@ def drive_attempt(
         track_wheels: also record the largest distance of any wheel from the centreline.
         stall_steps: end as ``stalled`` when the car gains less than :data:`STALL_PROGRESS` of the
             loop in this many steps (None: run to the time limit, as the thesis evaluation).
+        on_step: receives each step's ``info`` (e.g. the waypoints a wrapper announces).
     """
     obs, info = env.reset(options=options)
     on_reset = getattr(policy, "on_reset", None)
@@ -153,6 +155,8 @@ def drive_attempt(
     while True:
         obs, _, terminated, truncated, info = env.step(policy(obs, info))
         steps += 1
+        if on_step is not None:
+            on_step(info)
         path.append(info["pos"])
         progress_marks.append(info["progress"])
         max_cte = max(max_cte, abs(info["cte"]))

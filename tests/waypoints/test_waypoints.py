@@ -183,3 +183,22 @@ def test_the_learned_embedding_trains_on_training_rooms_and_embeds_a_map(hline_m
     lap = drive_lap(hline_map.hash, drive=DriveSpec(start=0.37))
     scores = localisation_scores(localise(hline_map, lap, "sequence", features))
     assert scores["recall@1_0.5m"] > 0.5, scores  # a room it never saw, same line and light
+
+
+def test_validation_laps_announce_every_waypoint_correctly(hline_map: PlaceMap):
+    from privnav.envs import RoomLoopConfig
+    from privnav.evaluate import ExpertPolicy
+    from privnav.waypoints.validation import validation_waypoints
+
+    config = RoomLoopConfig()
+    result = validation_waypoints(
+        ExpertPolicy(config), hline_map.hash, config, hline_map, n_starts=2
+    )
+    assert [s["end"] for s in result["starts"]] == ["lap", "lap"]
+    names = {w.name for w in hline_map.waypoints}
+    for start in result["starts"]:
+        announced = [e["name"] for e in start["announced"]]
+        # each once; the start line may come again as the lap closes on it
+        assert set(announced) == names and len(announced) <= len(names) + 1, announced
+        assert start["median_error_m"] < 0.05
+    assert result["correct"] == result["announcements"] >= 2 * len(names)
