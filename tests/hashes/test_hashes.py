@@ -278,3 +278,27 @@ def test_observation_space_matches_encode():
         obs = h.encode(np.random.default_rng(0).integers(0, 256, (120, 160), dtype=np.uint8))
         assert space.contains(obs), name
         assert isinstance(h, HistogramHash) or name.startswith("none")
+
+
+@pytest.mark.parametrize("name", ["hline", "hvline:regions=4", "random-lines", "patch"])
+def test_automatic_gain_makes_a_hash_see_through_a_global_change_of_light(name):
+    rng = np.random.default_rng(5)
+    # a textured scene: smooth bands plus noise, mid-grey on average
+    base = 120 + 60 * np.sin(np.arange(160) / 9)[None, :] + rng.normal(0, 20, (120, 160))
+    frame = np.clip(base, 0, 255).astype(np.uint8)
+    dim = np.rint(frame * 0.5).astype(np.uint8)
+    plain, agc = make_hash(name), make_hash(f"{name}{',' if ':' in name else ':'}agc=1")
+
+    def overlap(a: np.ndarray, b: np.ndarray) -> float:  # shared histogram mass, 0..1
+        return float(np.minimum(a, b).sum() / a.sum())
+
+    without = overlap(plain.counts(frame), plain.counts(dim))
+    with_agc = overlap(agc.counts(frame), agc.counts(dim))
+    assert without < 0.2 and with_agc > 0.6, (without, with_agc)
+    assert agc.spec.count("agc=1") == 1 and "agc" not in plain.spec  # the default stays unsaid
+    assert make_hash(agc.spec) == agc
+
+
+def test_agc_must_be_off_or_on():
+    with pytest.raises(ValueError, match=r"agc must be 0 \(off\) or 1 \(on\); got agc=3"):
+        make_hash("hline:agc=3")

@@ -97,8 +97,15 @@ class ImageHash(ABC):
 
     @property
     def spec(self) -> str:
-        """Canonical spec string: the name and every key in field order."""
-        fields = [f for f in dataclasses.fields(cast("DataclassInstance", self)) if f.init]
+        """Canonical spec string: the name and every key in field order (a key marked
+        ``spec_omit_default`` only when it is not its default, so adding an option never changes
+        the specs of existing runs)."""
+        fields = [
+            f
+            for f in dataclasses.fields(cast("DataclassInstance", self))
+            if f.init
+            and not (f.metadata.get("spec_omit_default") and getattr(self, f.name) == f.default)
+        ]
         if not fields:
             return self.name
         return self.name + ":" + ",".join(f"{f.name}={getattr(self, f.name)}" for f in fields)

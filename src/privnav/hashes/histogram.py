@@ -15,6 +15,31 @@ Extrema = tuple[NDArray[np.uint8], NDArray[np.uint8]]
 """Per-feature minimum and maximum, each ``(B, n_features)`` uint8."""
 
 REGION_CHOICES = (1, 2, 4)
+AGC_MEDIAN = 128
+"""Median intensity the automatic gain control brings every frame to (``agc=1``)."""
+
+
+def automatic_gain(greys: NDArray[np.uint8], target: float = AGC_MEDIAN) -> NDArray[np.uint8]:
+    """Scale each frame of ``(B, H, W)`` so its median intensity is ``target`` (clipped to 255).
+
+    The camera's gain stage ahead of the extrema: one gain per frame, metered on the frame's
+    median as a sensor's automatic exposure/gain control meters on its luminance histogram. A
+    global change of light (every intensity times ``g``) then leaves the hash nearly unchanged;
+    the median, unlike the mean, barely moves when a person walks into view or bright surfaces
+    clip (measured on place recognition: ``privnav.waypoints``).
+
+    >>> frame = np.full((1, 2, 2), 64, np.uint8)
+    >>> automatic_gain(frame).tolist()
+    [[[128, 128], [128, 128]]]
+    """
+    out = np.empty_like(greys)
+    levels = np.arange(256, dtype=np.float32)
+    for b, frame in enumerate(greys):  # a 256-level histogram and a lookup table: no float frame
+        cumulative = np.cumsum(np.bincount(frame.ravel(), minlength=256))
+        median = int(np.searchsorted(cumulative, cumulative[-1] / 2))
+        lut = np.clip(np.rint(levels * (target / max(median, 1))), 0, 255).astype(np.uint8)
+        out[b] = lut[frame]
+    return out
 
 
 def region_slices(height: int, width: int, regions: int) -> list[tuple[slice, slice]]:
@@ -47,10 +72,13 @@ class HistogramHash(ImageHash):
         bin: bin size in intensity levels; must divide 256 (1, 2, 4, ..., 256).
         regions: 1 (whole frame), 2 (left/right halves) or 4 (quadrants); one channel per region
             (and per direction, for the multi-channel line hash).
+        agc: 1 puts an automatic gain control ahead of the extrema (:func:`automatic_gain`);
+            0 (the default, and the thesis's camera) measures the intensities as they are.
     """
 
     bin: int = 4
     regions: int = 1
+    agc: int = dataclasses.field(default=0, metadata={"spec_omit_default": True})
     _feature_counts: dict[tuple[int, int], list[int]] = dataclasses.field(
         default_factory=dict, init=False, repr=False, compare=False
     )
@@ -66,6 +94,8 @@ class HistogramHash(ImageHash):
                 f"{component}: bin must divide 256 (1, 2, 4, 8, 16, 32, 64, 128 or 256); "
                 f"got bin={self.bin}"
             )
+        if self.agc not in (0, 1):
+            raise ValueError(f"{component}: agc must be 0 (off) or 1 (on); got agc={self.agc}")
         if self.regions not in REGION_CHOICES:
             raise ValueError(
                 f"{component}: regions must be one of {REGION_CHOICES}; got regions={self.regions}"
@@ -117,6 +147,8 @@ class HistogramHash(ImageHash):
         greys = to_grey_batch(greys, type(self).__name__)
         batch, height, width = greys.shape
         self.channel_feature_counts(height, width)  # validates the shape with a clear message
+        if self.agc:
+            greys = automatic_gain(greys)
         extrema = self.channel_extrema(np.ascontiguousarray(greys))
         channels, levels = len(extrema), self.levels
         cells = levels * levels
