@@ -43,18 +43,28 @@ class Estimate:
 class Features:
     """Hash → unit vector: flattened, standardised per bin with the map's statistics.
 
+    Only the bins that vary over the map lap are kept (a quarter of them for the line hashes:
+    half the (min, max) cells can never fill, and most others never do in one room). A bin
+    constant over the map adds the same to every map place's dot product, so dropping it leaves
+    the nearest neighbour unchanged and makes matching 3-4 times cheaper.
+
     The matchers take any object with this interface: ``map`` (the map places' unit vectors,
     ``(N, D)``) and a call from a batch of observations to unit vectors (see :class:`OrbBow`).
     """
 
     def __init__(self, map_hashes: NDArray[np.uint8]) -> None:
         flat = map_hashes.reshape(len(map_hashes), -1).astype(np.float32)
-        self.mean = flat.mean(axis=0)
-        self.scale = 1.0 / np.maximum(flat.std(axis=0), 1.0)  # bins that never vary stay small
+        std = flat.std(axis=0)
+        self.keep = np.flatnonzero(std > 0)
+        if not len(self.keep):  # a map of identical hashes: keep everything, match nothing
+            self.keep = np.arange(flat.shape[1])
+        self.mean = flat.mean(axis=0)[self.keep]
+        self.scale = 1.0 / np.maximum(std[self.keep], 1.0)  # rarely used bins stay small
         self.map = self(map_hashes)
 
     def __call__(self, hashes: NDArray[np.uint8]) -> NDArray[np.float32]:
-        x = (hashes.reshape(len(hashes), -1).astype(np.float32) - self.mean) * self.scale
+        flat = hashes.reshape(len(hashes), -1)[:, self.keep]
+        x = (flat.astype(np.float32) - self.mean) * self.scale
         norm = np.linalg.norm(x, axis=1, keepdims=True)
         out: NDArray[np.float32] = x / np.maximum(norm, 1e-6)
         return out
