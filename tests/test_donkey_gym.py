@@ -83,3 +83,4 @@ def test_hash_observation_wraps_gym_donkeycar_through_shimmy(monkeypatch: pytest
     assert np.array_equal(obs, hline.encode(to_grey(RoomSimLink.served[-1])))
     assert info == {"cte": 0.0}  # nothing image-like leaves through info
     env.close()
+    legacy.viewer.sim.close()

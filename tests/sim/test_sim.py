@@ -192,19 +192,6 @@ def test_bad_config_values_raise_clear_errors(factory, words):
     assert all(word in str(excinfo.value) for word in words), str(excinfo.value)
 
 
-def test_rendering_recovers_when_another_library_terminated_the_egl_display():
-    import mujoco.egl
-    from OpenGL import EGL
-
-    room = RoomSim(make_scene("empty"))
-    first = room.render_camera().copy()
-    room.close()
-    EGL.eglTerminate(mujoco.egl.EGL_DISPLAY)  # what another EGL user in the process may do
-    again = RoomSim(make_scene("empty"))
-    np.testing.assert_array_equal(again.render_camera(), first)
-    again.close()
-
-
 def test_the_screen_shows_one_picture_at_a_time_and_only_the_screen_changes():
     scene = SceneConfig(screen=True, n_obstacles=0)
     room = RoomSim(scene)
@@ -225,5 +212,21 @@ def test_the_screen_shows_one_picture_at_a_time_and_only_the_screen_changes():
     assert rows.max() - rows.min() < 0.6 * frames[0].shape[0]  # ... and only on the screen
     with pytest.raises(ValueError, match=r"index must be in 0\.\.3; got 4"):
         room.show_picture(4)
+    room.close()
+    plain = RoomSim(SceneConfig())
     with pytest.raises(ValueError, match="has no screen"):
-        RoomSim(SceneConfig()).show_picture(0)
+        plain.show_picture(0)
+    plain.close()
+
+
+def test_rendering_recovers_when_another_library_terminated_the_egl_display():
+    import mujoco.egl
+    from OpenGL import EGL
+
+    room = RoomSim(make_scene("empty"))
+    first = room.render_camera().copy()
+    room.close()
+    EGL.eglTerminate(mujoco.egl.EGL_DISPLAY)  # what another EGL user in the process may do
+    again = RoomSim(make_scene("empty"))
+    np.testing.assert_array_equal(again.render_camera(), first)
+    again.close()
