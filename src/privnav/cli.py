@@ -206,8 +206,15 @@ def cmd_waypoints_map(args: argparse.Namespace) -> None:
     from privnav.waypoints import DriveSpec, save_map
     from privnav.waypoints.evaluate import build_map
 
+    hash, room = args.hash, _room(args)
+    if args.run:  # the run's own camera hash and room, so its validation laps can use the map
+        from privnav.config import to_mapping
+        from privnav.runs import load_run_config
+
+        config = load_run_config(args.run)
+        hash, room = config.hash, to_mapping(config.env)
     place_map = build_map(
-        args.hash, _room(args), DriveSpec(throttle=args.throttle), waypoints_file=args.waypoints
+        hash, room, DriveSpec(throttle=args.throttle), waypoints_file=args.waypoints
     )
     path = save_map(place_map, args.out)
     print(
@@ -512,6 +519,11 @@ def build_parser() -> argparse.ArgumentParser:
     wsub = waypoints.add_subparsers(dest="waypoints_command", required=True, metavar="STEP")
     p = wsub.add_parser("map", help="drive one expert lap; store its hashes as a map (no frames)")
     p.add_argument("--hash", default="hline", help="hash spec (default: %(default)s)")
+    p.add_argument(
+        "--run",
+        default=None,
+        help="take the hash and the room from this run folder (for `evaluate --waypoints`)",
+    )
     p.add_argument("--out", required=True, help="map file (.npz; never overwritten)")
     p.add_argument(
         "--preset", default="default", choices=list(PRESETS), help="room (default: %(default)s)"

@@ -202,3 +202,36 @@ def test_validation_laps_announce_every_waypoint_correctly(hline_map: PlaceMap):
         assert set(announced) == names and len(announced) <= len(names) + 1, announced
         assert start["median_error_m"] < 0.05
     assert result["correct"] == result["announcements"] >= 2 * len(names)
+
+
+def test_a_run_maps_its_own_room_and_its_validation_laps_announce_waypoints(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+):
+    from privnav.cli import main
+    from privnav.config import from_mapping
+    from privnav.train import TrainConfig, train
+
+    config = from_mapping(
+        TrainConfig,
+        {
+            "hash": "hline:segment=8",
+            "total_steps": 64,
+            "n_envs": 1,
+            "vec_env": "dummy",
+            "checkpoint_every": 64,
+            "env": {"scene": {"camera": {"height_px": 48, "width_px": 64}}},
+            "ppo": {"n_steps": 64, "batch_size": 32, "n_epochs": 1},
+        },
+    )
+    run = train(config, tmp_path / "run")
+    assert main(["waypoints", "map", "--run", str(run), "--out", str(tmp_path / "m.npz")]) == 0
+    args = ["evaluate", str(run), "--starts", "2", "--max-steps", "20"]
+    assert main([*args, "--waypoints", str(tmp_path / "m.npz")]) == 0
+    out = capsys.readouterr().out
+    assert "start 0.000 waypoints:" in out and "announcements correct" in out
+    result = json.loads((run / "waypoints.json").read_text())
+    assert len(result["starts"]) == 2 and (run / "waypoints.png").stat().st_size > 5_000
+    other = tmp_path / "default-room.npz"
+    assert main(["waypoints", "map", "--hash", "hline:segment=8", "--out", str(other)]) == 0
+    assert main([*args, "--waypoints", str(other)]) == 2
+    assert "was made in another room" in capsys.readouterr().err

@@ -104,7 +104,7 @@ def evaluate_run_waypoints(
     (announcements per start, without the per-frame traces) and ``waypoints.png``.
 
     Raises:
-        ValueError: the map was made with another hash than the run observes.
+        ValueError: the map was made with another hash, or in another room, than the run's.
     """
     from matplotlib.figure import Figure
 
@@ -119,6 +119,15 @@ def evaluate_run_waypoints(
         raise ValueError(
             f"evaluate --waypoints: the map {map_path} holds {place_map.hash!r} hashes; the run "
             f"observes {config.hash!r}"
+        )
+    from privnav.config import from_mapping
+    from privnav.envs import RoomLoopConfig
+
+    map_room = from_mapping(RoomLoopConfig, dict(place_map.room), str(map_path)).scene_config()
+    if map_room != config.env.scene_config():
+        raise ValueError(
+            f"evaluate --waypoints: the map {map_path} was made in another room (or with another "
+            "camera) than the run drives; make it with `privnav waypoints map --run RUN`"
         )
     result = validation_waypoints(
         model_policy(load_model(run_dir)), config.hash, config.env, place_map, n_starts, max_steps
