@@ -63,16 +63,7 @@ def _mirrored(config: RoomLoopConfig) -> RoomLoopConfig:
 
 def _lit(factor: float) -> Callable[[RoomLoopConfig], RoomLoopConfig]:
     def change(config: RoomLoopConfig) -> RoomLoopConfig:
-        light = config.scene_config().light
-        return _scene(
-            config,
-            {
-                "light": {
-                    "ambient": min(1.0, light.ambient * factor),
-                    "diffuse": min(1.0, light.diffuse * factor),
-                }
-            },
-        )
+        return _scene(config, {"light": config.scene_config().light.scaled(factor)})
 
     return change
 

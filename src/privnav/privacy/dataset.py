@@ -168,8 +168,10 @@ def _poses(sim: RoomSim, rng: np.random.Generator, n: int, config: DatasetConfig
         )
         look_at = person if target == "person" else None
         if target in ("poster", "screen"):
-            wall_point = posters[int(rng.integers(len(posters)))] if target == "poster" else screen
-            assert wall_point is not None  # "screen" is drawn only in rooms with one
+            if target == "screen" and screen is not None:  # only drawn in rooms with one
+                wall_point = screen
+            else:
+                wall_point = posters[int(rng.integers(len(posters)))]
             look_at = tuple(wall_point)
             angle = float(rng.uniform(-0.8, 0.8))  # in front of the wall, within ±45°
             distance = float(rng.uniform(*config.wall_distance_m))

@@ -62,6 +62,17 @@ class LightConfig:
     sun_elevation_deg: float = 50.0
     """Height of the sun light above the horizon [deg]."""
 
+    def scaled(self, factor: float) -> dict[str, float]:
+        """Overrides that dim (``factor`` < 1) or brighten the headlight, capped at 1.
+
+        >>> LightConfig().scaled(0.5)
+        {'ambient': 0.35, 'diffuse': 0.15}
+        """
+        return {
+            "ambient": min(1.0, self.ambient * factor),
+            "diffuse": min(1.0, self.diffuse * factor),
+        }
+
     def __post_init__(self) -> None:
         for key in ("ambient", "diffuse", "sun"):
             value = getattr(self, key)

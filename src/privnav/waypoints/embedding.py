@@ -51,10 +51,11 @@ class EmbeddingConfig:
 
 
 def _lit(scene: dict[str, Any], factor: float) -> dict[str, Any]:
-    light = dict(scene.get("light") or {})
-    for key in ("ambient", "diffuse"):
-        light[key] = min(1.0, float(light.get(key, 0.5)) * factor)
-    return {**scene, "light": light}
+    from privnav.config import from_mapping
+    from privnav.sim.scene import LightConfig
+
+    light = from_mapping(LightConfig, dict(scene.get("light") or {}), "light")
+    return {**scene, "light": {**scene.get("light", {}), **light.scaled(factor)}}
 
 
 def training_laps(

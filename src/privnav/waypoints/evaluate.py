@@ -49,13 +49,7 @@ class QueryCondition:
 def _light(factor: float) -> dict[str, Any]:
     from privnav.sim.scene import LightConfig
 
-    light = LightConfig()
-    return {
-        "light": {
-            "ambient": min(1.0, light.ambient * factor),
-            "diffuse": min(1.0, light.diffuse * factor),
-        }
-    }
+    return {"light": LightConfig().scaled(factor)}
 
 
 OTHER_START = 0.37
