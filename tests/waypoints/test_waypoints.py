@@ -231,6 +231,17 @@ def test_a_run_maps_its_own_room_and_its_validation_laps_announce_waypoints(
     assert "start 0.000 waypoints:" in out and "announcements correct" in out
     result = json.loads((run / "waypoints.json").read_text())
     assert len(result["starts"]) == 2 and (run / "waypoints.png").stat().st_size > 5_000
+    table = tmp_path / "eval"
+    assert (
+        main(["waypoints", "eval", str(tmp_path / "m.npz"), "--out", str(table), "--matcher", "nn"])
+        == 0
+    )
+    conditions = json.loads((table / "waypoints.json").read_text())["results"][0]["conditions"]
+    assert [c["name"] for c in conditions] == [c.name for c in CONDITIONS]
+    assert conditions[0]["matchers"]["nn"]["recall@1_0.5m"] == 1.0  # the map lap itself
+    assert (table / "similarity.png").is_file() and "| nn | dim |" in (
+        table / "waypoints.md"
+    ).read_text()
     other = tmp_path / "default-room.npz"
     assert main(["waypoints", "map", "--hash", "hline:segment=8", "--out", str(other)]) == 0
     assert main([*args, "--waypoints", str(other)]) == 2
