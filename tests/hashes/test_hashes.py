@@ -302,3 +302,15 @@ def test_automatic_gain_makes_a_hash_see_through_a_global_change_of_light(name):
 def test_agc_must_be_off_or_on():
     with pytest.raises(ValueError, match=r"agc must be 0 \(off\) or 1 \(on\); got agc=3"):
         make_hash("hline:agc=3")
+
+
+@pytest.mark.parametrize("name", ["random-lines", "random-circles"])
+def test_random_features_batch_path_in_chunks_equals_single_frames(name, monkeypatch):
+    import privnav.hashes.random_features as random_features
+
+    h = make_hash(f"{name}:regions=2")
+    frames = np.random.default_rng(3).integers(0, 256, (7, 24, 32), dtype=np.uint8)
+    pixels = len(h._layout(24, 32).pixels)
+    monkeypatch.setattr(random_features, "GATHER_BYTES", 2 * pixels + 1)  # chunks of 2 frames
+    singles = np.stack([h.counts(f) for f in frames])
+    np.testing.assert_array_equal(h.counts_batch(frames), singles)

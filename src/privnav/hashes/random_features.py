@@ -28,6 +28,10 @@ class _Layout:
     per_channel: list[int]  # features per channel, in channel order
 
 
+GATHER_BYTES = 1 << 20
+"""Pixels gathered per chunk of a batch (bytes): about a core's L2 cache."""
+
+
 @dataclasses.dataclass(frozen=True)
 class RandomFeatureHash(HistogramHash):
     """Shared machinery: features drawn per region, gathered and reduced in one pass."""
@@ -89,9 +93,16 @@ class RandomFeatureHash(HistogramHash):
     def channel_extrema(self, greys: NDArray[np.uint8]) -> list[Extrema]:
         batch, height, width = greys.shape
         layout = self._layout(height, width)
-        gathered = greys.reshape(batch, height * width)[:, layout.pixels]
-        mn = np.minimum.reduceat(gathered, layout.starts, axis=1)
-        mx = np.maximum.reduceat(gathered, layout.starts, axis=1)
+        flat = greys.reshape(batch, height * width)
+        mn = np.empty((batch, len(layout.starts)), np.uint8)
+        mx = np.empty_like(mn)
+        # a few frames at a time, so the gathered pixels stay in cache: gathering a whole batch
+        # at once made the batch path 4-6x slower per frame than single frames
+        chunk = max(1, GATHER_BYTES // len(layout.pixels))
+        for i in range(0, batch, chunk):
+            gathered = flat[i : i + chunk, layout.pixels]
+            mn[i : i + chunk] = np.minimum.reduceat(gathered, layout.starts, axis=1)
+            mx[i : i + chunk] = np.maximum.reduceat(gathered, layout.starts, axis=1)
         extrema, start = [], 0
         for n in layout.per_channel:
             extrema.append((mn[:, start : start + n], mx[:, start : start + n]))
