@@ -264,26 +264,75 @@ class TiledHash(HistogramHash):
         return counts
 
     def channel_extrema(self, greys: NDArray[np.uint8]) -> list[Extrema]:
+        """One pass over the frame per direction, whatever the number of regions.
+
+        The usable rows (columns) of each region side by side, features reduced over them at
+        once, then each region's channel cut out of the result: 2-3x fewer numpy calls than
+        reducing each region on its own, the same features.
+        """
         batch, height, width = greys.shape
         k = self.segment
+        slices = region_slices(height, width, self.regions)
+        row_parts = list(dict.fromkeys((r.start, r.stop) for r, _ in slices))
+        col_parts = list(dict.fromkeys((c.start, c.stop) for _, c in slices))
+        rows_used, row_segments = _usable(row_parts, k)
+        cols_used, col_segments = _usable(col_parts, k)
+        reduced: dict[str, tuple[NDArray[np.uint8], NDArray[np.uint8]]] = {}
+        for direction in self.directions:
+            if direction == "h":  # (B, H, segments along the used columns)
+                runs = _rows_leading(_take(greys, cols_used, axis=2), k)
+                reduced["h"] = (np.minimum.reduce(runs, axis=0), np.maximum.reduce(runs, axis=0))
+            elif direction == "v":  # (B, segments along the used rows, W)
+                used = _take(greys, rows_used, axis=1)
+                reduced["v"] = (
+                    _reduce_cols(used, k, np.minimum),
+                    _reduce_cols(used, k, np.maximum),
+                )
+            else:  # k×k blocks: vertical runs first, then horizontal runs of those
+                used = _take(greys, rows_used, axis=1)
+                low = _take(_reduce_cols(used, k, np.minimum), cols_used, axis=2)
+                high = _take(_reduce_cols(used, k, np.maximum), cols_used, axis=2)
+                reduced["patch"] = (
+                    np.minimum.reduce(_rows_leading(low, k), axis=0),
+                    np.maximum.reduce(_rows_leading(high, k), axis=0),
+                )
         extrema = []
-        for rows, cols in region_slices(height, width, self.regions):
-            region = greys[:, rows, cols]
+        for rows, cols in slices:
+            i = row_parts.index((rows.start, rows.stop))
+            j = col_parts.index((cols.start, cols.stop))
             for direction in self.directions:
+                mn, mx = reduced[direction]
                 if direction == "h":
-                    runs = _rows_leading(region, k)
-                    mn, mx = np.minimum.reduce(runs, axis=0), np.maximum.reduce(runs, axis=0)
+                    cut: tuple[slice, slice] = (rows, col_segments[j])
                 elif direction == "v":
-                    mn, mx = (
-                        _reduce_cols(region, k, np.minimum),
-                        _reduce_cols(region, k, np.maximum),
+                    cut = (row_segments[i], cols)
+                else:
+                    cut = (row_segments[i], col_segments[j])
+                extrema.append(
+                    (
+                        mn[:, cut[0], cut[1]].reshape(batch, -1),
+                        mx[:, cut[0], cut[1]].reshape(batch, -1),
                     )
-                else:  # k×k blocks: vertical runs first, then horizontal runs of those
-                    mn = np.minimum.reduce(
-                        _rows_leading(_reduce_cols(region, k, np.minimum), k), axis=0
-                    )
-                    mx = np.maximum.reduce(
-                        _rows_leading(_reduce_cols(region, k, np.maximum), k), axis=0
-                    )
-                extrema.append((mn.reshape(batch, -1), mx.reshape(batch, -1)))
+                )
         return extrema
+
+
+def _usable(parts: list[tuple[int, int]], k: int) -> tuple[NDArray[np.intp], list[slice]]:
+    """The indices a region side's whole segments cover, side by side, and where each side's
+    segments lie among all of them."""
+    index, segments, count = [], [], 0
+    for start, stop in parts:
+        n = (stop - start) // k
+        index.append(np.arange(start, start + n * k))
+        segments.append(slice(count, count + n))
+        count += n
+    return np.concatenate(index).astype(np.intp), segments
+
+
+def _take(x: NDArray[np.uint8], index: NDArray[np.intp], axis: int) -> NDArray[np.uint8]:
+    """``x`` at ``index`` along ``axis``: a view when the index is one contiguous run."""
+    if len(index) and index[-1] - index[0] == len(index) - 1:
+        cut = [slice(None)] * x.ndim
+        cut[axis] = slice(int(index[0]), int(index[-1]) + 1)
+        return x[tuple(cut)]
+    return np.take(x, index, axis=axis)
