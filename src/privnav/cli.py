@@ -224,31 +224,17 @@ def cmd_waypoints_map(args: argparse.Namespace) -> None:
 
 
 def cmd_waypoints_eval(args: argparse.Namespace) -> None:
-    import time
-
     from privnav.waypoints import MATCHERS, load_map
-    from privnav.waypoints.evaluate import evaluate_map, waypoints_markdown
-    from privnav.waypoints.figures import write_figures
+    from privnav.waypoints.evaluate import evaluate_into
 
-    out = Path(args.out)
-    if (out / "waypoints.json").exists():
-        raise FileExistsError(f"{out} already holds waypoints.json; choose another --out")
-    place_map = load_map(args.map)
-    start = time.time()
-    result = evaluate_map(place_map, matchers=args.matcher or MATCHERS)
-    localisations, laps = result.pop("_localisations"), result.pop("_laps")
-    query = list(laps)[1 if len(laps) > 1 else 0]
-    write_figures(out, place_map, localisations, laps[query].hashes)
-    table = {"results": [result], "wall_time_s": round(time.time() - start, 1)}
-    (out / "waypoints.json").write_text(json.dumps(table, indent=2) + "\n")
-    (out / "waypoints.md").write_text(waypoints_markdown(table))
+    result = evaluate_into(load_map(args.map), args.out, args.matcher or MATCHERS)
     for condition in result["conditions"]:
         for matcher, scores in condition["matchers"].items():
             print(
                 f"{condition['name']:>16} {matcher:>8}: recall@1 (0.5 m) {scores['recall@1_0.5m']:.3f}, "
                 f"waypoints {scores['waypoints_detected']}"
             )
-    print(f"wrote {out}/waypoints.json, waypoints.md and figures")
+    print(f"wrote {args.out}/waypoints.json, waypoints.md and figures")
 
 
 def cmd_waypoints_table(args: argparse.Namespace) -> None:

@@ -145,7 +145,7 @@ def test_the_recogniser_announces_waypoints_in_info_while_driving(hline_map: Pla
 
 
 def test_evaluate_reports_every_condition_and_matcher(hline_map: PlaceMap):
-    result = evaluate_map(hline_map, CONDITIONS[:2])
+    result = evaluate_map(hline_map, CONDITIONS[:2]).result
     assert [c["name"] for c in result["conditions"]] == ["map lap", "other start"]
     for condition in result["conditions"]:
         assert set(condition["matchers"]) == {"nn", "sequence"} and condition["lap_completed"]

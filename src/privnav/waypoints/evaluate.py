@@ -23,6 +23,7 @@ from privnav.waypoints.mapping import DriveSpec, Lap, PlaceMap, drive_lap, load_
 from privnav.waypoints.matchers import MATCHERS
 from privnav.waypoints.places import Waypoint, derive_waypoints, load_waypoints
 from privnav.waypoints.recognise import (
+    Localisation,
     localisation_scores,
     localise,
     waypoint_scores,
@@ -111,24 +112,35 @@ def _query_room(place_map: PlaceMap, condition: QueryCondition) -> dict[str, Any
     return room
 
 
+@dataclasses.dataclass(frozen=True)
+class MapEvaluation:
+    """What :func:`evaluate_map` measured: the JSON-ready scores, and for figures each
+    (condition, matcher)'s localisation and each condition's query lap."""
+
+    result: dict[str, Any]
+    localisations: dict[tuple[str, str], Localisation]
+    laps: dict[str, Lap]
+
+
 def evaluate_map(
     place_map: PlaceMap,
     conditions: Sequence[QueryCondition] = CONDITIONS,
     matchers: Sequence[str] = MATCHERS,
     features: Any = None,
     label: str | None = None,
-) -> dict[str, Any]:
+) -> MapEvaluation:
     """Drive each condition's query lap and score each matcher on it.
 
     ``features``: what the matchers compare (default: the standardised hash; :class:`OrbBow`
     for the ORB baseline on a raw-frame map); ``label``: the input's name in the table.
 
-    Returns ``{"hash", "conditions": [{"name", "frames", "matchers": {name: scores}}], ...}``
-    with localisation scores (recall@1 within 0.25/0.5 m, median error, recall at 100 %
-    precision) and per-waypoint detection, plus, for figures and not JSON, each
-    (condition, matcher)'s localisation (``"_localisations"``) and each query lap (``"_laps"``).
+    Its ``result`` is ``{"hash", "conditions": [{"name", "frames", "matchers": {name:
+    scores}}], ...}`` with localisation scores (recall@1 within 0.25/0.5 m, median error, recall
+    at 100 % precision) and per-waypoint detection.
     """
-    rows, localisations, laps = [], {}, {}
+    rows: list[dict[str, Any]] = []
+    localisations: dict[tuple[str, str], Localisation] = {}
+    laps: dict[str, Lap] = {}
     for condition in conditions:
         lap: Lap = drive_lap(place_map.hash, _query_room(place_map, condition), condition.drive)
         laps[condition.name] = lap
@@ -141,13 +153,13 @@ def evaluate_map(
         }
         for matcher in matchers:
             start = time.perf_counter()
-            result = localise(place_map, lap, matcher, features)
+            found = localise(place_map, lap, matcher, features)
             per_frame_ms = 1000 * (time.perf_counter() - start) / len(lap.s_m)
-            waypoints = waypoint_scores(place_map, result)
+            waypoints = waypoint_scores(place_map, found)
             detected = [w for w in waypoints if w["detected"]]
             precisions = [w["precision"] for w in waypoints if w["precision"] is not None]
             entry["matchers"][matcher] = {
-                **localisation_scores(result),
+                **localisation_scores(found),
                 "waypoints_detected": f"{len(detected)}/{len(waypoints)}",
                 "min_waypoint_precision": min(precisions) if precisions else None,
                 "median_delay_m": (
@@ -158,9 +170,9 @@ def evaluate_map(
                 "waypoints": waypoints,
                 "ms_per_frame": round(per_frame_ms, 3),
             }
-            localisations[(condition.name, matcher)] = result
+            localisations[(condition.name, matcher)] = found
         rows.append(entry)
-    return {
+    result = {
         "hash": place_map.hash,
         "input": label or place_map.hash,
         "private": make_hash(place_map.hash).is_private,
@@ -168,9 +180,31 @@ def evaluate_map(
         "track_length_m": round(place_map.track_length_m, 3),
         "waypoints": [dataclasses.asdict(w) for w in place_map.waypoints],
         "conditions": rows,
-        "_localisations": localisations,
-        "_laps": laps,
     }
+    return MapEvaluation(result, localisations, laps)
+
+
+def evaluate_into(
+    place_map: PlaceMap, out: str | Path, matchers: Sequence[str] = MATCHERS
+) -> dict[str, Any]:
+    """:func:`evaluate_map` on every condition, written into ``out``: ``waypoints.json``,
+    ``waypoints.md`` and the figures (``privnav waypoints eval``).
+
+    Raises:
+        FileExistsError: ``out`` already holds ``waypoints.json``.
+    """
+    from privnav.waypoints.figures import write_figures
+
+    out = Path(out)
+    if (out / "waypoints.json").exists():
+        raise FileExistsError(f"{out} already holds waypoints.json; choose another --out")
+    start = time.time()
+    evaluation = evaluate_map(place_map, matchers=matchers)
+    write_figures(out, place_map, evaluation)
+    table = {"results": [evaluation.result], "wall_time_s": round(time.time() - start, 1)}
+    _write(out, "waypoints.json", table)
+    (out / "waypoints.md").write_text(waypoints_markdown(table))
+    return evaluation.result
 
 
 OTHER_ROOMS_DRIVE = DriveSpec(start=OTHER_START, offset_m=0.1, throttle=0.7)
@@ -293,17 +327,15 @@ def waypoint_table(
             features_for = embeddings[spec].features_for
         features = features_for(place_map) if features_for is not None else None
         shown = f"`{spec}` {label}" if label == EMBEDDING_LABEL else label or None
-        result = evaluate_map(place_map, conditions, matchers, features, shown)
+        evaluation = evaluate_map(place_map, conditions, matchers, features, shown)
+        result = evaluation.result
         if label == EMBEDDING_LABEL:
             result["embedding"] = summary
-        localisations, laps = result.pop("_localisations"), result.pop("_laps")
         result["map_file"] = str(path.relative_to(out)) if private else None
         if n_other_rooms:
             result["other_rooms"] = other_rooms(spec, n_other_rooms, matchers, features_for)
         results.append(result)
-        query = conditions[1].name if len(conditions) > 1 else conditions[0].name
-        similarity = laps[query].hashes if features is None else None
-        write_figures(out / "figures" / safe, place_map, localisations, similarity)
+        write_figures(out / "figures" / safe, place_map, evaluation, similarity=features is None)
         logger.info("%s done", name)
     table = {"results": results, "wall_time_s": round(time.time() - start, 1)}
     _write(out, "waypoints.json", table)
