@@ -2,8 +2,10 @@
 
     python benchmarks/train.py [--steps 6144]
 
-Each case trains PPO (thesis settings: 2048-step rollouts, batch 64, 10 epochs, NatureCNN) into
-a temporary folder and reports steps/s including the env, the rollout and the update. The
+Each case trains PPO (thesis settings: 2048-step rollouts, batch 64, 10 epochs, NatureCNN) or
+DAgger (2048-step rounds, 10 epochs of batch 256) into a temporary folder through
+``privnav.train.train`` and reports env steps/s including the env, the rollout or the expert's
+labels, and the update. The
 ``x2 concurrent`` rows run two such trainings at once (as ``privnav experiment`` does on 2 cores)
 and report their summed throughput. Also splits one run's time into rollout and update.
 """
@@ -18,53 +20,68 @@ import tempfile
 import time
 from pathlib import Path
 
+FAST_PPO = {"batch_size": 256, "n_epochs": 4}
+"""A cheaper PPO update: 32 minibatch steps per 2048-step rollout instead of the thesis's 320."""
+DAGGER = {"steps_per_round": 2048, "epochs": 10, "batch_size": 256}
+
 CASES = [
-    # (label, hash, n_envs, vec_env, torch_threads, concurrent runs)
-    ("hline, 2 dummy envs, 1 thread", "hline", 2, "dummy", 1, 1),
-    ("hline, 2 dummy envs, 2 threads", "hline", 2, "dummy", 2, 1),
-    ("hline, 2 subproc envs, 2 threads", "hline", 2, "subproc", 2, 1),
-    ("hline, 2 dummy envs, 1 thread, x2 concurrent", "hline", 2, "dummy", 1, 2),
+    # (label, TrainConfig fields, concurrent runs)
+    ("hline PPO, 2 dummy envs, 1 thread", {"hash": "hline"}, 1),
+    ("hline PPO, 2 dummy envs, 2 threads", {"hash": "hline", "torch_threads": 2}, 1),
     (
-        "hvline:regions=4, 2 dummy envs, 1 thread, x2 concurrent",
-        "hvline:regions=4",
-        2,
-        "dummy",
+        "hline PPO, 2 subproc envs, 2 threads",
+        {"hash": "hline", "vec_env": "subproc", "torch_threads": 2},
         1,
+    ),
+    ("hline PPO, 2 dummy envs, 1 thread, x2 concurrent", {"hash": "hline"}, 2),
+    ("hline PPO batch 256 x 4 epochs, x2 concurrent", {"hash": "hline", "ppo": FAST_PPO}, 2),
+    ("hvline:regions=4 PPO, x2 concurrent", {"hash": "hvline:regions=4"}, 2),
+    ("raw 64x64 PPO, x2 concurrent", {"hash": "none:height=64,width=64"}, 2),
+    ("raw 120x160 PPO, 2 threads", {"hash": "none", "torch_threads": 2}, 1),
+    (
+        "hline DAgger, 2 dummy envs, 1 thread",
+        {"hash": "hline", "algo": "dagger", "dagger": DAGGER},
+        1,
+    ),
+    (
+        "hline DAgger, x2 concurrent",
+        {"hash": "hline", "algo": "dagger", "dagger": DAGGER},
         2,
     ),
     (
-        "raw 64x64, 2 dummy envs, 1 thread, x2 concurrent",
-        "none:height=64,width=64",
-        2,
-        "dummy",
-        1,
+        "hvline:regions=4 DAgger, x2 concurrent",
+        {"hash": "hvline:regions=4", "algo": "dagger", "dagger": DAGGER},
         2,
     ),
-    ("raw 120x160, 2 dummy envs, 2 threads", "none", 2, "dummy", 2, 1),
+    (
+        "raw 64x64 DAgger, x2 concurrent",
+        {"hash": "none:height=64,width=64", "algo": "dagger", "dagger": DAGGER},
+        2,
+    ),
 ]
+"""Every case: 2 envs stepped in this process (dummy), 1 torch thread, thesis PPO settings,
+unless the label says otherwise."""
 
 ONE_RUN = """
 import json, sys, time
+from privnav.config import from_mapping
 from privnav.train import TrainConfig, train
-cfg = TrainConfig(hash={hash!r}, total_steps={steps}, n_envs={n_envs}, vec_env={vec_env!r},
-                  torch_threads={threads}, checkpoint_every=10**9)
+fields = {{"n_envs": 2, "vec_env": "dummy", "torch_threads": 1, "checkpoint_every": 10**9}}
+fields.update(json.loads(sys.argv[2]))
+fields["total_steps"] = {steps}
 start = time.time()
-train(cfg, sys.argv[1])
+train(from_mapping(TrainConfig, fields), sys.argv[1])
 print(json.dumps({{"wall": time.time() - start}}))
 """
 
 
-def run_case(
-    hash_spec: str, n_envs: int, vec_env: str, threads: int, concurrent: int, steps: int
-) -> float:
-    code = ONE_RUN.format(
-        hash=hash_spec, steps=steps, n_envs=n_envs, vec_env=vec_env, threads=threads
-    )
+def run_case(fields: dict[str, object], concurrent: int, steps: int) -> float:
+    code = ONE_RUN.format(steps=steps)
     with tempfile.TemporaryDirectory() as tmp:
         start = time.time()
         procs = [
             subprocess.Popen(
-                [sys.executable, "-c", code, str(Path(tmp) / f"run{i}")],
+                [sys.executable, "-c", code, str(Path(tmp) / f"run{i}"), json.dumps(fields)],
                 stdout=subprocess.PIPE,
                 stderr=subprocess.DEVNULL,
                 text=True,
@@ -74,7 +91,7 @@ def run_case(
         for proc in procs:
             out, _ = proc.communicate()
             if proc.returncode:
-                raise RuntimeError(f"training failed for {hash_spec}")
+                raise RuntimeError(f"training failed for {fields}")
             json.loads(out.strip().splitlines()[-1])
         return concurrent * steps / (time.time() - start)
 
@@ -116,10 +133,15 @@ def main() -> None:
     parser.add_argument(
         "--steps", type=int, default=6144, help="steps per training (default: 6144 = 3 updates)"
     )
+    parser.add_argument(
+        "--only", default=None, help="run only the cases whose label contains this text"
+    )
     args = parser.parse_args()
     print(f"{'case':52s} {'steps/s':>8s} {'75k steps':>10s}")
-    for label, spec, n_envs, vec_env, threads, concurrent in CASES:
-        rate = run_case(spec, n_envs, vec_env, threads, concurrent, args.steps)
+    for label, fields, concurrent in CASES:
+        if args.only and args.only not in label:
+            continue
+        rate = run_case(fields, concurrent, args.steps)
         print(f"{label:52s} {rate:8.0f} {75_000 / rate * concurrent / 60:8.1f} min", flush=True)
     split_update_time(args.steps)
 

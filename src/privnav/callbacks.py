@@ -125,3 +125,32 @@ class RunLogCallback(BaseCallback):
         append_rows(self.run_dir / "positions.csv", POSITION_FIELDS, self.position_rows)
         self.episode_rows.clear()
         self.position_rows.clear()
+
+
+class ValidationCallback(BaseCallback):
+    """Every ``every`` env steps (and at the end), hand the model to a
+    :class:`~privnav.validation.BestModelKeeper`, which keeps the best as ``best_model.zip``."""
+
+    def __init__(self, keeper: Any, every: int) -> None:
+        super().__init__()
+        self.keeper = keeper
+        self.every = every
+        self.next_validation = 0
+        self.last_validated = -1
+
+    def _on_training_start(self) -> None:
+        self.next_validation = (self.num_timesteps // self.every + 1) * self.every
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps >= self.next_validation:
+            self._validate()
+            self.next_validation += self.every
+        return True
+
+    def _on_training_end(self) -> None:
+        if self.last_validated != self.num_timesteps:
+            self._validate()
+
+    def _validate(self) -> None:
+        self.keeper(self.model, self.num_timesteps)
+        self.last_validated = self.num_timesteps

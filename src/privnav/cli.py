@@ -60,9 +60,13 @@ def cmd_train(args: argparse.Namespace) -> None:
             seed=args.seed,
             env_id=args.env,
             env_kwargs=env_kwargs,
+            algo=args.algo,
+            init_from=args.init_from,
+            rooms=args.rooms,
+            val_rooms=args.val_rooms,
         )
     out = Path(args.out) if args.out else default_run_name(config)
-    print(f"training {config.hash} for {config.total_steps} steps into {out}")
+    print(f"training {config.hash} ({config.algo}) for {config.total_steps} steps into {out}")
     run_dir = train(
         config,
         out,
@@ -70,7 +74,9 @@ def cmd_train(args: argparse.Namespace) -> None:
         progress_bar=not args.no_progress,
         command=" ".join(sys.argv),
     )
-    print(f"done: {run_dir}/model.zip")
+    from privnav.runs import result_model_path
+
+    print(f"done: {result_model_path(run_dir)}")
 
 
 def cmd_evaluate(args: argparse.Namespace) -> None:
@@ -271,7 +277,7 @@ def build_parser() -> argparse.ArgumentParser:
     from privnav.train_config import TrainConfig
     from privnav.waypoints import MATCHERS
 
-    train_defaults = _defaults(TrainConfig, "hash", "total_steps", "seed")
+    train_defaults = _defaults(TrainConfig, "hash", "total_steps", "seed", "algo")
     dataset = _defaults(
         DatasetConfig,
         "rooms",
@@ -329,7 +335,37 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=cmd_show_track)
 
-    p = sub.add_parser("train", help="train PPO from a hash (or raw frames) on the room loop")
+    p = sub.add_parser(
+        "train", help="train a policy (PPO or DAgger) from a hash (or raw frames) on the room loop"
+    )
+    p.add_argument(
+        "--algo",
+        choices=("ppo", "dagger"),
+        default=None,
+        help="trainer: ppo (the reward) or dagger (imitate the privileged expert) "
+        f"(default: the config's, {train_defaults['algo']})",
+    )
+    p.add_argument(
+        "--init-from",
+        default=None,
+        metavar="RUN",
+        help="start from the policy weights of this run folder (e.g. a DAgger run, to fine-tune "
+        "with PPO); same hash and features",
+    )
+    p.add_argument(
+        "--rooms",
+        type=int,
+        default=None,
+        help="train in this many rooms of the train split (a room per episode; default: the "
+        "config's, 0 = its one room)",
+    )
+    p.add_argument(
+        "--val-rooms",
+        type=int,
+        default=None,
+        help="keep best_model.zip by validation on this many validation-split rooms every "
+        "val_every steps (default: the config's, 0 = none)",
+    )
     p.add_argument(
         "--hash",
         default=None,

@@ -350,7 +350,10 @@ def run_experiment(
         for run in config.runs
         for seed in config.seeds
     ]
-    _execute(first, config, root, report, backend, address)
+    # seed-major: every input gets its first seed before any gets its second, so a sweep cut
+    # short still compares them all
+    by_seed = sorted(first, key=lambda p: config.seeds.index(p.config.seed))
+    _execute(by_seed, config, root, report, backend, address)
     followups: list[PlannedRun] = []
     if config.followup is not None:
         hashed = [run for run in config.runs if config.train_config(run, 0).is_private]

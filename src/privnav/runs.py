@@ -5,7 +5,10 @@ one source of the run's hash and env), ``command.txt``, ``versions.txt`` (with t
 ``monitor/`` (SB3 monitor CSVs), ``tb/`` (TensorBoard), ``checkpoints/model_<steps>_steps.zip``,
 ``episodes.csv`` and ``positions.csv`` (schemas below), ``progress.json`` (live progress, rewritten
 each rollout), ``training.json`` and finally ``model.zip``; after evaluation ``eval.json``,
-``eval_trajectories.npz`` and ``validation.png``. A run folder is never overwritten.
+``eval_trajectories.npz`` and ``validation.png``. A run that validates on the validation rooms
+also holds ``validation.csv`` and ``best_model.zip`` (the model its results come from); a DAgger
+run ``dagger.csv`` (and ``dagger/``, its dataset, until it finishes). A run folder is never
+overwritten.
 """
 
 from __future__ import annotations
@@ -174,11 +177,25 @@ def save_model(model: BaseAlgorithm, path: Path) -> None:
     os.replace(tmp, path)
 
 
+BEST_MODEL = "best_model.zip"
+"""The checkpoint chosen on validation rooms (runs with ``val_rooms``); preferred by load_model."""
+
+
+def result_model_path(run_dir: str | Path) -> Path:
+    """The model a run's results come from: ``best_model.zip`` when the run validated (it is
+    chosen on validation rooms), else ``model.zip``."""
+    run_dir = Path(run_dir)
+    best = run_dir / BEST_MODEL
+    return best if best.is_file() and (run_dir / "model.zip").is_file() else run_dir / "model.zip"
+
+
 def load_model(run_dir: str | Path, path: Path | None = None) -> PPO:
-    """The trained PPO model of a run (``model.zip``, or the checkpoint ``path``)."""
+    """The trained model of a run (the checkpoint ``path``, or :func:`result_model_path`).
+
+    Both trainers save a PPO model (DAgger trains the same policy)."""
     from stable_baselines3 import PPO
 
-    path = path or Path(run_dir) / "model.zip"
+    path = path or result_model_path(run_dir)
     if not path.is_file():
         raise FileNotFoundError(f"{run_dir} has no {path.name}: train it first (or resume it)")
     return PPO.load(path, device="cpu")

@@ -1,8 +1,15 @@
-"""PPO training from hashes (or raw frames) on ``privnav/RoomLoop-v0``, with resumable runs.
+"""Training from hashes (or raw frames) on privnav's room, with resumable runs.
+
+Two trainers share one policy network (SB3's ``CnnPolicy``) and one run folder: PPO on the
+gym-donkeycar reward (``algo: ppo``) and DAgger from the privileged expert (``algo: dagger``,
+:mod:`privnav.dagger`). A run trains in one room (``privnav/RoomLoop-v0``) or in ``rooms`` rooms
+of the train split (``privnav/RandomRooms-v0``), may keep ``best_model.zip`` by validation on
+the validation split (:mod:`privnav.validation`), and may start from another run's weights
+(``init_from``).
 
 The run folder's contents are :mod:`privnav.runs`'s contract. A run folder is never overwritten:
 ``resume=True`` continues it from its last checkpoint, losing at most one checkpoint interval
-even after ``kill -9``.
+(PPO) or one round (DAgger) even after ``kill -9``.
 """
 
 from __future__ import annotations
@@ -17,7 +24,7 @@ import gymnasium as gym
 import numpy as np
 
 from privnav.config import to_mapping
-from privnav.envs import ROOM_LOOP_ID, RoomLoopConfig
+from privnav.envs import RANDOM_ROOMS_ID, ROOM_LOOP_ID, RoomLoopConfig
 from privnav.hashes import ImageHash, make_hash
 from privnav.runs import (
     EPISODE_FIELDS,
@@ -27,6 +34,7 @@ from privnav.runs import (
     holds_run,
     is_finished,
     latest_checkpoint,
+    load_model,
     load_run_config,
     read_json,
     save_model,
@@ -41,13 +49,32 @@ if TYPE_CHECKING:
 logger = logging.getLogger(__name__)
 
 
+TRAIN_ROOMS_CACHE = 16
+"""Compiled rooms each training env keeps (a new one costs ~0.5-1 s to build, a kept one
+~80 MB)."""
+
+
 def make_room_env(
-    hash: str | ImageHash | None, env_config: RoomLoopConfig, monitor_file: Path | None = None
+    hash: str | ImageHash | None,
+    env_config: RoomLoopConfig,
+    monitor_file: Path | None = None,
+    rooms: int = 0,
 ) -> gym.Env[Any, Any]:
-    """The training env: ``privnav/RoomLoop-v0`` with this hash and task, in an SB3 ``Monitor``."""
+    """The training env in an SB3 ``Monitor``: ``privnav/RoomLoop-v0`` with this hash and task,
+    or with ``rooms`` > 0 ``privnav/RandomRooms-v0`` on that many rooms of the train split."""
     from stable_baselines3.common.monitor import Monitor
 
-    env = gym.make(ROOM_LOOP_ID, hash=hash, **to_mapping(env_config))
+    if rooms:
+        env = gym.make(
+            RANDOM_ROOMS_ID,
+            hash=hash,
+            rooms="train",
+            n_rooms=rooms,
+            cache_size=min(rooms, TRAIN_ROOMS_CACHE),
+            **to_mapping(env_config),
+        )
+    else:
+        env = gym.make(ROOM_LOOP_ID, hash=hash, **to_mapping(env_config))
     return Monitor(
         env,
         filename=str(monitor_file) if monitor_file else None,
@@ -59,7 +86,7 @@ def make_room_env(
 def make_env(config: TrainConfig, monitor_file: Path | None = None) -> gym.Env[Any, Any]:
     """The run's env: privnav's room, or ``config.env_id`` behind ``HashObservation``."""
     if config.is_room_loop:
-        return make_room_env(config.hash, config.env, monitor_file)
+        return make_room_env(config.hash, config.env, monitor_file, config.rooms)
     from stable_baselines3.common.monitor import Monitor
 
     from privnav.wrappers import HashObservation
@@ -124,6 +151,25 @@ def _new_model(config: TrainConfig, venv: Any, run_dir: Path) -> PPO:
     )
 
 
+def load_init_weights(model: Any, config: TrainConfig) -> None:
+    """Copy the policy weights of run ``config.init_from`` into ``model`` (a new run's).
+
+    Raises:
+        FileNotFoundError: ``init_from`` is not a run folder or holds no model.
+        ValueError: its observation or feature extractor differs from this run's.
+    """
+    source = Path(str(config.init_from))
+    other = load_run_config(source)
+    if (other.observation_shape, other.features) != (config.observation_shape, config.features):
+        raise ValueError(
+            f"TrainConfig: init_from={str(source)!r} has observation {other.observation_shape} "
+            f"and features {other.features!r}; this run has {config.observation_shape} and "
+            f"{config.features!r}"
+        )
+    model.policy.load_state_dict(load_model(source).policy.state_dict())
+    logger.info("policy weights from %s", source)
+
+
 def train(
     config: TrainConfig,
     out: str | Path,
@@ -131,7 +177,7 @@ def train(
     progress_bar: bool = False,
     command: str | None = None,
 ) -> Path:
-    """Train PPO on the room loop; returns the run folder.
+    """Train a policy on the room loop (``config.algo``: PPO or DAgger); returns the run folder.
 
     Args:
         config: the run's settings.
@@ -143,7 +189,8 @@ def train(
     Raises:
         RunExistsError: ``out`` holds a run and ``resume`` is False.
         FileNotFoundError: ``resume`` on a folder that holds no run.
-        ValueError: the feature extractor does not fit the observation.
+        ValueError: the feature extractor does not fit the observation; ``init_from`` does not
+            fit this run.
 
     >>> train(TrainConfig(total_steps=64, ppo=PPOConfig(n_steps=64)), "runs/doc")  # doctest: +SKIP
     """
@@ -166,6 +213,10 @@ def train(
             return run_dir
     else:
         policy_kwargs_for(config)  # fail before the folder is made
+        if config.init_from is not None and not holds_run(config.init_from):
+            raise FileNotFoundError(
+                f"TrainConfig: init_from={config.init_from!r} is not a run folder (no config.yaml)"
+            )
         create_run(run_dir, config, command)  # RunExistsError if it holds anything
     for sub in ("checkpoints", "monitor", "tb"):
         (run_dir / sub).mkdir(exist_ok=True)
@@ -174,16 +225,22 @@ def train(
     factories = [
         _env_factory(config, run_dir / "monitor" / f"env{i}") for i in range(config.n_envs)
     ]
+    dagger = config.algo == "dagger"
     venv: VecEnv = (
         SubprocVecEnv(factories)
-        if config.vec_env == "subproc" and config.n_envs > 1
-        else DummyVecEnv(factories)
+        if config.vec_env == "subproc" and config.n_envs > 1 and not dagger
+        else DummyVecEnv(factories)  # DAgger steps the envs itself, in this process
     )
     checkpoint = latest_checkpoint(run_dir) if resume else None
     if checkpoint is None:
         for name in ("episodes.csv", "positions.csv"):
             (run_dir / name).unlink(missing_ok=True)
         model = _new_model(config, venv, run_dir)
+        if config.init_from is not None:
+            load_init_weights(model, config)
+        elif dagger:
+            with torch.no_grad():
+                model.policy.log_std.fill_(config.dagger.log_std)
         done_before = 0
     else:
         path, done_before = checkpoint
@@ -202,19 +259,35 @@ def train(
         position_log_every=config.position_log_every,
         wall_offset_s=previous.get("wall_time_s", 0.0),
     )
+    keeper = None
+    if config.val_rooms:
+        from privnav.validation import BestModelKeeper
+
+        keeper = BestModelKeeper(run_dir, config)
     remaining = config.total_steps - model.num_timesteps
     logger.info(
-        "training %s (seed %d) for %d more steps in %s",
+        "training %s (%s, seed %d) for %d more steps in %s",
         config.hash,
+        config.algo,
         config.seed,
         max(remaining, 0),
         run_dir,
     )
     try:
-        if remaining > 0:
+        if remaining > 0 and dagger:
+            from privnav.dagger import train_dagger
+
+            callback.init_callback(model)
+            train_dagger(config, run_dir, model, list(venv.envs), callback, keeper, done_before)  # type: ignore[attr-defined]
+        elif remaining > 0:
+            from privnav.callbacks import ValidationCallback
+
+            callbacks: list[Any] = [callback]
+            if keeper is not None:
+                callbacks.append(ValidationCallback(keeper, config.val_every))
             model.learn(
                 total_timesteps=remaining,
-                callback=callback,
+                callback=callbacks,
                 reset_num_timesteps=False,
                 tb_log_name="PPO",
                 progress_bar=progress_bar,
@@ -232,10 +305,17 @@ def train(
                 ),
                 "resumed_from": done_before or None,
                 "hash": config.hash,
+                "algo": config.algo,
             },
         )
+        if dagger:
+            from privnav.dagger import remove_dataset
+
+            remove_dataset(run_dir)
     finally:
         venv.close()
+        if keeper is not None:
+            keeper.close()
     return run_dir
 
 
@@ -243,6 +323,7 @@ __all__ = [
     "PPOConfig",
     "RunExistsError",
     "TrainConfig",
+    "load_init_weights",
     "make_env",
     "make_room_env",
     "policy_kwargs_for",

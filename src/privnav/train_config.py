@@ -17,6 +17,8 @@ from privnav.hashes import make_hash
 
 VecEnvKind = Literal["subproc", "dummy"]
 FeaturesName = Literal["nature", "cifar"]
+AlgoName = Literal["ppo", "dagger"]
+ALGOS = ("ppo", "dagger")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -43,6 +45,48 @@ class PPOConfig:
                 raise ValueError(f"PPOConfig: {key} must be >= 1; got {getattr(self, key)!r}")
         if not self.learning_rate > 0:
             raise ValueError(f"PPOConfig: learning_rate must be > 0; got {self.learning_rate!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class DaggerConfig:
+    """DAgger (Ross et al. 2011): the student drives, the privileged expert labels every state.
+
+    Round ``i`` collects ``steps_per_round`` env steps with the mixture policy (each step the
+    expert's action with probability ``beta ** i``, else the student's deterministic one: round 0
+    is the expert alone), labels every visited state with the expert's action, adds them to the
+    dataset and takes ``epochs * steps_per_round / batch_size`` minibatch steps (drawn from the
+    whole dataset) of mean-squared error between the policy's action mean and the label.
+    """
+
+    steps_per_round: int = 2048
+    """Env steps collected per round, summed over envs."""
+    beta: float = 0.5
+    """Expert share decays as ``beta ** round`` (0: the student drives from round 1 on)."""
+    epochs: float = 4.0
+    """Gradient passes per round, in units of one round's data."""
+    batch_size: int = 256
+    learning_rate: float = 1e-3
+    log_std: float = -1.0
+    """Log std of the saved policy's Gaussian (DAgger fits the mean only): the exploration a PPO
+    fine-tuning run (``init_from``) starts with."""
+    expert_lookahead_m: float = 0.35
+    expert_throttle: float = 0.6
+
+    def __post_init__(self) -> None:
+        for key in ("steps_per_round", "batch_size"):
+            if getattr(self, key) < 1:
+                raise ValueError(f"DaggerConfig: {key} must be >= 1; got {getattr(self, key)!r}")
+        if not 0.0 <= self.beta <= 1.0:
+            raise ValueError(f"DaggerConfig: beta must be in [0, 1]; got {self.beta!r}")
+        if not self.epochs > 0 or not self.learning_rate > 0:
+            raise ValueError(
+                f"DaggerConfig: epochs and learning_rate must be > 0; got epochs={self.epochs!r}, "
+                f"learning_rate={self.learning_rate!r}"
+            )
+        if not 0.0 <= self.expert_throttle <= 1.0:
+            raise ValueError(
+                f"DaggerConfig: expert_throttle must be in [0, 1]; got {self.expert_throttle!r}"
+            )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -76,13 +120,41 @@ class TrainConfig:
     env_kwargs: dict[str, Any] = dataclasses.field(default_factory=dict)
     """Keyword arguments of ``gym.make`` for another ``env_id``."""
     ppo: PPOConfig = dataclasses.field(default_factory=PPOConfig)
+    algo: AlgoName = "ppo"
+    """Trainer: "ppo" (Stable-Baselines3 PPO on the reward) or "dagger" (imitation of the
+    privileged expert, :class:`DaggerConfig`); both train the same SB3 ``CnnPolicy`` and save a
+    PPO ``model.zip``."""
+    dagger: DaggerConfig = dataclasses.field(default_factory=DaggerConfig)
+    rooms: int = 0
+    """Train in this many rooms of the train split (``privnav/RandomRooms-v0``, a room drawn
+    per episode, built on ``env``); 0: the one room of ``env``."""
+    val_rooms: int = 0
+    """Keep ``best_model.zip`` by validating every ``val_every`` steps on this many rooms of the
+    validation split (never the test split); 0: no validation, the last model is the result."""
+    val_every: int = 10_000
+    """Env steps between validations."""
+    val_starts: int = 2
+    """Evenly spaced starts per validation room."""
+    init_from: str | None = None
+    """A run folder whose policy weights start this run (its ``best_model.zip`` or
+    ``model.zip``): e.g. a DAgger run to fine-tune with PPO. Same observation and features."""
 
     def __post_init__(self) -> None:
         # one canonical spec from here on: config.yaml, run names and the env all read this
         object.__setattr__(self, "hash", make_hash(self.hash).spec)
-        for key in ("total_steps", "n_envs", "checkpoint_every", "torch_threads"):
+        for key in ("total_steps", "n_envs", "checkpoint_every", "torch_threads", "val_every"):
             if getattr(self, key) < 1:
                 raise ValueError(f"TrainConfig: {key} must be >= 1; got {getattr(self, key)!r}")
+        for key in ("rooms", "val_rooms", "val_starts"):
+            if getattr(self, key) < 0:
+                raise ValueError(f"TrainConfig: {key} must be >= 0; got {getattr(self, key)!r}")
+        if self.algo not in ALGOS:
+            raise ValueError(f"TrainConfig: algo must be one of {ALGOS}; got {self.algo!r}")
+        if (self.rooms or self.val_rooms or self.algo == "dagger") and not self.is_room_loop:
+            raise ValueError(
+                f"TrainConfig: rooms, val_rooms and algo='dagger' need privnav's room "
+                f"(env_id={ROOM_LOOP_ID!r}); got env_id={self.env_id!r}"
+            )
         if self.ppo.n_steps % self.n_envs:
             raise ValueError(
                 f"TrainConfig: ppo.n_steps={self.ppo.n_steps} must be a multiple of n_envs={self.n_envs}"
@@ -134,4 +206,4 @@ def load_train_config(
     return from_mapping(TrainConfig, data, str(path) if path else "TrainConfig")
 
 
-__all__ = ["PPOConfig", "TrainConfig", "load_train_config"]
+__all__ = ["ALGOS", "DaggerConfig", "PPOConfig", "TrainConfig", "load_train_config"]

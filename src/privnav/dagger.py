@@ -1,0 +1,233 @@
+"""DAgger: imitation of the privileged expert, the second trainer of ``privnav train``.
+
+The student is the same SB3 ``CnnPolicy`` PPO trains (kept inside a PPO model, so ``model.zip``
+loads, evaluates, exports and fine-tunes like any PPO run's). Each round it drives the envs (a
+per-step mixture with the expert: the expert's action with probability ``beta ** round``), the
+pure-pursuit expert labels every visited state from the ground-truth pose the env keeps (never
+from the camera), the states' **hashes** and labels join the dataset, and the policy's action
+mean is regressed on the labels (:class:`~privnav.train_config.DaggerConfig`).
+
+Resuming: every round ends with a checkpoint and that round's data in ``dagger/``; a resumed run
+reloads both and goes on from the last complete round. The dataset holds only what the policy
+sees (hashes, or the raw baseline's resized frames) and is deleted once the run has finished.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import re
+import shutil
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from privnav.runs import append_rows, checkpoint_path, save_model
+from privnav.train_config import TrainConfig
+
+if TYPE_CHECKING:
+    import gymnasium as gym
+    from stable_baselines3 import PPO
+
+logger = logging.getLogger(__name__)
+
+DAGGER_FIELDS = ("round", "timestep", "beta", "samples", "loss", "collect_s", "update_s")
+"""Columns of ``dagger.csv``: one row per round (loss: mean squared error of its last updates;
+seconds spent driving and labelling, and in the supervised updates)."""
+
+
+def _expert(env: gym.Env[Any, Any], config: TrainConfig) -> Any:
+    from privnav.sim import PurePursuitDriver
+
+    room = env.unwrapped
+    return PurePursuitDriver(
+        room.track,  # type: ignore[attr-defined]
+        room.scene_config.car,  # type: ignore[attr-defined]
+        lookahead_m=config.dagger.expert_lookahead_m,
+        throttle=config.dagger.expert_throttle,
+    )
+
+
+class Dataset:
+    """The aggregated (observation, expert action) pairs, preallocated for the whole run."""
+
+    def __init__(self, capacity: int, shape: tuple[int, ...]) -> None:
+        self.obs = np.zeros((capacity, *shape), np.uint8)
+        self.actions = np.zeros((capacity, 2), np.float32)
+        self.size = 0
+
+    def add(self, obs: NDArray[np.uint8], actions: NDArray[np.float32]) -> None:
+        n = len(obs)
+        if self.size + n > len(self.obs):  # a resumed run's rounds can end past the plan
+            grow = max(n, len(self.obs) // 4)
+            self.obs = np.concatenate([self.obs, np.zeros((grow, *self.obs.shape[1:]), np.uint8)])
+            self.actions = np.concatenate([self.actions, np.zeros((grow, 2), np.float32)])
+        self.obs[self.size : self.size + n] = obs
+        self.actions[self.size : self.size + n] = actions
+        self.size += n
+
+
+def _round_file(run_dir: Path, round_index: int, step: int) -> Path:
+    return run_dir / "dagger" / f"round_{round_index:04d}_{step}_steps.npz"
+
+
+def _saved_rounds(run_dir: Path, up_to_step: int) -> list[tuple[int, int, Path]]:
+    found = []
+    for path in (run_dir / "dagger").glob("round_*_steps.npz"):
+        match = re.fullmatch(r"round_(\d+)_(\d+)_steps\.npz", path.name)
+        if match and int(match.group(2)) <= up_to_step:
+            found.append((int(match.group(1)), int(match.group(2)), path))
+    return sorted(found)
+
+
+def _action_mean(policy: Any, obs: Any) -> Any:
+    """The policy's Gaussian mean (before clipping to the action bounds) for a batch."""
+    return policy.get_distribution(obs).distribution.mean
+
+
+def _student_actions(model: PPO, obs: NDArray[np.uint8]) -> NDArray[np.float32]:
+    import torch
+
+    with torch.no_grad():
+        mean = _action_mean(model.policy, model.policy.obs_to_tensor(obs)[0])
+    low, high = model.action_space.low, model.action_space.high  # type: ignore[attr-defined]
+    return np.clip(mean.cpu().numpy(), low, high).astype(np.float32)
+
+
+def train_dagger(
+    config: TrainConfig,
+    run_dir: Path,
+    model: PPO,
+    envs: list[gym.Env[Any, Any]],
+    callback: Any,
+    keeper: Any = None,
+    done_before: int = 0,
+) -> PPO:
+    """Train ``model``'s policy by DAgger until ``config.total_steps`` env steps.
+
+    Args:
+        config: the run's settings (``config.dagger``, ``n_envs`` = ``len(envs)``).
+        run_dir: the run folder (checkpoints, ``dagger/``, ``dagger.csv``).
+        model: a PPO model holding the policy; ``model.num_timesteps`` is kept up to date.
+        envs: the training envs (each in a ``Monitor``), driven in this process.
+        callback: a :class:`~privnav.callbacks.RunLogCallback` initialised on ``model``.
+        keeper: a :class:`~privnav.validation.BestModelKeeper`, or None.
+        done_before: env steps done by the checkpoint ``model`` came from (0: a new run).
+    """
+    import torch
+
+    dagger = config.dagger
+    n_envs = len(envs)
+    shape = tuple(envs[0].observation_space.shape)  # type: ignore[arg-type]
+    data = Dataset(config.total_steps + dagger.steps_per_round, shape)
+    round_index = 0
+    for index, _, path in _saved_rounds(run_dir, done_before):
+        with np.load(path) as saved:
+            data.add(saved["obs"], saved["actions"])
+        round_index = index + 1
+    (run_dir / "dagger").mkdir(exist_ok=True)
+    policy = model.policy
+    optimiser = torch.optim.Adam(policy.parameters(), lr=dagger.learning_rate)
+    rng = np.random.default_rng([config.seed, done_before])
+    observations, infos, experts = [], [], []
+    for i, env in enumerate(envs):
+        obs, info = env.reset(seed=config.seed * 1000 + i + done_before)
+        observations.append(obs)
+        infos.append(info)
+        experts.append(_expert(env, config))
+    step = done_before
+    model.num_timesteps = step
+    next_validation = (step // config.val_every + 1) * config.val_every
+    callback.on_training_start(locals(), globals())
+    while step < config.total_steps:
+        beta = dagger.beta**round_index
+        per_env = max(1, math.ceil(min(dagger.steps_per_round, config.total_steps - step) / n_envs))
+        start, collect_start = data.size, time.time()
+        for _ in range(per_env):
+            obs_batch = np.stack(observations)
+            labels = np.stack(
+                [experts[i].act(infos[i]["pos"], infos[i]["yaw"]) for i in range(n_envs)]
+            )
+            actions = labels
+            if beta < 1.0:
+                student = _student_actions(model, obs_batch)
+                actions = np.where((rng.random(n_envs) < beta)[:, None], labels, student)
+            data.add(obs_batch, labels)
+            dones, step_infos = [], []
+            for i, env in enumerate(envs):
+                obs, _, terminated, truncated, info = env.step(actions[i])
+                dones.append(terminated or truncated)
+                step_infos.append(info)
+                if terminated or truncated:
+                    obs, info = env.reset()
+                    experts[i] = _expert(env, config)
+                observations[i], infos[i] = obs, info
+            step += n_envs
+            model.num_timesteps = step
+            callback.update_locals({"infos": step_infos, "dones": np.array(dones)})
+            callback.on_step()
+        losses = []
+        update_start = time.time()
+        policy.set_training_mode(True)
+        for _ in range(math.ceil(dagger.epochs * (data.size - start) / dagger.batch_size)):
+            batch = rng.integers(data.size, size=dagger.batch_size)
+            target = torch.as_tensor(data.actions[batch])
+            mean = _action_mean(policy, torch.as_tensor(data.obs[batch]))
+            loss = torch.nn.functional.mse_loss(mean, target)
+            optimiser.zero_grad()
+            loss.backward()
+            optimiser.step()
+            losses.append(loss.item())
+        policy.set_training_mode(False)
+        timing = {
+            "collect_s": round(update_start - collect_start, 2),
+            "update_s": round(time.time() - update_start, 2),
+        }
+        np.savez(
+            _round_file(run_dir, round_index, step),
+            obs=data.obs[start : data.size],
+            actions=data.actions[start : data.size],
+        )
+        callback.flush()
+        save_model(model, checkpoint_path(run_dir, step))
+        loss_now = float(np.mean(losses[-10:])) if losses else float("nan")
+        append_rows(
+            run_dir / "dagger.csv",
+            DAGGER_FIELDS,
+            [
+                {
+                    "round": round_index,
+                    "timestep": step,
+                    "beta": round(beta, 4),
+                    "samples": data.size,
+                    "loss": round(loss_now, 6),
+                    **timing,
+                }
+            ],
+        )
+        logger.info(
+            "DAgger round %d: %d steps, beta %.3f, %d samples, loss %.5f",
+            round_index,
+            step,
+            beta,
+            data.size,
+            loss_now,
+        )
+        callback.on_rollout_end()
+        round_index += 1
+        if keeper is not None and (step >= next_validation or step >= config.total_steps):
+            keeper(model, step)
+            next_validation = (step // config.val_every + 1) * config.val_every
+    callback.on_training_end()
+    return model
+
+
+def remove_dataset(run_dir: Path) -> None:
+    """Delete a finished run's DAgger dataset (it exists only to resume the run)."""
+    shutil.rmtree(run_dir / "dagger", ignore_errors=True)
+
+
+__all__ = ["DAGGER_FIELDS", "Dataset", "remove_dataset", "train_dagger"]

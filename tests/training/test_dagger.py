@@ -1,0 +1,200 @@
+"""DAgger, ``init_from`` and best-model selection on validation rooms (real sim, real SB3)."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from privnav.config import ConfigError, from_mapping
+from privnav.envs import RandomRoomsEnv, RoomLoopConfig
+from privnav.evaluate import ExpertPolicy, drive_attempt
+from privnav.runs import load_model, result_model_path
+from privnav.sim.rooms import room_ids
+from privnav.train import TrainConfig, load_init_weights, make_room_env, train
+
+SMALL_ENV = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
+
+
+def dagger_config(**changes) -> TrainConfig:
+    base = {
+        "hash": "hline:segment=8",
+        "algo": "dagger",
+        "total_steps": 768,
+        "n_envs": 2,
+        "vec_env": "dummy",
+        "checkpoint_every": 10**6,
+        "env": SMALL_ENV,
+        "dagger": {"steps_per_round": 256, "epochs": 8, "batch_size": 64},
+    }
+    base.update(changes)
+    return from_mapping(TrainConfig, base)
+
+
+def expert_states(config: TrainConfig, n: int = 300) -> tuple[np.ndarray, np.ndarray]:
+    """Hashes and expert labels along an expert lap from a start the training never used."""
+    env = make_room_env(config.hash, config.env)
+    expert = ExpertPolicy(config.env)
+    obs_seen, labels = [], []
+
+    def policy(obs, info):
+        action = expert(obs, info)
+        obs_seen.append(obs)
+        labels.append(action)
+        return action
+
+    try:
+        while len(obs_seen) < n:
+            drive_attempt(env, policy, {"start": 0.37, "lateral_m": 0.03})
+    finally:
+        env.close()
+    return np.stack(obs_seen[:n]), np.stack(labels[:n])
+
+
+def untrained_model(config: TrainConfig):
+    """The same network with the initial weights of the run's seed."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from privnav.train import policy_kwargs_for
+
+    venv = DummyVecEnv([lambda: make_room_env(config.hash, config.env)])
+    model = PPO("CnnPolicy", venv, policy_kwargs=policy_kwargs_for(config), seed=config.seed)
+    venv.close()
+    return model
+
+
+def imitation_error(model, obs: np.ndarray, labels: np.ndarray) -> float:
+    with torch.no_grad():
+        tensor = model.policy.obs_to_tensor(obs)[0]
+        mean = model.policy.get_distribution(tensor).distribution.mean.numpy()
+    clipped = np.clip(mean, [-1.0, 0.0], [1.0, 1.0])
+    return float(np.mean((clipped - labels) ** 2))
+
+
+def test_dagger_moves_the_policy_towards_the_expert_on_states_it_never_trained_on(
+    tmp_path: Path,
+):
+    config = dagger_config()
+    run = train(config, tmp_path / "run")
+    obs, labels = expert_states(config)
+    before = imitation_error(untrained_model(config), obs, labels)
+    after = imitation_error(load_model(run), obs, labels)
+    assert after < 0.25 * before, (before, after)
+    rows = list(csv.DictReader((run / "dagger.csv").open()))
+    assert [int(r["round"]) for r in rows] == [0, 1, 2]
+    assert [float(r["beta"]) for r in rows] == [1.0, 0.5, 0.25]
+    assert [int(r["samples"]) for r in rows] == [256, 512, 768]
+    assert not (run / "dagger").exists()  # the dataset only exists to resume
+    training = json.loads((run / "training.json").read_text())
+    assert training["algo"] == "dagger" and training["total_steps"] == 768
+    # the saved policy explores with the configured std if PPO fine-tunes it
+    std = torch.exp(load_model(run).policy.log_std).detach().numpy()
+    np.testing.assert_allclose(std, np.exp(config.dagger.log_std), rtol=1e-5)
+
+
+def test_an_interrupted_dagger_run_resumes_with_its_dataset(tmp_path: Path, monkeypatch):
+    import privnav.dagger as dagger_module
+
+    real_append = dagger_module.append_rows
+    calls = {"n": 0}
+
+    def append_then_stop(path, fields, rows):
+        real_append(path, fields, rows)
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt  # stopped after round 1's checkpoint
+
+    monkeypatch.setattr(dagger_module, "append_rows", append_then_stop)
+    config = dagger_config(total_steps=1024)
+    with pytest.raises(KeyboardInterrupt):
+        train(config, tmp_path / "run")
+    assert sorted(p.name for p in (tmp_path / "run" / "dagger").iterdir()) == [
+        "round_0000_256_steps.npz",
+        "round_0001_512_steps.npz",
+    ]
+    monkeypatch.setattr(dagger_module, "append_rows", real_append)
+    run = train(config, tmp_path / "run", resume=True)
+    rows = list(csv.DictReader((run / "dagger.csv").open()))
+    assert [int(r["round"]) for r in rows] == [0, 1, 2, 3]
+    assert [int(r["samples"]) for r in rows] == [256, 512, 768, 1024]  # rounds 0-1 reloaded
+    assert json.loads((run / "training.json").read_text())["resumed_from"] == 512
+
+
+def test_init_from_copies_the_policy_weights_and_refuses_another_hash(tmp_path: Path):
+    source = train(dagger_config(total_steps=256), tmp_path / "dagger")
+    ppo = from_mapping(
+        TrainConfig,
+        {
+            "hash": "hline:segment=8",
+            "total_steps": 64,
+            "n_envs": 1,
+            "vec_env": "dummy",
+            "env": SMALL_ENV,
+            "init_from": str(source),
+            "ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 1, "learning_rate": 1e-12},
+        },
+    )
+    tuned = train(ppo, tmp_path / "ppo")
+    plain = train(dataclasses.replace(ppo, init_from=None), tmp_path / "plain")
+    expected = load_model(source).policy.state_dict()
+    got = load_model(tuned).policy.state_dict()
+    for name, tensor in expected.items():
+        assert torch.allclose(got[name], tensor, atol=1e-6), name
+    # the same PPO run without init_from keeps its own initial weights
+    own = load_model(plain).policy.state_dict()
+    assert not torch.allclose(own["action_net.weight"], expected["action_net.weight"], atol=1e-3)
+
+    two_channels = dataclasses.replace(ppo, hash="hvline:segment=8")
+    with pytest.raises(ValueError, match="init_from"):
+        load_init_weights(load_model(plain), two_channels)
+    missing = from_mapping(TrainConfig, {"hash": "hline", "init_from": str(tmp_path / "nothing")})
+    with pytest.raises(FileNotFoundError, match="init_from"):
+        train(missing, tmp_path / "never")
+    assert not (tmp_path / "never").exists()
+
+
+def test_best_model_selection_drives_only_validation_rooms(tmp_path: Path, monkeypatch):
+    driven: list[tuple[str, int]] = []
+    real_reset_room = RandomRoomsEnv._reset_room
+
+    def recording_reset_room(self, options):
+        real_reset_room(self, options)
+        driven.append((self.split, self.room_id))
+
+    monkeypatch.setattr(RandomRoomsEnv, "_reset_room", recording_reset_room)
+    config = dagger_config(total_steps=512, rooms=2, val_rooms=2, val_every=256, val_starts=1)
+    run = train(config, tmp_path / "run")
+    splits = {split for split, _ in driven}
+    assert splits == {"train", "val"}  # training in train rooms, choosing in validation rooms
+    assert {room for split, room in driven if split == "val"} == set(room_ids("val", 2))
+    assert {room for split, room in driven if split == "train"} <= set(room_ids("train", 2))
+    rows = list(csv.DictReader((run / "validation.csv").open()))
+    assert [int(r["timestep"]) for r in rows] == [256, 512]
+    assert all(int(r["attempts"]) == 2 and int(r["rooms"]) == 2 for r in rows)
+    scores = [(float(r["success"]), float(r["mean_coverage"])) for r in rows]
+    best_row = max(range(len(rows)), key=lambda i: (scores[i], i))
+    assert rows[best_row]["best"] == "1"
+    assert result_model_path(run) == run / "best_model.zip"
+    # the results come from the validated checkpoint
+    best = load_model(run)
+    chosen = load_model(run, run / "checkpoints" / f"model_{rows[best_row]['timestep']}_steps.zip")
+    for name, tensor in chosen.policy.state_dict().items():
+        assert torch.equal(best.policy.state_dict()[name], tensor), name
+
+
+def test_dagger_and_room_settings_are_checked_by_name():
+    with pytest.raises(ConfigError, match="algo"):
+        from_mapping(TrainConfig, {"algo": "sac"})
+    with pytest.raises(ConfigError, match="rooms"):
+        from_mapping(TrainConfig, {"rooms": -1})
+    with pytest.raises(ConfigError, match="beta"):
+        from_mapping(TrainConfig, {"dagger": {"beta": 1.5}})
+    with pytest.raises(ConfigError, match="env_id"):
+        from_mapping(TrainConfig, {"algo": "dagger", "env_id": "CarRacing-v3"})
+    assert RoomLoopConfig().max_steps == 1000
