@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from privnav.runs import load_run_config, read_episodes, read_json, read_positions
+from privnav.runs import holds_run, load_run_config, read_episodes, read_json, read_positions
 
 FINAL_EPISODES = 20
 """Episodes averaged for the "final mean reward" column."""
@@ -27,9 +27,12 @@ def final_mean_reward(run_dir: Path, episodes: int = FINAL_EPISODES) -> float:
 def _run_row(run_dir: Path) -> dict[str, Any]:
     training = read_json(run_dir, "training.json")
     evaluation = read_json(run_dir, "eval.json")
+    config = load_run_config(run_dir) if holds_run(run_dir) else None
     return {
         "run": run_dir.name,
         "hash": training.get("hash", "?"),
+        "algo": config.algo if config else training.get("algo", "ppo"),
+        "rooms": config.rooms if config else 0,
         "steps": training.get("total_steps", 0),
         "wall_min": training.get("wall_time_s", float("nan")) / 60,
         "final_reward": final_mean_reward(run_dir),
@@ -77,6 +80,63 @@ def privacy_utility_points(privacy: dict[str, Any], run_dirs: list[Path]) -> lis
             }
         )
     return points
+
+
+def heldout_summary(
+    results: dict[Path, dict[str, Any]], groups: dict[tuple[str, int], list[Path]], names: list[str]
+) -> list[str]:
+    """Markdown: per hash, both lane criteria on the test rooms and the conditions, the trainer,
+    env steps and training wall time (mean over seeds)."""
+    from privnav.stats import bootstrap_ci
+
+    wanted = [n for n in ("test rooms", "mirrored", "dim", "bright", "people") if n in names]
+    if not wanted:
+        return []
+    lines = [
+        "### Held-out summary",
+        "",
+        "Both lane criteria per condition (`thesis`: a lap, max |cte| <= 0.2 m, no collision; "
+        "`wheels`: a lap, no collision, every wheel inside the tape), all seeds' attempts pooled, "
+        "95 % bootstrap intervals over seeds; training wall time is the mean over seeds (minutes, "
+        "on whatever else the machine ran). `val` is the mean validation success of the chosen "
+        "checkpoints (validation rooms, never test rooms).",
+        "",
+        "| hash | trainer | seeds | env steps | train (min) | val | "
+        + " | ".join(f"{n}: thesis | {n}: wheels" for n in wanted)
+        + " |",
+        "|---|---|---:|---:|---:|---:|" + "---|---|" * len(wanted),
+    ]
+    for (spec, steps), dirs in sorted(groups.items()):
+        config = load_run_config(dirs[0])
+        trainer = config.algo + (f", {config.rooms} rooms" if config.rooms else ", 1 room")
+        wall = np.mean([read_json(d, "training.json").get("wall_time_s", np.nan) for d in dirs])
+        chosen = [c for c in (_chosen_validation(d) for d in dirs) if c is not None]
+        val = f"{np.mean(chosen):.2f}" if len(chosen) == len(dirs) else "-"
+        cells = []
+        for name in wanted:
+            i = names.index(name)
+            attempts = [(d, a) for d in dirs for a in results[d]["conditions"][i]["attempts"]]
+            seeds = [str(d) for d, _ in attempts] if len(dirs) > 1 else None
+            cells.append(str(bootstrap_ci([float(a["success"]) for _, a in attempts], seeds)))
+            cells.append(str(bootstrap_ci([float(a["wheels_inside"]) for _, a in attempts], seeds)))
+        lines.append(
+            f"| `{spec}` | {trainer} | {len(dirs)} | {steps} | {wall / 60:.1f} | {val} | "
+            + " | ".join(cells)
+            + " |"
+        )
+    return lines
+
+
+def _chosen_validation(run_dir: Path) -> float | None:
+    """Validation success of the checkpoint kept as ``best_model.zip`` (None: no validation)."""
+    import csv
+
+    path = run_dir / "validation.csv"
+    if not path.is_file():
+        return None
+    with path.open() as handle:
+        best = [float(r["success"]) for r in csv.DictReader(handle) if r["best"] == "1"]
+    return best[-1] if best else None
 
 
 def suite_tables(run_dirs: list[Path], suite: str) -> list[str]:
@@ -137,6 +197,7 @@ def suite_tables(run_dirs: list[Path], suite: str) -> list[str]:
         lines.append(
             f"| `{spec}` | {steps} | {len(dirs)} | {mirror[spec]:.2f} | " + " | ".join(cells) + " |"
         )
+    lines += ["", *heldout_summary(results, groups, names)]
     lines += ["", "### Per hash and condition", "", *detail, "", "### Per run", ""]
     lines += [
         "| run | " + " | ".join(names) + " | training (min) | suite (min) |",
@@ -188,8 +249,8 @@ def write_report(
     position_figures = []
     for run_dir in run_dirs:
         positions = read_positions(run_dir)
-        if not len(positions["timestep"]):
-            continue
+        if not len(positions["timestep"]) or _run_row(run_dir)["rooms"]:
+            continue  # a run in many rooms has no one map to draw its positions on
         if geometry is None:
             geometry = map_geometry(load_run_config(run_dir).env.scene_config())
         fig = positions_figure(
@@ -207,14 +268,17 @@ def write_report(
         "",
         f"Wall time of the whole experiment: {wall:.1f} min. Coverage: mean fraction of the loop driven "
         "forward over the validation starts; laps: starts that completed a lap; success: every start "
-        "laps with max |cte| <= 0.2 m and no collision (thesis §4.5).",
+        "laps with max |cte| <= 0.2 m and no collision (thesis §4.5). These columns drive the "
+        "run's `env` room (8 starts): for runs trained in `rooms` of the train split that room "
+        "is not one they trained in. Runs that validated report their `best_model.zip`.",
         "",
-        "| run | hash | steps | wall (min) | final mean reward | coverage | laps | max abs cte (m) | success |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---|",
+        "| run | hash | trainer | steps | wall (min) | final mean reward | coverage | laps | max abs cte (m) | success |",
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---|",
     ]
     for r in rows:
+        trainer = r["algo"] + (f", {r['rooms']} rooms" if r["rooms"] else "")
         lines.append(
-            f"| {r['run']} | `{r['hash']}` | {r['steps']} | {r['wall_min']:.1f} | {r['final_reward']:.1f} | "
+            f"| {r['run']} | `{r['hash']}` | {trainer} | {r['steps']} | {r['wall_min']:.1f} | {r['final_reward']:.1f} | "
             f"{r['coverage']:.2f} | {r['laps']} | {r['max_cte']:.2f} | {'yes' if r['success'] else 'no'} |"
         )
     lines += [

@@ -38,8 +38,15 @@ class PPOConfig:
     ent_coef: float = 0.0
     vf_coef: float = 0.5
     max_grad_norm: float = 0.5
+    target_kl: float | None = None
+    """Stop an update's epochs early once the approximate KL to the rollout policy passes
+    1.5x this (SB3's); None: never (the thesis)."""
+    log_std_init: float = 0.0
+    """Initial log std of the Gaussian policy (SB3's default 0: std 1 on actions of range 1-2)."""
 
     def __post_init__(self) -> None:
+        if self.target_kl is not None and not self.target_kl > 0:
+            raise ValueError(f"PPOConfig: target_kl must be > 0 or null; got {self.target_kl!r}")
         for key in ("n_steps", "batch_size", "n_epochs"):
             if getattr(self, key) < 1:
                 raise ValueError(f"PPOConfig: {key} must be >= 1; got {getattr(self, key)!r}")

@@ -73,7 +73,7 @@ def test_smoke_experiment_runs_the_whole_path_and_skips_finished_runs(
     report = (root / "report.md").read_text()
     for name in runs:
         assert name in report
-    assert "| run | hash | steps |" in report and "figures/rewards.png" in report
+    assert "| run | hash | trainer | steps |" in report and "figures/rewards.png" in report
     for figure in ("rewards.png", "lengths.png"):
         assert (root / "figures" / figure).stat().st_size > 5_000
     results = json.loads((root / "results.json").read_text())

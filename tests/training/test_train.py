@@ -240,3 +240,26 @@ def test_ppo_defaults_are_the_thesis_settings():
     config = TrainConfig()
     assert config.total_steps == 75_000 and config.ppo.n_steps == 2048
     assert PPOConfig().batch_size == 64 and PPOConfig().learning_rate == 3e-4
+
+
+def test_target_kl_and_initial_std_reach_sb3(tmp_path: Path):
+    run = train(
+        tiny_config(
+            ppo={
+                "n_steps": 64,
+                "batch_size": 32,
+                "n_epochs": 1,
+                "target_kl": 0.01,
+                "log_std_init": -1.0,
+            }
+        ),
+        tmp_path / "run",
+    )
+    from privnav.runs import load_model
+
+    model = load_model(run)
+    assert model.target_kl == 0.01
+    std = torch.exp(model.policy.log_std).detach().numpy()
+    np.testing.assert_allclose(std, np.exp(-1.0), atol=0.01)  # 2 updates barely move it
+    with pytest.raises(ConfigError, match="target_kl"):
+        from_mapping(PPOConfig, {"target_kl": 0})

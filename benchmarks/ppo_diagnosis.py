@@ -1,0 +1,139 @@
+"""Why a PPO run laps at one checkpoint and not at the next: evidence from its checkpoints.
+
+    python benchmarks/ppo_diagnosis.py RUN [--starts 8]
+
+For every checkpoint of a PPO run (and its final model) this drives the run's room from evenly
+spaced starts twice, with the policy's deterministic mean (as the evaluation does) and with
+sampled actions (as training does), and prints per checkpoint: laps of each, the policy's
+Gaussian std, the fraction of steps whose deterministic throttle is clipped to 0 by the action
+bounds (mean <= 0: the car stops) and whose steering mean lies beyond +-1 (saturated), and the
+update statistics TensorBoard logged nearest that step (approx KL, clip fraction, explained
+variance, value loss). Writes ``ppo_diagnosis.json`` into the run folder.
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+
+def tensorboard_scalars(run_dir: Path) -> dict[str, dict[int, float]]:
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    series: dict[str, dict[int, float]] = {}
+    for path in glob.glob(str(run_dir / "tb" / "**" / "events.out.tfevents.*"), recursive=True):
+        events = EventAccumulator(path)
+        events.Reload()
+        for tag in events.Tags()["scalars"]:
+            series.setdefault(tag, {}).update({e.step: e.value for e in events.Scalars(tag)})
+    return series
+
+
+def nearest(series: dict[int, float], step: int) -> float | None:
+    if not series:
+        return None
+    key = min(series, key=lambda s: abs(s - step))
+    return round(series[key], 4)
+
+
+def drive(model: Any, config: Any, starts: int, deterministic: bool) -> dict[str, Any]:
+    from privnav.evaluate import STALL_STEPS, drive_attempt
+    from privnav.train import make_room_env
+
+    env = make_room_env(config.hash, config.env)
+    means: list[np.ndarray] = []
+
+    def policy(obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        with torch.no_grad():
+            tensor = model.policy.obs_to_tensor(obs)[0]
+            mean = model.policy.get_distribution(tensor).distribution.mean.numpy()[0]
+        means.append(mean)
+        action, _ = model.predict(obs, deterministic=deterministic)
+        return np.asarray(action, np.float32)
+
+    ends = []
+    try:
+        for k in range(starts):
+            ends.append(drive_attempt(env, policy, {"start": k / starts}, stall_steps=STALL_STEPS))
+    finally:
+        env.close()
+    stacked = np.stack(means)
+    return {
+        "laps": sum(d.end == "lap" for d in ends),
+        "ends": [d.end for d in ends],
+        "coverage": round(float(np.mean([d.coverage for d in ends])), 3),
+        "throttle_clipped_to_0": round(float(np.mean(stacked[:, 1] <= 0.0)), 3),
+        "mean_throttle": round(float(np.mean(np.clip(stacked[:, 1], 0, 1))), 3),
+        "steering_saturated": round(float(np.mean(np.abs(stacked[:, 0]) > 1.0)), 3),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("run", type=Path, help="a PPO run folder with checkpoints and tb/")
+    parser.add_argument("--starts", type=int, default=8, help="starts per checkpoint")
+    parser.add_argument(
+        "--no-sampled", action="store_true", help="drive only the deterministic policy"
+    )
+    args = parser.parse_args()
+    from privnav.runs import load_model, load_run_config
+
+    torch.set_num_threads(1)
+    config = load_run_config(args.run)
+    scalars = tensorboard_scalars(args.run)
+    models = sorted(
+        (int(re.findall(r"\d+", p.name)[0]), p)
+        for p in (args.run / "checkpoints").glob("model_*_steps.zip")
+    )
+    if (args.run / "model.zip").is_file():
+        models.append(
+            (
+                json.loads((args.run / "training.json").read_text())["total_steps"],
+                args.run / "model.zip",
+            )
+        )
+    rows = []
+    print(
+        f"{'step':>7s} {'det laps':>8s} {'sampled':>8s} {'std':>11s} {'thr<=0':>7s} "
+        f"{'thr':>5s} {'steer>1':>7s} {'kl':>7s} {'clip':>6s} {'ev':>6s} {'vloss':>7s}"
+    )
+    for step, path in models:
+        model = load_model(args.run, path)
+        std = torch.exp(model.policy.log_std).detach().numpy()
+        det = drive(model, config, args.starts, deterministic=True)
+        sampled = (
+            {"laps": -1}
+            if args.no_sampled
+            else drive(model, config, args.starts, deterministic=False)
+        )
+        row = {
+            "step": step,
+            "deterministic": det,
+            "sampled": sampled,
+            "std": [round(float(s), 3) for s in std],
+            **{
+                name: nearest(scalars.get(f"train/{name}", {}), step)
+                for name in ("approx_kl", "clip_fraction", "explained_variance", "value_loss")
+            },
+        }
+        rows.append(row)
+        print(
+            f"{step:7d} {det['laps']:>4d}/{args.starts:<3d} {sampled['laps']:>4d}/{args.starts:<3d} "
+            f"{std[0]:5.2f},{std[1]:4.2f} {det['throttle_clipped_to_0']:7.2f} "
+            f"{det['mean_throttle']:5.2f} {det['steering_saturated']:7.2f} "
+            f"{row['approx_kl'] or 0:7.4f} {row['clip_fraction'] or 0:6.3f} "
+            f"{row['explained_variance'] or 0:6.2f} {row['value_loss'] or 0:7.2f}",
+            flush=True,
+        )
+    (args.run / "ppo_diagnosis.json").write_text(json.dumps(rows, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
