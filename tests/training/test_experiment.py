@@ -82,6 +82,9 @@ def test_smoke_experiment_runs_the_whole_path_and_skips_finished_runs(
     suite = json.loads((root / "raw-s0" / "suite_quick.json").read_text())
     assert [c["name"] for c in suite["conditions"]][:2] == ["training room", "test rooms"]
     assert "## Evaluation suite `quick`" in report and "mirror-blind" in report
+    summary = report.split("### Held-out summary")[1].split("###")[0]
+    assert "| `none:height=36,width=48` | ppo, 1 room | 1 | 256 |" in summary
+    assert "test rooms: wheels" in summary
 
     # a second call finds everything done: nothing is retrained
     stamps = {r: (root / r / "model.zip").stat().st_mtime_ns for r in runs}

@@ -1,0 +1,29 @@
+name: ppo-stability
+steps: 75000
+seeds:
+- 0
+- 1
+parallel: 2
+n_starts: 8
+eval_max_steps: 1500
+suite: null
+cpus_per_run: 0.0
+train:
+  n_envs: 1
+  vec_env: dummy
+  torch_threads: 1
+  features: nature
+  checkpoint_every: 10000
+runs:
+- name: hline-thesis
+  hash: hline
+  steps: 0
+  train: {}
+- name: hline-stable
+  hash: hline
+  steps: 0
+  train:
+    ppo:
+      target_kl: 0.02
+      log_std_init: -1.0
+followup: null
