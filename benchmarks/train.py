@@ -103,10 +103,10 @@ def split_update_time(steps: int) -> None:
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     from privnav.envs import RoomLoopConfig
-    from privnav.train import make_env
+    from privnav.train import make_room_env
 
     torch.set_num_threads(1)
-    venv = DummyVecEnv([lambda: make_env("hline", RoomLoopConfig())] * 2)
+    venv = DummyVecEnv([lambda: make_room_env("hline", RoomLoopConfig())] * 2)
     model = PPO("CnnPolicy", venv, n_steps=1024, batch_size=64, device="cpu", verbose=0)
     times = {"rollout": 0.0, "update": 0.0}
     original_train = model.train
@@ -136,7 +136,11 @@ def main() -> None:
     parser.add_argument(
         "--only", default=None, help="run only the cases whose label contains this text"
     )
+    parser.add_argument("--split-only", action="store_true", help="only the rollout/update split")
     args = parser.parse_args()
+    if args.split_only:
+        split_update_time(args.steps)
+        return
     print(f"{'case':52s} {'steps/s':>8s} {'75k steps':>10s}")
     for label, fields, concurrent in CASES:
         if args.only and args.only not in label:
