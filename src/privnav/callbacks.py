@@ -1,4 +1,4 @@
-"""The SB3 callback that writes a run folder's logs, live progress and checkpoints while training."""
+"""The SB3 callbacks of a run: its logs, live progress and checkpoints; validation-room selection."""
 
 from __future__ import annotations
 
