@@ -152,14 +152,18 @@ def _new_model(config: TrainConfig, venv: Any, run_dir: Path) -> PPO:
     )
 
 
-def load_init_weights(model: Any, config: TrainConfig) -> None:
-    """Copy the policy weights of run ``config.init_from`` into ``model`` (a new run's).
+def check_init_from(config: TrainConfig) -> Path:
+    """The run folder ``config.init_from``, checked against this run before anything is made.
 
     Raises:
-        FileNotFoundError: ``init_from`` is not a run folder or holds no model.
+        FileNotFoundError: ``init_from`` is not a run folder.
         ValueError: its observation or feature extractor differs from this run's.
     """
     source = Path(str(config.init_from))
+    if not holds_run(source):
+        raise FileNotFoundError(
+            f"TrainConfig: init_from={str(source)!r} is not a run folder (no config.yaml)"
+        )
     other = load_run_config(source)
     if (other.observation_shape, other.features) != (config.observation_shape, config.features):
         raise ValueError(
@@ -167,6 +171,17 @@ def load_init_weights(model: Any, config: TrainConfig) -> None:
             f"and features {other.features!r}; this run has {config.observation_shape} and "
             f"{config.features!r}"
         )
+    return source
+
+
+def load_init_weights(model: Any, config: TrainConfig) -> None:
+    """Copy the policy weights of run ``config.init_from`` into ``model`` (a new run's).
+
+    Raises:
+        FileNotFoundError: ``init_from`` is not a run folder or holds no model.
+        ValueError: its observation or feature extractor differs from this run's.
+    """
+    source = check_init_from(config)
     model.policy.load_state_dict(load_model(source).policy.state_dict())
     logger.info("policy weights from %s", source)
 
@@ -214,10 +229,8 @@ def train(
             return run_dir
     else:
         policy_kwargs_for(config)  # fail before the folder is made
-        if config.init_from is not None and not holds_run(config.init_from):
-            raise FileNotFoundError(
-                f"TrainConfig: init_from={config.init_from!r} is not a run folder (no config.yaml)"
-            )
+        if config.init_from is not None:
+            check_init_from(config)
         create_run(run_dir, config, command)  # RunExistsError if it holds anything
     for sub in ("checkpoints", "monitor", "tb"):
         (run_dir / sub).mkdir(exist_ok=True)

@@ -153,6 +153,9 @@ def test_init_from_copies_the_policy_weights_and_refuses_another_hash(tmp_path: 
     two_channels = dataclasses.replace(ppo, hash="hvline:segment=8")
     with pytest.raises(ValueError, match="init_from"):
         load_init_weights(load_model(plain), two_channels)
+    with pytest.raises(ValueError, match="init_from"):  # refused before a folder is made
+        train(two_channels, tmp_path / "refused")
+    assert not (tmp_path / "refused").exists()
     missing = from_mapping(TrainConfig, {"hash": "hline", "init_from": str(tmp_path / "nothing")})
     with pytest.raises(FileNotFoundError, match="init_from"):
         train(missing, tmp_path / "never")
