@@ -83,12 +83,15 @@ def privacy_utility_points(privacy: dict[str, Any], run_dirs: list[Path]) -> lis
 
 
 def heldout_summary(
-    results: dict[Path, dict[str, Any]], groups: dict[tuple[str, int], list[Path]], names: list[str]
+    groups: dict[tuple[str, int], list[Path]],
+    rates: dict[tuple[str, int], dict[str, tuple[Any, Any]]],
 ) -> list[str]:
     """Markdown: per hash, both lane criteria on the test rooms and the conditions, the trainer,
-    env steps and training wall time (mean over seeds)."""
-    from privnav.stats import bootstrap_ci
+    env steps and training wall time (mean over seeds).
 
+    ``rates[(spec, steps)][condition]`` is the pooled (thesis, wheels) interval pair that
+    :func:`suite_tables` computed for its own tables."""
+    names = next(iter(rates.values()), {})
     wanted = [n for n in ("test rooms", "mirrored", "dim", "bright", "people") if n in names]
     if not wanted:
         return []
@@ -112,13 +115,7 @@ def heldout_summary(
         wall = np.mean([read_json(d, "training.json").get("wall_time_s", np.nan) for d in dirs])
         chosen = [c for c in (_chosen_validation(d) for d in dirs) if c is not None]
         val = f"{np.mean(chosen):.2f}" if len(chosen) == len(dirs) else "-"
-        cells = []
-        for name in wanted:
-            i = names.index(name)
-            attempts = [(d, a) for d in dirs for a in results[d]["conditions"][i]["attempts"]]
-            seeds = [str(d) for d, _ in attempts] if len(dirs) > 1 else None
-            cells.append(str(bootstrap_ci([float(a["success"]) for _, a in attempts], seeds)))
-            cells.append(str(bootstrap_ci([float(a["wheels_inside"]) for _, a in attempts], seeds)))
+        cells = [str(ci) for name in wanted for ci in rates[(spec, steps)][name]]
         lines.append(
             f"| `{spec}` | {trainer} | {len(dirs)} | {steps} | {wall / 60:.1f} | {val} | "
             + " | ".join(cells)
@@ -178,6 +175,7 @@ def suite_tables(run_dirs: list[Path], suite: str) -> list[str]:
         "| hash | condition | success [95 % CI] | IQM over seeds [95 % CI] | wheels inside [95 % CI] | laps | coverage |",
         "|---|---|---|---|---|---:|---:|",
     ]
+    pooled_rates: dict[tuple[str, int], dict[str, tuple[Any, Any]]] = {}
     for (spec, steps), dirs in sorted(groups.items()):
         cells = []
         for i, name in enumerate(names):
@@ -186,18 +184,19 @@ def suite_tables(run_dirs: list[Path], suite: str) -> list[str]:
             ok = [float(a["success"]) for _, a in attempts]
             wheels = [float(a["wheels_inside"]) for _, a in attempts]
             pooled = bootstrap_ci(ok, seeds if len(dirs) > 1 else None)
+            inside = bootstrap_ci(wheels, seeds if len(dirs) > 1 else None)
+            pooled_rates.setdefault((spec, steps), {})[name] = (pooled, inside)
             per_seed = [results[d]["conditions"][i]["success"]["estimate"] for d in dirs]
             cells.append(f"{pooled}")
             detail.append(
-                f"| `{spec}` | {name} | {pooled} | {iqm_ci(per_seed)} | "
-                f"{bootstrap_ci(wheels, seeds if len(dirs) > 1 else None)} | "
+                f"| `{spec}` | {name} | {pooled} | {iqm_ci(per_seed)} | {inside} | "
                 f"{sum(a['end'] == 'lap' for _, a in attempts)}/{len(attempts)} | "
                 f"{np.mean([a['coverage'] for _, a in attempts]):.2f} |"
             )
         lines.append(
             f"| `{spec}` | {steps} | {len(dirs)} | {mirror[spec]:.2f} | " + " | ".join(cells) + " |"
         )
-    lines += ["", *heldout_summary(results, groups, names)]
+    lines += ["", *heldout_summary(groups, pooled_rates)]
     lines += ["", "### Per hash and condition", "", *detail, "", "### Per run", ""]
     lines += [
         "| run | " + " | ".join(names) + " | training (min) | suite (min) |",
@@ -247,9 +246,9 @@ def write_report(
     length_fig.savefig(figures / "lengths.png", dpi=110)
     geometry = None
     position_figures = []
-    for run_dir in run_dirs:
+    for run_dir, row in zip(run_dirs, rows, strict=True):
         positions = read_positions(run_dir)
-        if not len(positions["timestep"]) or _run_row(run_dir)["rooms"]:
+        if not len(positions["timestep"]) or row["rooms"]:
             continue  # a run in many rooms has no one map to draw its positions on
         if geometry is None:
             geometry = map_geometry(load_run_config(run_dir).env.scene_config())

@@ -120,9 +120,10 @@ def condition_env(
     )
 
 
-def _start_options(
+def start_options(
     config: RoomLoopConfig, rng: np.random.Generator, k: int, n: int
 ) -> dict[str, float]:
+    """Reset options of start ``k`` of ``n`` evenly spaced, with the task's start noise."""
     return {
         "start": k / n,
         "lateral_m": float(rng.uniform(-1, 1)) * config.start_lateral_noise_m,
@@ -186,7 +187,7 @@ def evaluate_suite_policy(
             for room in rooms:
                 for k in range(condition.starts_per_room):
                     rng = np.random.default_rng([seed, index, k, room or 0])
-                    options: dict[str, Any] = _start_options(
+                    options: dict[str, Any] = start_options(
                         config, rng, k, condition.starts_per_room
                     )
                     if room is not None:

@@ -11,6 +11,7 @@ measured elsewhere.
 
 from __future__ import annotations
 
+import csv
 import dataclasses
 import logging
 from pathlib import Path
@@ -23,6 +24,7 @@ from privnav.config import to_mapping
 from privnav.envs import RANDOM_ROOMS_ID
 from privnav.evaluate import MAX_STEPS, STALL_STEPS, SUCCESS_CTE_M, Policy, drive_attempt
 from privnav.runs import append_rows, save_model
+from privnav.suite import start_options
 from privnav.train_config import TrainConfig
 
 logger = logging.getLogger(__name__)
@@ -53,17 +55,12 @@ def validate_policy(
     ``env`` (a ``RandomRoomsEnv``); returns success rate, mean coverage and the rooms driven."""
     room_env = env.unwrapped
     rooms = list(room_env.room_ids)  # type: ignore[attr-defined]
-    noise = room_env.config  # type: ignore[attr-defined]
+    task = room_env.config  # type: ignore[attr-defined]
     successes, coverages, laps = [], [], 0
     for room in rooms:
         for k in range(starts_per_room):
             rng = np.random.default_rng([seed, k, room])
-            options = {
-                "room": room,
-                "start": k / starts_per_room,
-                "lateral_m": float(rng.uniform(-1, 1)) * noise.start_lateral_noise_m,
-                "heading_deg": float(rng.uniform(-1, 1)) * noise.start_heading_noise_deg,
-            }
+            options = {**start_options(task, rng, k, starts_per_room), "room": room}
             drive = drive_attempt(env, policy, options, stall_steps=STALL_STEPS)
             successes.append(drive.success(SUCCESS_CTE_M))
             coverages.append(drive.coverage)
@@ -97,8 +94,6 @@ class BestModelKeeper:
         self.best: tuple[float, float] | None = None
         path = run_dir / "validation.csv"
         if path.is_file() and (run_dir / "best_model.zip").is_file():
-            import csv
-
             with path.open() as handle:
                 for row in csv.DictReader(handle):
                     score = (float(row["success"]), float(row["mean_coverage"]))
