@@ -3,6 +3,9 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
+# donkeycar 5.3 pins numpy < 2: its vehicle-loop test runs in an environment of its own
+DONKEY := .venv-donkey
+DONKEY_STAMP := $(DONKEY)/.installed-stamp
 export MUJOCO_GL ?= egl
 
 .PHONY: setup demo test lint typecheck unit bench clean
@@ -27,14 +30,20 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy src
 
-unit: $(STAMP)
-	$(BIN)/pytest -m "not slow"
+# one worker per core; a test file runs in one worker, so its module fixtures are built once
+unit: $(STAMP) $(DONKEY_STAMP)
+	PRIVNAV_DONKEY_PYTHON=$(abspath $(DONKEY))/bin/python $(BIN)/pytest -m "not slow" -n 2 --dist loadfile
 
 test: lint typecheck unit
+
+$(DONKEY_STAMP):
+	$(PYTHON) -m venv $(DONKEY)
+	$(DONKEY)/bin/python -m pip install --quiet "donkeycar==5.3.0" "onnx>=1.17" "onnxruntime>=1.20"
+	touch $(DONKEY_STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/hashes.py
 	$(BIN)/python benchmarks/env.py
 
 clean:
-	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(VENV) $(DONKEY) .pytest_cache .mypy_cache .ruff_cache

@@ -45,7 +45,7 @@ def nearest(series: dict[int, float], step: int) -> float | None:
 
 def drive(model: Any, config: Any, starts: int, deterministic: bool) -> dict[str, Any]:
     from privnav.evaluate import STALL_STEPS, drive_attempt
-    from privnav.train import make_room_env
+    from privnav.run_env import make_room_env
 
     env = make_room_env(config.hash, config.env)
     means: list[np.ndarray] = []

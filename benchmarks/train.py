@@ -103,7 +103,7 @@ def split_update_time(steps: int) -> None:
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     from privnav.envs import RoomLoopConfig
-    from privnav.train import make_room_env
+    from privnav.run_env import make_room_env
 
     torch.set_num_threads(1)
     venv = DummyVecEnv([lambda: make_room_env("hline", RoomLoopConfig())] * 2)

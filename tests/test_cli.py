@@ -76,3 +76,40 @@ def test_every_subcommand_has_help():
     for command in ("show-hash", "show-track", "demo"):
         result = run_cli(command, "--help")
         assert result.returncode == 0 and "usage" in result.stdout
+
+
+HEAVY = ("torch", "stable_baselines3", "mujoco", "matplotlib", "ray", "onnxruntime", "cv2")
+
+
+def test_building_every_parser_imports_no_heavy_library_and_no_attack():
+    code = (
+        "import sys; from privnav.cli import build_parser; build_parser(); "
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in "
+        f"{HEAVY!r} or m.startswith('privnav.privacy.') and m.split('.')[2] in "
+        "('inversion', 'detectors', 'networks', 'measure')))"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "[]"
+
+
+def test_every_command_module_adds_its_commands_and_each_has_help():
+    from privnav.cli import GROUPS, build_parser
+
+    parser = build_parser()
+    choices = parser._subparsers._group_actions[0].choices  # type: ignore[union-attr]
+    assert set(choices) == {
+        "show-hash",
+        "show-track",
+        "train",
+        "evaluate",
+        "report",
+        "experiment",
+        "demo",
+        "privacy",
+        "waypoints",
+        "export",
+    }
+    assert len(GROUPS) == 7
+    for name, sub in choices.items():
+        assert sub.format_help().startswith("usage: privnav " + name), name

@@ -111,3 +111,40 @@ def test_training_on_carracing_through_hash_observation_produces_a_model(tmp_pat
     report = evaluate_run(run, n_starts=1)
     assert isinstance(report, dict) and report["env_id"] == "CarRacing-v3"
     assert json.loads((run / "eval.json").read_text())["n_episodes"] == 1
+
+
+def test_the_pilot_drives_a_real_donkeycar_vehicle_loop_without_torch_or_mujoco(
+    run: Path, tmp_path: Path
+):
+    """donkeycar 5.3 pins numpy < 2, so it lives in an environment of its own (``make test``
+    builds ``.venv-donkey`` and names its python in PRIVNAV_DONKEY_PYTHON): privnav's hash and
+    deploy modules must import there from source, without torch, MuJoCo or Gymnasium."""
+    import json
+    import os
+    import subprocess
+
+    python = os.environ.get("PRIVNAV_DONKEY_PYTHON")
+    if not python:
+        pytest.skip("needs donkeycar's own environment: run `make test` (it builds .venv-donkey)")
+    policy = export_onnx(run, tmp_path / "policy.onnx")
+    frames, _ = _recorded(10)
+    np.save(tmp_path / "frames.npy", np.stack(frames))
+    tests = Path(__file__).resolve().parent
+    result = subprocess.run(
+        [python, str(tests / "donkey_vehicle.py"), str(policy), str(tmp_path / "frames.npy"),
+         str(tmp_path / "out.json")],
+        capture_output=True, text=True, timeout=300,
+        env={**os.environ, "PYTHONPATH": str(tests.parent / "src")},
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr[-3000:]
+    out = json.loads((tmp_path / "out.json").read_text())
+    assert out["numpy"].startswith("1.") and out["heavy_modules"] == []
+    assert out["recorded_types"] == ["float"]  # only the pilot's two numbers reach the recorder
+    from privnav.hashes import make_hash
+
+    for spec, counts in out["counts"].items():  # numpy 1.26 hashes as numpy 2 does
+        assert counts == make_hash(spec).counts(frames[0]).tolist(), spec
+    pilot = HashPilot(policy)
+    expected = [pilot.run(frame) for frame in frames]
+    assert len(out["actions"]) == len(frames)
+    assert np.allclose(out["actions"], expected, atol=1e-5)

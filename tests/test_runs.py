@@ -58,7 +58,7 @@ def test_a_run_folder_stores_the_canonical_spec_and_is_never_overwritten(tmp_pat
 
 
 @pytest.mark.parametrize("module", ["privnav.plots", "privnav.sim", "privnav.train_config"])
-def test_plots_maps_and_configs_load_without_torch_or_mujoco_where_they_can(module):
+def test_plots_maps_and_configs_load_without_torch_or_mujoco(module):
     code = (
         f"import sys, {module}; from privnav.sim import map_geometry, make_scene; "
         "map_geometry(make_scene('default')); "
@@ -67,9 +67,8 @@ def test_plots_maps_and_configs_load_without_torch_or_mujoco_where_they_can(modu
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     loaded = result.stdout.strip()
-    # configs need the env's config, whose module builds the MuJoCo room; plots and maps do not
-    expected = "['mujoco']" if module == "privnav.train_config" else "[]"
-    assert loaded == expected
+    # a config names its room through privnav.envs.config, which builds nothing
+    assert loaded == "[]"
 
 
 def test_the_mujoco_free_map_matches_the_compiled_room():

@@ -16,3 +16,22 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 __version__ = "0.1.0"
+
+
+def _silence_gym_notice() -> None:
+    """Keep the old ``gym`` package's "unmaintained" notice out of privnav's output.
+
+    Stable-Baselines3 imports ``gym`` whenever it is installed (privnav's dev extra installs it
+    for the gym-donkeycar test), and ``gym`` then prints a four-line notice to stderr from the
+    ``gym_notices`` package, in every training log and command. That package exists only to
+    hold these notices; emptying its table before ``gym`` is imported removes the print and
+    nothing else.
+    """
+    try:
+        from gym_notices import notices
+    except ImportError:  # gym not installed: nothing to silence
+        return
+    notices.notices.clear()
+
+
+_silence_gym_notice()

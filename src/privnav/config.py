@@ -219,3 +219,16 @@ def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any
             node = node[part]
         node[path[-1]] = value
     return result
+
+
+def field_defaults(cls: type, *names: str) -> dict[str, Any]:
+    """Field defaults of a dataclass, for help texts (one source of defaults: the dataclass)."""
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    out = {}
+    for name in names:
+        field = fields[name]
+        if field.default is not dataclasses.MISSING:
+            out[name] = field.default
+        elif field.default_factory is not dataclasses.MISSING:
+            out[name] = field.default_factory()
+    return out

@@ -295,7 +295,7 @@ def expert_policy(env_config: RoomLoopConfig, **kwargs: Any) -> Policy:
 def evaluate_returns(run_dir: Path, model: Any, config: Any, n_episodes: int) -> dict[str, Any]:
     """A third-party env (laps are a RoomLoop notion): mean episode return of the deterministic
     policy over ``n_episodes`` seeded episodes; writes ``eval.json``."""
-    from privnav.train import make_env
+    from privnav.run_env import make_env
 
     env = make_env(config)
     returns, lengths = [], []

@@ -7,20 +7,26 @@ of the information, stay visible next to the crowded diagonal (thesis figures 5.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
-
-import matplotlib
-
-matplotlib.use("Agg")  # headless; the CLI writes files
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
 from privnav.hashes import HistogramHash, ImageHash, make_hash, to_grey
 from privnav.sim.geometry import MapGeometry
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
 DEFAULT_GAMMA = 0.3
+
+
+def new_figure(**kwargs: Any) -> Figure:
+    """A matplotlib ``Figure`` (constrained layout), not attached to pyplot: no display, no
+    global state. matplotlib loads here, on the first figure, not when this module is imported."""
+    from matplotlib.figure import Figure
+
+    return Figure(layout="constrained", **kwargs)
 
 
 def _gamma(counts: NDArray[np.int64], gamma: float) -> NDArray[np.float64]:
@@ -77,7 +83,7 @@ def hash_figure(
     n = counts.shape[0]
     cols = min(n, 4)
     rows = int(np.ceil(n / cols))
-    fig = Figure(figsize=(3.0 + 2.2 * cols, 2.4 * rows), layout="constrained")
+    fig = new_figure(figsize=(3.0 + 2.2 * cols, 2.4 * rows))
     grid = fig.add_gridspec(rows, cols + 1, width_ratios=[1.6] + [1] * cols)
     ax_image = fig.add_subplot(grid[:, 0])
     ax_image.imshow(grey, cmap="gray", vmin=0, vmax=255)
@@ -95,7 +101,7 @@ def bin_comparison_figure(
     """First channel of the same hash at several bin sizes (thesis figure 4.4)."""
     grey = to_grey(image, "bin_comparison_figure")
     base = make_hash(base_spec)
-    fig = Figure(figsize=(2.6 * (len(bins) + 1), 2.8), layout="constrained")
+    fig = new_figure(figsize=(2.6 * (len(bins) + 1), 2.8))
     axes = fig.subplots(1, len(bins) + 1)
     axes[0].imshow(grey, cmap="gray", vmin=0, vmax=255)
     axes[0].axis("off")
@@ -146,7 +152,7 @@ def map_figure(
         trajectories: ``(T, 2)`` positions [m] each (validation runs: thesis figure 5.8).
         labels: a legend entry per trajectory.
     """
-    fig = Figure(figsize=(7.5, 6.0), layout="constrained")
+    fig = new_figure(figsize=(7.5, 6.0))
     ax = fig.add_subplot()
     _draw_map(ax, geometry)
     for i, trajectory in enumerate(trajectories):
@@ -167,7 +173,7 @@ def positions_figure(
     title: str = "",
 ) -> Figure:
     """Positions visited during training over the map, coloured by timestep (figures 5.7, 5.9)."""
-    fig = Figure(figsize=(7.5, 6.0), layout="constrained")
+    fig = new_figure(figsize=(7.5, 6.0))
     ax = fig.add_subplot()
     _draw_map(ax, geometry)
     points = ax.scatter(
@@ -191,7 +197,7 @@ def training_curves_figure(
     Args:
         curves: run name → (timestep at each episode's end, the episode's value).
     """
-    fig = Figure(figsize=(7.5, 4.2), layout="constrained")
+    fig = new_figure(figsize=(7.5, 4.2))
     ax = fig.add_subplot()
     for name, (timesteps, values) in curves.items():
         if len(values) == 0:
@@ -221,7 +227,7 @@ def frames_and_hashes_figure(
         raise TypeError(f"frames_and_hashes_figure: {h.spec!r} is not a histogram hash")
     greys = [to_grey(f, "frames_and_hashes_figure") for f in frames]
     n_channels = h.output_shape(*greys[0].shape)[0]
-    fig = Figure(figsize=(2.6 * (n_channels + 1.4), 2.3 * len(greys)), layout="constrained")
+    fig = new_figure(figsize=(2.6 * (n_channels + 1.4), 2.3 * len(greys)))
     grid = fig.add_gridspec(len(greys), n_channels + 1, width_ratios=[1.5] + [1] * n_channels)
     for row, (grey, title) in enumerate(zip(greys, titles, strict=True)):
         ax = fig.add_subplot(grid[row, 0])
@@ -246,7 +252,7 @@ def privacy_utility_figure(
         no_information_psnr: PSNR of the training mean image, drawn as a reference line.
         room_chance: re-identification by chance (1 / test rooms).
     """
-    fig = Figure(figsize=(13, 4.2), layout="constrained")
+    fig = new_figure(figsize=(13, 4.2))
     axes = fig.subplots(1, 3)
     panels = (
         ("psnr", no_information_psnr, "inversion PSNR (dB), strongest attack"),
@@ -282,7 +288,7 @@ def suite_figure(result: Mapping[str, Any]) -> Figure:
         result: a ``suite_<name>.json`` mapping (see :func:`privnav.suite.evaluate_suite`).
     """
     conditions = result["conditions"]
-    fig = Figure(figsize=(8.5, 3.8), layout="constrained")
+    fig = new_figure(figsize=(8.5, 3.8))
     ax = fig.add_subplot()
     x = np.arange(len(conditions))
     for offset, key, label in (

@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from privnav.experiment import (
+from privnav.experiment_plan import (
     ExperimentConfig,
     PlannedRun,
     Reporter,

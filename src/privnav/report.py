@@ -50,7 +50,7 @@ def privacy_utility_points(privacy: dict[str, Any], run_dirs: list[Path]) -> lis
     the paired person AUC (None where that attack failed). When a hash was trained several
     times (seeds, longer follow-ups) the best coverage counts.
     """
-    from privnav.privacy.measure import strongest
+    from privnav.privacy.table import strongest
 
     navigation: dict[str, dict[str, Any]] = {}
     for run_dir in run_dirs:

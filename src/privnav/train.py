@@ -23,9 +23,7 @@ from typing import TYPE_CHECKING, Any
 import gymnasium as gym
 import numpy as np
 
-from privnav.config import to_mapping
-from privnav.envs import RANDOM_ROOMS_ID, ROOM_LOOP_ID, RoomLoopConfig
-from privnav.hashes import ImageHash, make_hash
+from privnav.run_env import make_env, observation_shape
 from privnav.runs import (
     EPISODE_FIELDS,
     POSITION_FIELDS,
@@ -49,59 +47,6 @@ if TYPE_CHECKING:
 logger = logging.getLogger(__name__)
 
 
-TRAIN_ROOMS_CACHE = 16
-"""Compiled rooms each training env keeps (a new one costs ~0.5-1 s to build, a kept one
-~80 MB)."""
-
-
-def make_room_env(
-    hash: str | ImageHash | None,
-    env_config: RoomLoopConfig,
-    monitor_file: Path | None = None,
-    rooms: int = 0,
-) -> gym.Env[Any, Any]:
-    """The training env in an SB3 ``Monitor``: ``privnav/RoomLoop-v0`` with this hash and task,
-    or with ``rooms`` > 0 ``privnav/RandomRooms-v0`` on that many rooms of the train split."""
-    from stable_baselines3.common.monitor import Monitor
-
-    if rooms:
-        env = gym.make(
-            RANDOM_ROOMS_ID,
-            hash=hash,
-            rooms="train",
-            n_rooms=rooms,
-            cache_size=min(rooms, TRAIN_ROOMS_CACHE),
-            **to_mapping(env_config),
-        )
-    else:
-        env = gym.make(ROOM_LOOP_ID, hash=hash, **to_mapping(env_config))
-    return Monitor(
-        env,
-        filename=str(monitor_file) if monitor_file else None,
-        info_keywords=("laps", "progress"),
-        override_existing=False,
-    )
-
-
-def make_env(config: TrainConfig, monitor_file: Path | None = None) -> gym.Env[Any, Any]:
-    """The run's env: privnav's room, or ``config.env_id`` behind ``HashObservation``."""
-    if config.is_room_loop:
-        return make_room_env(config.hash, config.env, monitor_file, config.rooms)
-    from stable_baselines3.common.monitor import Monitor
-
-    from privnav.wrappers import HashObservation
-
-    try:
-        env = gym.make(config.env_id, **config.env_kwargs)
-    except gym.error.Error as error:
-        raise ValueError(f"TrainConfig: cannot make env_id={config.env_id!r}: {error}") from None
-    return Monitor(
-        HashObservation(env, make_hash(config.hash)),
-        filename=str(monitor_file) if monitor_file else None,
-        override_existing=False,
-    )
-
-
 def _env_factory(config: TrainConfig, monitor_file: Path) -> Callable[[], gym.Env[Any, Any]]:
     def factory() -> gym.Env[Any, Any]:
         return make_env(config, monitor_file)
@@ -119,7 +64,7 @@ def policy_kwargs_for(config: TrainConfig) -> dict[str, Any]:
 
     from privnav.policies import policy_kwargs
 
-    space = spaces.Box(0, 255, config.observation_shape, dtype=np.uint8)
+    space = spaces.Box(0, 255, observation_shape(config), dtype=np.uint8)
     try:
         return policy_kwargs(config.features, space)
     except ValueError as error:
@@ -165,10 +110,10 @@ def check_init_from(config: TrainConfig) -> Path:
             f"TrainConfig: init_from={str(source)!r} is not a run folder (no config.yaml)"
         )
     other = load_run_config(source)
-    if (other.observation_shape, other.features) != (config.observation_shape, config.features):
+    if (observation_shape(other), other.features) != (observation_shape(config), config.features):
         raise ValueError(
-            f"TrainConfig: init_from={str(source)!r} has observation {other.observation_shape} "
-            f"and features {other.features!r}; this run has {config.observation_shape} and "
+            f"TrainConfig: init_from={str(source)!r} has observation {observation_shape(other)} "
+            f"and features {other.features!r}; this run has {observation_shape(config)} and "
             f"{config.features!r}"
         )
     return source
@@ -338,8 +283,6 @@ __all__ = [
     "RunExistsError",
     "TrainConfig",
     "load_init_weights",
-    "make_env",
-    "make_room_env",
     "policy_kwargs_for",
     "train",
 ]

@@ -1,7 +1,8 @@
 """What a training run is: :class:`TrainConfig` and :class:`PPOConfig`, loaded from YAML and overrides.
 
 Loading a config imports neither torch nor Stable-Baselines3; the checks that need the policy
-network (does NatureCNN fit the observation?) run in :func:`privnav.train.train`.
+network (does NatureCNN fit the observation?) run in :func:`privnav.train.train`; the
+observation shape of a run is :func:`privnav.run_env.observation_shape`.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from privnav.config import apply_overrides, from_mapping, load_yaml
-from privnav.envs import ROOM_LOOP_ID, RoomLoopConfig
+from privnav.envs.config import ROOM_LOOP_ID, RoomLoopConfig
 from privnav.hashes import make_hash
 
 VecEnvKind = Literal["subproc", "dummy"]
@@ -176,19 +177,6 @@ class TrainConfig:
     def is_room_loop(self) -> bool:
         """True for privnav's own room (laps, cte, the suite); False for a third-party env."""
         return self.env_id == ROOM_LOOP_ID
-
-    @property
-    def observation_shape(self) -> tuple[int, int, int]:
-        """``(C, H, W)`` of the policy's input: the hash of the configured camera's frames."""
-        if not self.is_room_loop:
-            from privnav.train import make_env
-
-            env = make_env(self)
-            shape = env.observation_space.shape
-            env.close()
-            return (int(shape[0]), int(shape[1]), int(shape[2]))  # type: ignore[index]
-        camera = self.env.scene_config().camera
-        return make_hash(self.hash).output_shape(camera.height_px, camera.width_px)
 
 
 def load_train_config(

@@ -16,19 +16,11 @@ from privnav.privacy import (
     paired_auc,
     roc_auc,
 )
-from privnav.privacy.attacks import (
-    PERMUTED_SPEC,
-    THUMBNAIL_SPEC,
-    featurise,
-    image_scores,
-    knn_attack,
-    knn_classifier,
-    ridge_attack,
-    targets,
-    train_classifier,
-    train_inverter,
-)
 from privnav.privacy.dataset import VOCABULARY
+from privnav.privacy.detectors import train_classifier
+from privnav.privacy.inversion import ridge_attack, train_inverter
+from privnav.privacy.protocol import PERMUTED_SPEC, THUMBNAIL_SPEC, featurise, image_scores, targets
+from privnav.privacy.retrieval import knn_attack, knn_classifier
 from privnav.sim.textures import SCREEN_PICTURES
 
 

@@ -14,9 +14,10 @@ import torch
 from privnav.config import ConfigError, from_mapping
 from privnav.envs import RandomRoomsEnv, RoomLoopConfig
 from privnav.evaluate import ExpertPolicy, drive_attempt
+from privnav.run_env import make_room_env
 from privnav.runs import load_model, result_model_path
 from privnav.sim.rooms import room_ids
-from privnav.train import TrainConfig, load_init_weights, make_room_env, train
+from privnav.train import TrainConfig, load_init_weights, train
 
 SMALL_ENV = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
 

@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -114,14 +115,28 @@ def test_experiment_configs_are_checked_before_anything_runs(tmp_path: Path):
     )
 
 
-def test_the_ray_backend_runs_the_smoke_sweep_into_the_same_files_and_resumes_it(
+def test_the_ray_backend_finishes_an_interrupted_sweep_into_the_same_files(
     tmp_path: Path, local_smoke: tuple[Path, list[str], str]
 ):
+    """The local sweep, interrupted twice over: one run lost entirely (Ray trains it from
+    nothing), another only its evaluation (Ray evaluates it and retrains nothing). One Ray call
+    must finish exactly those two, into the files and numbers the local backend wrote."""
     pytest.importorskip("ray.tune")
+    local = local_smoke[0]
+    root = tmp_path / "smoke"
+    shutil.copytree(local, root)
+    shutil.rmtree(root / "hline-s0")
+    (root / "raw-s0" / "eval.json").unlink()
+    (root / "raw-s0" / "suite_quick.json").unlink()
+    kept = {
+        r: (root / r / "model.zip").stat().st_mtime_ns for r in ("raw-s0", "hvline-2regions-s0")
+    }
     _, result = _smoke(tmp_path, "--backend", "ray")
-    assert "running 3 run(s) as Ray Tune trials (1 CPU each, " in result.stdout
-    assert "hline-s0: coverage" in result.stdout and "Number of trials" not in result.stdout
-    root, local = tmp_path / "smoke", local_smoke[0]
+    assert "running 2 run(s) as Ray Tune trials (1 CPU each, " in result.stdout
+    assert "hline-s0: coverage" in result.stdout and "raw-s0: coverage" in result.stdout
+    assert "hvline-2regions-s0: coverage" not in result.stdout
+    assert "Number of trials" not in result.stdout
+    assert kept == {r: (root / r / "model.zip").stat().st_mtime_ns for r in kept}
     assert _files(root) == _files(local)
     assert _results(root) == _results(local)  # same seeds, same numbers, whichever backend
     headings = [
@@ -129,15 +144,6 @@ def test_the_ray_backend_runs_the_smoke_sweep_into_the_same_files_and_resumes_it
         for r in (root, local)
     ]
     assert headings[0] == headings[1]
-
-    # an interrupted sweep: one run lost its evaluation; the next call finishes only that run
-    (root / "raw-s0" / "eval.json").unlink()
-    stamps = {r: (root / r / "model.zip").stat().st_mtime_ns for r in ("raw-s0", "hline-s0")}
-    _, again = _smoke(tmp_path, "--backend", "ray")
-    assert "running 1 run(s) as Ray Tune trials" in again.stdout
-    assert "raw-s0: coverage" in again.stdout and "hline-s0: coverage" not in again.stdout
-    assert (root / "raw-s0" / "eval.json").is_file()
-    assert stamps == {r: (root / r / "model.zip").stat().st_mtime_ns for r in stamps}
 
 
 def test_a_bad_backend_or_address_is_refused_by_name(tmp_path: Path):

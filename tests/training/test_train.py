@@ -18,6 +18,7 @@ from privnav.config import ConfigError, from_mapping
 from privnav.envs import RoomLoopConfig
 from privnav.evaluate import evaluate_policy, expert_policy
 from privnav.policies import CifarCNN, policy_kwargs
+from privnav.run_env import observation_shape
 from privnav.runs import latest_checkpoint, load_run_config
 from privnav.train import PPOConfig, RunExistsError, TrainConfig, train
 
@@ -99,7 +100,7 @@ def test_the_run_config_is_the_one_source_of_hash_and_env(tmp_path: Path):
     assert yaml.safe_load((run / "config.yaml").read_text())["hash"] == stored.hash
     assert isinstance(stored.env, RoomLoopConfig) and stored.env.scene == SMALL_ENV["scene"]
     model = load_model(run)
-    assert model.observation_space.shape == (1, 32, 32) == stored.observation_shape
+    assert model.observation_space.shape == (1, 32, 32) == observation_shape(stored)
     assert not hasattr(model, "privnav")  # no second copy of the metadata inside model.zip
 
 

@@ -72,6 +72,7 @@ def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | N
     import torch
 
     import privnav
+    from privnav.run_env import observation_shape
     from privnav.runs import load_model, load_run_config
 
     onnx = _require("onnx")
@@ -81,7 +82,7 @@ def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | N
     config = load_run_config(run_dir)
     model = load_model(run_dir, Path(checkpoint) if checkpoint else None)
     actor = _policy_module(model)
-    example = torch.zeros((1, *config.observation_shape), dtype=torch.uint8)
+    example = torch.zeros((1, *observation_shape(config)), dtype=torch.uint8)
     out.parent.mkdir(parents=True, exist_ok=True)
     torch.onnx.export(
         actor,
@@ -96,7 +97,7 @@ def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | N
         "hash": config.hash,
         "camera_height_px": camera.height_px,
         "camera_width_px": camera.width_px,
-        "observation_shape": list(config.observation_shape),
+        "observation_shape": list(observation_shape(config)),
         "action": ["steering (-1 left .. +1 right)", "throttle (0 .. 1)"],
         "control_hz": camera.fps,
         "privnav_version": privnav.__version__,

@@ -4,6 +4,9 @@
 * ``privnav/RoomLoopPlain-v0``: the same loop in flat colours (the thesis's uniform scene).
 * ``privnav/RandomRooms-v0``: a room drawn per episode from a train / val / test split.
 
+Registration names entry points by string and the env classes load on first use, so importing
+this package (for :class:`RoomLoopConfig`, say) does not load MuJoCo.
+
 >>> import gymnasium as gym
 >>> import privnav.envs
 >>> env = gym.make("privnav/RoomLoop-v0", hash="hline")
@@ -14,18 +17,25 @@
 
 from __future__ import annotations
 
+import importlib
+from typing import TYPE_CHECKING, Any
+
 from gymnasium.envs.registration import register, registry
 
-from privnav.envs.random_rooms import RandomRoomsEnv
+from privnav.envs.config import (
+    ENV_IDS,
+    RANDOM_ROOMS_ID,
+    ROOM_LOOP_ID,
+    ROOM_LOOP_PLAIN_ID,
+    RoomLoopConfig,
+)
 from privnav.envs.rewards import REWARDS, Reward, donkey_reward, progress_reward
-from privnav.envs.room_loop import RoomLoopConfig, RoomLoopEnv
 
-ROOM_LOOP_ID = "privnav/RoomLoop-v0"
-"""The id every privnav training and evaluation env is made from."""
-ROOM_LOOP_PLAIN_ID = "privnav/RoomLoopPlain-v0"
-RANDOM_ROOMS_ID = "privnav/RandomRooms-v0"
-"""A room drawn per episode from a split: ``rooms="train" | "val" | "test"``."""
-ENV_IDS = (ROOM_LOOP_ID, ROOM_LOOP_PLAIN_ID, RANDOM_ROOMS_ID)
+if TYPE_CHECKING:
+    from privnav.envs.random_rooms import RandomRoomsEnv
+    from privnav.envs.room_loop import RoomLoopEnv
+
+_LAZY = {"RoomLoopEnv": "privnav.envs.room_loop", "RandomRoomsEnv": "privnav.envs.random_rooms"}
 
 if ROOM_LOOP_ID not in registry:
     register(id=ROOM_LOOP_ID, entry_point="privnav.envs.room_loop:RoomLoopEnv")
@@ -35,6 +45,14 @@ if ROOM_LOOP_ID not in registry:
         kwargs={"preset": "plain"},
     )
     register(id=RANDOM_ROOMS_ID, entry_point="privnav.envs.random_rooms:RandomRoomsEnv")
+
+
+def __getattr__(name: str) -> Any:
+    """The env classes, imported on first use (they bring MuJoCo)."""
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "ENV_IDS",

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections import deque
 from collections.abc import Mapping
@@ -14,62 +13,12 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 
 from privnav.config import from_mapping
+from privnav.envs.config import RoomLoopConfig
 from privnav.envs.rewards import REWARDS
 from privnav.hashes import ImageHash, make_hash, rgb_to_grey
 from privnav.sim.car import BicycleModel, CarState
-from privnav.sim.scene import SceneConfig, make_scene
+from privnav.sim.scene import SceneConfig
 from privnav.sim.world import RoomSim
-
-
-@dataclasses.dataclass(frozen=True)
-class RoomLoopConfig:
-    """Task settings of :class:`RoomLoopEnv`: the room (a preset and its overrides) and the task.
-
-    The camera's hash is not part of it: it is the env's own ``hash`` argument, and a training
-    run's top-level ``hash`` (one field, one place).
-    """
-
-    preset: str = "default"
-    """Room preset (see ``privnav.sim.PRESETS``)."""
-    scene: Mapping[str, Any] | None = None
-    """Overrides of the preset, nested by dataclass (``{"camera": {"width_px": 64}}``)."""
-    max_cte_m: float = 0.4
-    """Leaving the centreline by more than this ends the episode [m]."""
-    reward: str = "donkey"
-    """Reward name: ``donkey`` (eq. 5.4) or ``progress``."""
-    max_steps: int = 1000
-    """Time limit [steps] (at 15 Hz: 66.7 s)."""
-    start_heading_noise_deg: float = 5.0
-    """Random starts: heading uniform within ± this of the track direction [deg]."""
-    start_lateral_noise_m: float = 0.05
-    """Random starts: offset uniform within ± this of the centreline [m]."""
-    trail_length: int = 450
-    """Positions kept for the top-down view's trail."""
-
-    def __post_init__(self) -> None:
-        self.scene_config()  # unknown preset or scene keys fail here, naming the valid ones
-        if self.reward not in REWARDS:
-            raise ValueError(
-                f"RoomLoopEnv: unknown reward {self.reward!r}; valid rewards: {', '.join(REWARDS)}"
-            )
-        if not self.max_cte_m > 0:
-            raise ValueError(f"RoomLoopEnv: max_cte_m must be > 0; got {self.max_cte_m!r}")
-        if (
-            isinstance(self.max_steps, bool)
-            or not isinstance(self.max_steps, int)
-            or self.max_steps < 1
-        ):
-            raise ValueError(f"RoomLoopEnv: max_steps must be an int >= 1; got {self.max_steps!r}")
-        if self.start_heading_noise_deg < 0 or self.start_lateral_noise_m < 0:
-            raise ValueError(
-                "RoomLoopEnv: start noise must be >= 0; got "
-                f"start_heading_noise_deg={self.start_heading_noise_deg!r}, "
-                f"start_lateral_noise_m={self.start_lateral_noise_m!r}"
-            )
-
-    def scene_config(self) -> SceneConfig:
-        """The room: the preset with the ``scene`` overrides applied."""
-        return make_scene(self.preset, self.scene)
 
 
 class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):

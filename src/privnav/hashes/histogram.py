@@ -159,7 +159,9 @@ class HistogramHash(ImageHash):
         start = 0
         for channel, (mn, mx) in enumerate(extrema):
             part = index[:, start : start + mn.shape[1]]
-            np.multiply(mn >> shift, index_dtype(levels), out=part)
+            # computed in intp: under numpy < 2's value-based casting uint8 * levels stays uint8
+            # and wraps (the donkeycar environment runs numpy 1.26)
+            np.multiply(mn >> shift, levels, out=part, dtype=index_dtype)
             part += mx >> shift
             part += channel * cells
             start += mn.shape[1]

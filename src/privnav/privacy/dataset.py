@@ -11,7 +11,7 @@ import dataclasses
 import json
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,9 +21,13 @@ from privnav.sim.mjcf import SCREEN_GEOM_PREFIX
 from privnav.sim.scene import CameraConfig, SceneConfig
 from privnav.sim.textures import SCREEN_PICTURES
 from privnav.sim.track import TrackConfig
-from privnav.sim.world import RoomSim
+
+if TYPE_CHECKING:
+    from privnav.sim.world import RoomSim
 
 SPLITS = ("train", "val", "test")
+COLUMNS = tuple("frames hidden person room pose on_track target word screen heading_error".split())
+"""The arrays of every split (described in ``metadata.json``)."""
 VISIBLE_PIXELS = 30
 """A person counts as "in view" when hiding it changes at least this many pixels."""
 WORD_VISIBLE_PIXELS = 300
@@ -221,6 +225,7 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
         FileExistsError: ``out`` already holds a dataset (datasets are never overwritten).
     """
     from privnav.hashes import rgb_to_grey
+    from privnav.sim.world import RoomSim
 
     out = Path(out)
     if (out / "metadata.json").exists():
@@ -239,21 +244,7 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
     total = sum(config.rooms) * config.frames_per_room
     bar = _progress(total, progress)
     for split, n_rooms in zip(SPLITS, config.rooms, strict=True):
-        columns: dict[str, list[Any]] = {
-            key: []
-            for key in (
-                "frames",
-                "hidden",
-                "person",
-                "room",
-                "pose",
-                "on_track",
-                "target",
-                "word",
-                "screen",
-                "heading_error",
-            )
-        }
+        columns: dict[str, list[Any]] = {key: [] for key in COLUMNS}
         for _ in range(n_rooms):
             room_seed = 1000 * config.seed + room_index
             room_index += 1

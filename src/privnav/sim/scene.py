@@ -8,7 +8,7 @@ from typing import Any
 
 from privnav.config import replace_checked
 from privnav.sim.car import CarConfig
-from privnav.sim.layout import FURNITURE
+from privnav.sim.furniture import FURNITURE
 from privnav.sim.track import TrackConfig
 
 RGB = tuple[int, int, int]

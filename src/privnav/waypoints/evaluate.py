@@ -200,7 +200,7 @@ def evaluate_into(
         raise FileExistsError(f"{out} already holds waypoints.json; choose another --out")
     start = time.time()
     evaluation = evaluate_map(place_map, matchers=matchers)
-    write_figures(out, place_map, evaluation)
+    write_figures(out, place_map, evaluation.localisations, evaluation.laps)
     table = {"results": [evaluation.result], "wall_time_s": round(time.time() - start, 1)}
     _write(out, "waypoints.json", table)
     (out / "waypoints.md").write_text(waypoints_markdown(table))
@@ -335,7 +335,13 @@ def waypoint_table(
         if n_other_rooms:
             result["other_rooms"] = other_rooms(spec, n_other_rooms, matchers, features_for)
         results.append(result)
-        write_figures(out / "figures" / safe, place_map, evaluation, similarity=features is None)
+        write_figures(
+            out / "figures" / safe,
+            place_map,
+            evaluation.localisations,
+            evaluation.laps,
+            similarity=features is None,
+        )
         logger.info("%s done", name)
     table = {"results": results, "wall_time_s": round(time.time() - start, 1)}
     _write(out, "waypoints.json", table)

@@ -5,16 +5,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from privnav.waypoints.mapping import PlaceMap
+from privnav.waypoints.mapping import Lap, PlaceMap
 from privnav.waypoints.recognise import Localisation, pr_curve
-
-if TYPE_CHECKING:
-    from privnav.waypoints.evaluate import MapEvaluation
 
 
 def waypoint_map_figure(place_map: PlaceMap) -> Figure:
@@ -92,17 +88,23 @@ def pr_figure(results: Mapping[str, Localisation], title: str) -> Figure:
 
 
 def write_figures(
-    out: Path, place_map: PlaceMap, evaluation: MapEvaluation, similarity: bool = True
+    out: Path,
+    place_map: PlaceMap,
+    localisations: Mapping[tuple[str, str], Localisation],
+    laps: Mapping[str, Lap],
+    similarity: bool = True,
 ) -> list[Path]:
     """The figures of one map's evaluation into ``out``; returns their paths.
+
+    ``localisations`` and ``laps`` are a :class:`~privnav.waypoints.evaluate.MapEvaluation`'s:
+    each (condition, matcher)'s localisation and each condition's query lap.
 
     The trace and the similarity matrix show the first query lap that is not the map lap;
     ``similarity=False`` leaves the matrix out (it compares standardised hashes, so it is
     drawn for hash features only).
     """
     out.mkdir(parents=True, exist_ok=True)
-    localisations = evaluation.localisations
-    conditions = list(evaluation.laps)
+    conditions = list(laps)
     matchers = list(dict.fromkeys(m for _, m in localisations))
     query = conditions[1] if len(conditions) > 1 else conditions[0]
     figures = {
@@ -119,7 +121,7 @@ def write_figures(
     }
     if similarity:
         figures["similarity.png"] = similarity_figure(
-            place_map, evaluation.laps[query].hashes, f"{place_map.hash}: map x query '{query}'"
+            place_map, laps[query].hashes, f"{place_map.hash}: map x query '{query}'"
         )
     paths = []
     for name, fig in figures.items():

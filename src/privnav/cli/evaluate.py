@@ -1,0 +1,118 @@
+"""``privnav evaluate`` (a run: laps, a suite, waypoints) and ``privnav report``."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def cmd_evaluate(args: argparse.Namespace) -> None:
+    from privnav.evaluate import evaluate_run
+
+    if args.suite:
+        from privnav.suite import evaluate_suite
+
+        result = evaluate_suite(args.run, args.suite, max_steps=args.max_steps)
+        print(
+            f"{'condition':16s} {'attempts':>8s}  {'success [95% CI]':22s} {'wheels inside [95% CI]':22s}"
+        )
+        for c in result["conditions"]:
+            success, wheels = c["success"], c["wheels_inside"]
+            print(
+                f"{c['name']:16s} {c['n_attempts']:8d}  "
+                f"{success['estimate']:.2f} [{success['low']:.2f}, {success['high']:.2f}]       "
+                f"{wheels['estimate']:.2f} [{wheels['low']:.2f}, {wheels['high']:.2f}]"
+            )
+        print(
+            f"wrote {args.run}/suite_{args.suite}.json and .png ({result['wall_time_s'] / 60:.1f} min)"
+        )
+        return
+
+    evaluation = evaluate_run(args.run, n_starts=args.starts, max_steps=args.max_steps)
+    if isinstance(evaluation, dict):  # another env than privnav's room: episode returns
+        print(
+            f"mean return {evaluation['mean_return']:.1f} over {evaluation['n_episodes']} episodes"
+        )
+        print(f"wrote {args.run}/eval.json")
+        return
+    if args.waypoints:
+        from privnav.waypoints.validation import evaluate_run_waypoints
+
+        result = evaluate_run_waypoints(
+            args.run, args.waypoints, n_starts=args.starts, max_steps=args.max_steps
+        )
+        for start in result["starts"]:
+            said = ", ".join(
+                f"{e['name']} at s={e['true_s_m']:.1f} m (true {e['waypoint_s_m']:.1f})"
+                + ("" if e["correct"] else " WRONG")
+                for e in start["announced"]
+            )
+            print(f"start {start['start']:.3f} waypoints: {said or 'none'}")
+        print(
+            f"{result['correct']}/{result['announcements']} announcements correct; "
+            f"wrote {args.run}/waypoints.json and waypoints.png"
+        )
+    for r in evaluation.starts:
+        lap = f"lap {r.lap_time_s:.1f} s" if r.lap_time_s else "no lap"
+        print(
+            f"start {r.start:.3f}: {r.end:10s} coverage {r.coverage:.2f}  max|cte| {r.max_abs_cte_m:.3f} m  {lap}"
+        )
+    verdict = "SUCCESS" if evaluation.success else "FAILURE"
+    print(
+        f"{verdict}: {evaluation.laps_completed}/{len(evaluation.starts)} laps, mean coverage {evaluation.mean_coverage:.2f}"
+    )
+    print(f"wrote {args.run}/eval.json and {args.run}/validation.png")
+
+
+def cmd_report(args: argparse.Namespace) -> None:
+    from privnav.report import write_report
+    from privnav.runs import find_runs
+
+    root = Path(args.experiment)
+    print(f"wrote {write_report(root, find_runs(root), privacy=args.privacy, suite=args.suite)}")
+
+
+def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add this module's commands to the ``privnav`` parser (light imports only)."""
+    from privnav.evaluate import MAX_STEPS, N_STARTS
+    from privnav.suite import SUITES
+
+    p = sub.add_parser("evaluate", help="validate a run: one lap from K evenly spaced starts")
+    p.add_argument("run", help="run folder with model.zip")
+    p.add_argument(
+        "--starts", type=int, default=N_STARTS, help="number of starts (default: %(default)s)"
+    )
+    p.add_argument(
+        "--max-steps",
+        type=int,
+        default=MAX_STEPS,
+        help="time limit per start in steps, at 15 Hz (default: %(default)s)",
+    )
+    p.add_argument(
+        "--suite",
+        default=None,
+        choices=list(SUITES),
+        help="run an evaluation suite instead (held-out rooms, plain, mirrored, light, people): "
+        "suite_<name>.json and .png",
+    )
+    p.add_argument(
+        "--waypoints",
+        default=None,
+        metavar="MAP",
+        help="also drive the validation laps with a waypoint recogniser on this map (from "
+        "`privnav waypoints map`, same hash): waypoints.json and waypoints.png",
+    )
+    p.set_defaults(func=cmd_evaluate)
+
+    p = sub.add_parser("report", help="(re)write report.md of an experiment folder")
+    p.add_argument("experiment", help="experiment folder, e.g. runs/thesis")
+    p.add_argument(
+        "--privacy", default=None, help="privacy.json: also draw the privacy-utility plot"
+    )
+    p.add_argument(
+        "--suite",
+        default=None,
+        choices=list(SUITES),
+        help="add the tables of this evaluation suite",
+    )
+    p.set_defaults(func=cmd_report)

@@ -1,0 +1,88 @@
+"""Drive privnav's ``HashPilot`` inside a real ``donkeycar.vehicle.Vehicle`` loop.
+
+Run by ``tests/test_deploy.py`` in the separate environment that ``make test`` builds
+(``.venv-donkey``: donkeycar 5.3, which pins numpy < 2, with onnxruntime; privnav's source on
+``PYTHONPATH``, no torch, no MuJoCo)::
+
+    python tests/donkey_vehicle.py POLICY.onnx FRAMES.npy OUT.json
+
+A camera part replays recorded RGB frames as ``cam/image_array``, the pilot turns each into
+``pilot/angle`` and ``pilot/throttle``, and a recorder part (the role of donkeycar's tub writer)
+keeps what reaches it. OUT.json holds the recorded actions, what the recorder was handed, the
+numpy version and which heavy modules were loaded.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from typing import Any
+
+HASH_SPECS = (
+    "patch:segment=8",
+    "hline:segment=8,agc=1",
+    "hvline:segment=8,regions=4,bin=8",
+    "random-lines:lines=64",
+    "random-circles:circles=64,bin=16",
+)
+"""Checked beside the pilot's own hash: one of every family, with AGC and other bins."""
+
+
+class ReplayCamera:
+    """A donkeycar camera part: one recorded frame per loop, then ``None`` (no frame yet)."""
+
+    def __init__(self, frames: Any) -> None:
+        self.frames = list(frames)
+
+    def run(self) -> Any:
+        return self.frames.pop(0) if self.frames else None
+
+
+class Recorder:
+    """A donkeycar part in the tub writer's place: records the pilot's outputs."""
+
+    def __init__(self) -> None:
+        self.rows: list[dict[str, Any]] = []
+
+    def run(self, angle: float, throttle: float) -> None:
+        self.rows.append(
+            {
+                "angle": angle,
+                "throttle": throttle,
+                "types": [type(angle).__name__, type(throttle).__name__],
+            }
+        )
+
+
+def main(policy: str, frames_path: str, out: str) -> None:
+    import numpy as np
+    from donkeycar.vehicle import Vehicle
+
+    from privnav.deploy import HashPilot
+
+    frames = np.load(frames_path)
+    vehicle = Vehicle()
+    recorder = Recorder()
+    vehicle.add(ReplayCamera(frames), outputs=["cam/image_array"])
+    vehicle.add(
+        HashPilot(policy), inputs=["cam/image_array"], outputs=["pilot/angle", "pilot/throttle"]
+    )
+    vehicle.add(recorder, inputs=["pilot/angle", "pilot/throttle"])
+    vehicle.start(rate_hz=100, max_loop_count=len(frames))
+    from privnav.hashes import make_hash
+
+    heavy = ("torch", "mujoco", "gymnasium", "stable_baselines3", "matplotlib")
+    result = {
+        "actions": [[r["angle"], r["throttle"]] for r in recorder.rows],
+        "recorded_types": sorted({t for r in recorder.rows for t in r["types"]}),
+        "numpy": np.__version__,
+        # every hash family on the first frame: the car's numpy must count as training's did
+        "counts": {spec: make_hash(spec).counts(frames[0]).tolist() for spec in HASH_SPECS},
+        "heavy_modules": sorted(m for m in sys.modules if m.split(".")[0] in heavy),
+    }
+    with open(out, "w") as handle:
+        json.dump(result, handle)
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:4])
