@@ -25,6 +25,11 @@ HASH_SPECS = [
     "patch:segment=16,bin=4",
     "random-lines:lines=256",
     "random-circles:circles=256",
+    # grid and band hashes (issue 18): a grid of cells over the lower half, the floor ahead
+    "hvline:segment=8,bin=8,grid_rows=2,grid_cols=6,band_top_pct=50",
+    "hvline:segment=8,bin=8,grid_rows=2,grid_cols=6,band_top_pct=50,agc=1",
+    # the Taras et al. reconstruction-challenge form: 2000 circles, redrawn every frame
+    "challenge-circles",
 ]
 SIZES = [(120, 160), (256, 256)]
 
@@ -65,25 +70,31 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--batch", type=int, default=256, help="batch size (default: 256)")
     parser.add_argument("--repeats", type=int, default=7, help="timed repeats, median reported")
+    parser.add_argument(
+        "--hash", action="append", default=None, help="only this spec (repeatable; default: all)"
+    )
     args = parser.parse_args()
     rng = np.random.default_rng(0)
     print(
-        f"{'hash':38s} {'size':>8s} {'single µs':>10s} {'batch µs/f':>11s} {'batch f/s':>10s} "
+        f"{'hash':66s} {'size':>8s} {'single µs':>10s} {'batch µs/f':>11s} {'batch f/s':>10s} "
         f"{'thesis µs':>10s} {'speed-up':>9s}"
     )
     for height, width in SIZES:
         frames = rng.integers(0, 256, (args.batch, height, width), dtype=np.uint8)
         n_single = 200
-        for spec in HASH_SPECS:
+        for spec in args.hash or HASH_SPECS:
             h = make_hash(spec)
-            single = (
-                median_time(lambda: [h.counts(f) for f in frames[:n_single]], args.repeats)
-                / n_single
-            )
-            batch = median_time(lambda: h.counts_batch(frames), args.repeats) / args.batch
+            # histogram hashes: the counts; the challenge form has no histogram: its encoding
+            one = getattr(h, "counts", h.encode)
+            many = getattr(h, "counts_batch", h.encode_batch)
+            single = median_time(lambda: [one(f) for f in frames[:n_single]], args.repeats)
+            single /= n_single
+            batch = median_time(lambda: many(frames), args.repeats) / args.batch
             thesis_name = (
                 h.name
-                if h.name in ("hline", "vline", "hvline", "patch") and getattr(h, "regions", 1) == 1
+                if h.name in ("hline", "vline", "hvline", "patch")
+                and getattr(h, "n_regions", 1) == 1
+                and (getattr(h, "band_top_pct", 0), getattr(h, "band_bottom_pct", 100)) == (0, 100)
                 else None
             )
             if thesis_name:
@@ -100,7 +111,7 @@ def main() -> None:
             else:
                 thesis_text, ratio_text = f"{'-':>10s}", f"{'-':>9s}"
             print(
-                f"{h.spec:38s} {height:>3d}x{width:<4d} {single * 1e6:10.1f} {batch * 1e6:11.1f} "
+                f"{h.spec:66s} {height:>3d}x{width:<4d} {single * 1e6:10.1f} {batch * 1e6:11.1f} "
                 f"{1 / batch:10.0f} {thesis_text} {ratio_text}"
             )
     print("speed-up = thesis-style per-frame µs / privnav batch µs per frame")

@@ -36,16 +36,14 @@ def _gamma(counts: NDArray[np.int64], gamma: float) -> NDArray[np.float64]:
 
 def _channel_names(h: HistogramHash) -> list[str]:
     directions = getattr(h, "directions", ("",))
-    regions = {
-        1: ["all"],
-        2: ["left", "right"],
-        4: ["top-left", "top-right", "bottom-left", "bottom-right"],
+    named = {
+        (1, 1): ["all"],
+        (1, 2): ["left", "right"],
+        (2, 2): ["top-left", "top-right", "bottom-left", "bottom-right"],
     }
-    names = []
-    for region in regions[h.regions]:
-        for direction in directions:
-            names.append(f"{region} {direction}".strip())
-    return names
+    rows, cols = h.grid
+    regions = named.get((rows, cols)) or [f"r{i}c{j}" for i in range(rows) for j in range(cols)]
+    return [f"{region} {direction}".strip() for region in regions for direction in directions]
 
 
 def _draw_hash(axes: Sequence, counts: NDArray[np.int64], h: HistogramHash, gamma: float) -> None:

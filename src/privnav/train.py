@@ -54,6 +54,24 @@ def _env_factory(config: TrainConfig, monitor_file: Path) -> Callable[[], gym.En
     return factory
 
 
+def channels_first(venv: Any) -> Any:
+    """``venv`` marked as channel-first for Stable-Baselines3, which it always is here.
+
+    SB3 guesses an image's channel axis from its smallest dimension and transposes the
+    observation when that is not the first (``VecTransposeImage``, with the warning "Treating
+    image space as channels-last"): a hash with more channels than its histogram side, such as
+    ``hvline:regions=4,bin=64`` (8, 4, 4) or a 24-channel 16x16 grid hash, would reach the
+    network scrambled. privnav's observations are channel-first by contract, so the venv is
+    wrapped in SB3's own no-op ``VecTransposeImage(skip=True)``, which SB3 then leaves alone.
+    """
+    from stable_baselines3.common.preprocessing import is_image_space
+    from stable_baselines3.common.vec_env import VecTransposeImage
+
+    if not is_image_space(venv.observation_space, check_channels=False):
+        return venv
+    return VecTransposeImage(venv, skip=True)
+
+
 def policy_kwargs_for(config: TrainConfig) -> dict[str, Any]:
     """SB3 ``policy_kwargs`` for the run's feature extractor, checked against its observation.
 
@@ -185,11 +203,12 @@ def train(
         _env_factory(config, run_dir / "monitor" / f"env{i}") for i in range(config.n_envs)
     ]
     dagger = config.algo == "dagger"
-    venv: VecEnv = (
+    envs: VecEnv = (
         SubprocVecEnv(factories)
         if config.vec_env == "subproc" and config.n_envs > 1 and not dagger
         else DummyVecEnv(factories)  # DAgger steps the envs itself, in this process
     )
+    venv = channels_first(envs)
     checkpoint = latest_checkpoint(run_dir) if resume else None
     if checkpoint is None:
         for name in ("episodes.csv", "positions.csv"):
@@ -237,7 +256,7 @@ def train(
             from privnav.dagger import train_dagger
 
             callback.init_callback(model)
-            train_dagger(config, run_dir, model, list(venv.envs), callback, keeper, done_before)  # type: ignore[attr-defined]
+            train_dagger(config, run_dir, model, list(envs.envs), callback, keeper, done_before)  # type: ignore[attr-defined]
         elif remaining > 0:
             from privnav.callbacks import ValidationCallback
 

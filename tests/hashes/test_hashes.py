@@ -21,12 +21,29 @@ TILED = ["patch", "hline", "vline", "hvline"]
 ALL_HISTOGRAMS = [*TILED, "random-lines", "random-circles"]
 
 
+def reference_cells(h: HistogramHash, height: int, width: int) -> list[tuple[range, range]]:
+    """The regions written out: ``regions`` as in DESIGN.md, or a rows x cols grid whose edges
+    fall at ``start + i * size // n`` over the band of rows ``[H*top//100, H*bottom//100)``."""
+    if (h.grid_rows, h.grid_cols) == (0, 0):
+        rows, cols = {1: (1, 1), 2: (1, 2), 4: (2, 2)}[h.regions]
+    else:
+        rows, cols = h.grid_rows, h.grid_cols
+    top, bottom = height * h.band_top_pct // 100, height * h.band_bottom_pct // 100
+    cells = []
+    for i in range(rows):
+        for j in range(cols):
+            r0, r1 = top + i * (bottom - top) // rows, top + (i + 1) * (bottom - top) // rows
+            c0, c1 = j * width // cols, (j + 1) * width // cols
+            cells.append((range(r0, r1), range(c0, c1)))
+    return cells
+
+
 def reference_counts(h: TiledHash, grey: np.ndarray) -> np.ndarray:
     """The obvious loop implementation of the contract in DESIGN.md."""
     k, levels = h.segment, h.levels
     channels = []
-    for rows, cols in region_slices(*grey.shape, h.regions):
-        region = grey[rows, cols].astype(int)
+    for rows, cols in reference_cells(h, *grey.shape):
+        region = grey[rows.start : rows.stop, cols.start : cols.stop].astype(int)
         for direction in h.directions:
             counts = np.zeros((levels, levels), np.int64)
             rh, rw = region.shape
@@ -64,11 +81,81 @@ tiled_specs = st.builds(
 )
 
 
+grid_specs = st.builds(
+    lambda name, k, b, rows, cols, top, height: (
+        f"{name}:segment={k},bin={b},grid_rows={rows},grid_cols={cols},"
+        f"band_top_pct={top},band_bottom_pct={min(100, top + height)}"
+    ),
+    st.sampled_from(TILED),
+    st.integers(1, 3),
+    st.sampled_from([4, 16, 64]),
+    st.integers(1, 3),
+    st.integers(1, 6),
+    st.sampled_from([0, 25, 50]),
+    st.sampled_from([50, 75, 100]),
+)
+
+
 @settings(max_examples=60, deadline=None)
 @given(image=images, spec=tiled_specs)
 def test_tiled_hashes_match_the_reference_loop(image, spec):
     h = make_hash(spec)
     np.testing.assert_array_equal(h.counts(image), reference_counts(h, image))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    image=st.integers(24, 48).flatmap(
+        lambda h: st.integers(24, 64).flatmap(
+            lambda w: arrays(np.uint8, (h, w), elements=st.integers(0, 255))
+        )
+    ),
+    spec=grid_specs,
+)
+def test_grid_and_band_hashes_match_the_reference_loop(image, spec):
+    h = make_hash(spec)
+    try:
+        counts = h.counts(image)
+    except ValueError as error:  # a cell the segment does not fit: refused, never miscounted
+        assert "does not fit" in str(error) or "cannot be split" in str(error)
+        return
+    np.testing.assert_array_equal(counts, reference_counts(h, image))
+    rows, cols = h.grid
+    assert counts.shape[0] == rows * cols * len(h.directions)
+
+
+def test_a_band_hash_ignores_every_row_outside_its_band():
+    rng = np.random.default_rng(0)
+    image = rng.integers(0, 256, (120, 160), dtype=np.uint8)
+    h = make_hash("hvline:segment=8,bin=8,grid_rows=2,grid_cols=6,band_top_pct=50,agc=0")
+    changed = image.copy()
+    changed[:60] = 255 - changed[:60]  # the upper half: outside the band
+    np.testing.assert_array_equal(h.counts(changed), h.counts(image))
+    changed[100, 3] ^= 0xFF  # one pixel inside: cell (1, 0) of the lower half
+    diff = np.flatnonzero((h.counts(changed) != h.counts(image)).any(axis=(1, 2)))
+    assert set(diff.tolist()) <= {12, 13}  # row 1, column 0: its h and v channels
+    assert h.output_shape(120, 160) == (24, 32, 32)
+
+
+def test_the_regions_are_the_grids_they_name():
+    image = np.random.default_rng(1).integers(0, 256, (48, 64), dtype=np.uint8)
+    for regions, (rows, cols) in {2: (1, 2), 4: (2, 2)}.items():
+        by_regions = make_hash(f"hvline:segment=4,regions={regions}")
+        by_grid = make_hash(f"hvline:segment=4,grid_rows={rows},grid_cols={cols}")
+        np.testing.assert_array_equal(by_grid.counts(image), by_regions.counts(image))
+    # the thesis specs keep their canonical strings (grid and band keys appear only when set)
+    assert make_hash("hvline:regions=4").spec == "hvline:bin=4,regions=4,segment=16"
+
+
+def test_a_grid_hash_of_the_mirror_is_its_columns_reversed():
+    """A left-right flip maps cell (i, j) onto cell (i, cols-1-j) when the cell widths and the
+    segment tile the frame exactly: the grid hash can tell left from right."""
+    image = np.random.default_rng(2).integers(0, 256, (40, 96), dtype=np.uint8)
+    h = make_hash("hvline:segment=4,grid_rows=2,grid_cols=6,band_top_pct=50")
+    original, mirrored = h.counts(image), h.counts(np.fliplr(image))
+    assert not np.array_equal(original, mirrored)
+    cells = original.reshape(2, 6, 2, *original.shape[1:])
+    np.testing.assert_array_equal(mirrored, cells[:, ::-1].reshape(original.shape))
 
 
 @settings(max_examples=40, deadline=None)
@@ -247,6 +334,9 @@ def test_bad_images_raise_errors_naming_what_was_expected(image, error, words):
         ("hline:bin=3", ValueError, ["bin", "divide 256", "bin=3"]),
         ("hline:bin=0", ValueError, ["bin", "bin=0"]),
         ("hline:regions=3", ValueError, ["regions", "(1, 2, 4)", "regions=3"]),
+        ("hline:grid_rows=2", ValueError, ["grid_rows", "grid_cols", "both"]),
+        ("hline:regions=2,grid_rows=2,grid_cols=2", ValueError, ["regions or a grid"]),
+        ("hline:band_top_pct=60,band_bottom_pct=50", ValueError, ["band_top_pct", "60"]),
         ("hexagon", ValueError, ["unknown hash", "hexagon", "hline", "random-lines"]),
         ("hline:size=3", ValueError, ["unknown key", "size", "valid keys", "segment"]),
         ("hline:segment=abc", TypeError, ["segment", "integer", "abc"]),
@@ -314,3 +404,46 @@ def test_random_features_batch_path_in_chunks_equals_single_frames(name, monkeyp
     monkeypatch.setattr(random_features, "GATHER_BYTES", 2 * pixels + 1)  # chunks of 2 frames
     singles = np.stack([h.counts(f) for f in frames])
     np.testing.assert_array_equal(h.counts_batch(frames), singles)
+
+
+@pytest.mark.parametrize("name", ["random-lines:lines=64", "random-circles:circles=32"])
+def test_random_features_keep_to_their_grid_cell_and_band(name):
+    rng = np.random.default_rng(3)
+    image = rng.integers(0, 256, (120, 160), dtype=np.uint8)
+    h = make_hash(f"{name},grid_rows=1,grid_cols=4,band_top_pct=50")
+    changed = image.copy()
+    changed[:60] = 255 - changed[:60]
+    np.testing.assert_array_equal(h.counts(changed), h.counts(image))
+    changed[60:, 120:] = 255 - changed[60:, 120:]  # the last cell only
+    diff = np.flatnonzero((h.counts(changed) != h.counts(image)).any(axis=(1, 2)))
+    assert diff.tolist() == [3]
+
+
+def test_the_challenge_form_is_each_circles_max_and_min_with_new_circles_every_frame():
+    from privnav.hashes import ChallengeCirclesHash
+
+    rng = np.random.default_rng(4)
+    frames = rng.integers(0, 256, (2, 120, 160), dtype=np.uint8)
+    h = make_hash("challenge-circles:circles=50")
+    assert isinstance(h, ChallengeCirclesHash) and h.output_shape(120, 160) == (2, 1, 50)
+    encoded = h.encode_batch(frames)  # frames 0 and 1 of this hash
+    reference = make_hash("challenge-circles:circles=50")  # its own draws, read back
+    for k, frame in enumerate(frames):
+        rows, cols, radii = reference.draw(k, 120, 160)
+        assert np.all((radii >= 15) & (radii <= 50))
+        for i in range(50):  # the plain loop: walk the outline, keep the extremes
+            values = []
+            steps = int(np.ceil(4 * np.pi * radii.max())) + 4
+            for t in range(steps):
+                angle = 2 * np.pi * t / steps
+                r = int(np.rint(rows[i] + radii[i] * np.sin(angle)))
+                c = int(np.rint(cols[i] + radii[i] * np.cos(angle)))
+                values.append(int(frame[r, c]))
+            assert (encoded[k, 0, 0, i], encoded[k, 1, 0, i]) == (max(values), min(values))
+    again = h.encode(frames[0])  # the same frame a third time: new circles, another hash
+    assert not np.array_equal(again, encoded[0])
+    assert make_hash(h.spec) == h and h.spec.startswith("challenge-circles:circles=50")
+    with pytest.raises(ValueError, match="radius_min=15 does not fit a 20x20 frame"):
+        h.encode(np.zeros((20, 20), np.uint8))
+    with pytest.raises(ValueError, match="radius_min <= radius_max"):
+        make_hash("challenge-circles:radius_min=30,radius_max=20")

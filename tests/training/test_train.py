@@ -19,7 +19,7 @@ from privnav.envs import RoomLoopConfig
 from privnav.evaluate import evaluate_policy, expert_policy
 from privnav.policies import CifarCNN, policy_kwargs
 from privnav.run_env import observation_shape
-from privnav.runs import latest_checkpoint, load_run_config
+from privnav.runs import latest_checkpoint, load_model, load_run_config
 from privnav.train import PPOConfig, RunExistsError, TrainConfig, train
 
 SMALL_ENV = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
@@ -264,3 +264,29 @@ def test_target_kl_and_initial_std_reach_sb3(tmp_path: Path):
     np.testing.assert_allclose(std, np.exp(-1.0), atol=0.01)  # 2 updates barely move it
     with pytest.raises(ConfigError, match="target_kl"):
         from_mapping(PPOConfig, {"target_kl": 0})
+
+
+@pytest.mark.parametrize(
+    ("spec", "shape"),
+    [
+        ("hvline:segment=8,regions=4,bin=64", (8, 4, 4)),  # more channels than its side
+        ("hvline:segment=8,bin=16,grid_rows=2,grid_cols=6,band_top_pct=50", (24, 16, 16)),
+    ],
+)
+def test_many_channel_hashes_reach_the_network_channel_first(tmp_path: Path, spec, shape):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("error", message=".*channels-last.*")
+        run = train(tiny_config(hash=spec, features="cifar"), tmp_path / "run")
+    model = load_model(run)
+    assert model.observation_space.shape == shape
+    first_conv = model.policy.features_extractor.cnn[0]
+    assert first_conv.in_channels == shape[0]
+    # the network sees the observation as it is: channel c of the input is channel c of the hash
+    obs = np.zeros((1, *shape), np.uint8)
+    obs[0, shape[0] - 1] = 255  # only the last channel lit
+    with torch.no_grad():
+        tensor, _ = model.policy.obs_to_tensor(obs)
+    assert tensor.shape == (1, *shape) and float(tensor[0, -1].min()) == 255.0
+    assert float(tensor[0, :-1].max()) == 0.0

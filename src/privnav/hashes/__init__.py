@@ -19,7 +19,8 @@ from typing import Any
 
 from privnav.config import from_mapping
 from privnav.hashes.base import ImageHash, RawImage, rgb_to_grey, to_grey, to_grey_batch
-from privnav.hashes.histogram import HistogramHash, TiledHash, region_slices
+from privnav.hashes.challenge import ChallengeCirclesHash
+from privnav.hashes.histogram import HistogramHash, TiledHash, grid_slices, region_slices
 from privnav.hashes.random_features import RandomCirclesHash, RandomLinesHash
 from privnav.hashes.symmetry import mirror_identical_fraction
 from privnav.hashes.tiled import HLineHash, HVLineHash, PatchHash, VLineHash
@@ -27,6 +28,7 @@ from privnav.hashes.tiled import HLineHash, HVLineHash, PatchHash, VLineHash
 __all__ = [
     "HASHES",
     "THESIS_HASHES",
+    "ChallengeCirclesHash",
     "HLineHash",
     "HVLineHash",
     "HistogramHash",
@@ -37,6 +39,7 @@ __all__ = [
     "RawImage",
     "TiledHash",
     "VLineHash",
+    "grid_slices",
     "make_hash",
     "mirror_identical_fraction",
     "region_slices",
@@ -55,6 +58,7 @@ HASHES: dict[str, type[ImageHash]] = {
         HVLineHash,
         RandomLinesHash,
         RandomCirclesHash,
+        ChallengeCirclesHash,
     )
 }
 """Every hash by spec name; ``none`` is the raw grey image (the non-private baseline)."""

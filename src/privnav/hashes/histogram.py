@@ -42,22 +42,46 @@ def automatic_gain(greys: NDArray[np.uint8], target: float = AGC_MEDIAN) -> NDAr
     return out
 
 
+REGION_GRIDS = {1: (1, 1), 2: (1, 2), 4: (2, 2)}
+"""``regions`` as the (rows, cols) grid it is: halves side by side, or quadrants."""
+
+
+def grid_slices(
+    height: int,
+    width: int,
+    rows: int,
+    cols: int,
+    band_top_pct: int = 0,
+    band_bottom_pct: int = 100,
+) -> list[tuple[slice, slice]]:
+    """Row and column slices of the cells of a ``rows × cols`` grid, row-major (left to right,
+    then top to bottom), laid over the band of image rows ``[H·top/100, H·bottom/100)``.
+
+    Cell edges fall at ``start + (i · size) // n``, so a 1×2 grid splits at ``W//2`` and a 2×2
+    grid at ``H//2`` and ``W//2``, as ``regions`` 2 and 4 do.
+
+    >>> grid_slices(120, 160, 1, 3, band_top_pct=50)
+    [(slice(60, 120, None), slice(0, 53, None)), (slice(60, 120, None), slice(53, 106, None)), (slice(60, 120, None), slice(106, 160, None))]
+    """
+    top, bottom = height * band_top_pct // 100, height * band_bottom_pct // 100
+    row_edges = [top + (i * (bottom - top)) // rows for i in range(rows + 1)]
+    col_edges = [(j * width) // cols for j in range(cols + 1)]
+    return [
+        (slice(row_edges[i], row_edges[i + 1]), slice(col_edges[j], col_edges[j + 1]))
+        for i in range(rows)
+        for j in range(cols)
+    ]
+
+
 def region_slices(height: int, width: int, regions: int) -> list[tuple[slice, slice]]:
     """Row and column slices of each region, in channel order.
 
     ``regions=2``: left ``[:, :W//2]`` then right ``[:, W//2:]``; ``regions=4``: top-left,
     top-right, bottom-left, bottom-right, split at ``H//2`` and ``W//2``.
     """
-    all_rows, all_cols = slice(0, height), slice(0, width)
-    top, bottom = slice(0, height // 2), slice(height // 2, height)
-    left, right = slice(0, width // 2), slice(width // 2, width)
-    if regions == 1:
-        return [(all_rows, all_cols)]
-    if regions == 2:
-        return [(all_rows, left), (all_rows, right)]
-    if regions == 4:
-        return [(top, left), (top, right), (bottom, left), (bottom, right)]
-    raise ValueError(f"regions must be one of {REGION_CHOICES}; got {regions!r}")
+    if regions not in REGION_GRIDS:
+        raise ValueError(f"regions must be one of {REGION_CHOICES}; got {regions!r}")
+    return grid_slices(height, width, *REGION_GRIDS[regions])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,17 +92,32 @@ class HistogramHash(ImageHash):
     and maximum intensity, bins both (``value // bin``) and adds one to
     ``counts[c, min // bin, max // bin]``; ``L = 256 // bin``. Where a feature was is lost.
 
+    The analogue sensor holds one bank of ``L × L`` counters per channel (``C · L²`` counters,
+    read out once a frame) and a comparator pair per feature; what it destroys is where in its
+    region a feature was: the histogram of a region is the same for any permutation of that
+    region's features.
+
     Args:
         bin: bin size in intensity levels; must divide 256 (1, 2, 4, ..., 256).
         regions: 1 (whole frame), 2 (left/right halves) or 4 (quadrants); one channel per region
             (and per direction, for the multi-channel line hash).
         agc: 1 puts an automatic gain control ahead of the extrema (:func:`automatic_gain`);
             0 (the default, and the thesis's camera) measures the intensities as they are.
+        grid_rows, grid_cols: a region grid of any ``rows × cols`` cells instead of
+            ``regions`` (which must then stay 1); one channel per cell (and direction), cells
+            row-major. 0 and 0: the grid ``regions`` names.
+        band_top_pct, band_bottom_pct: the band of image rows the features (and the grid) cover,
+            in percent of the height from the top (``band_top_pct=50``: the lower half, the
+            floor ahead of the car); rows outside it reach no counter.
     """
 
     bin: int = 4
     regions: int = 1
     agc: int = dataclasses.field(default=0, metadata={"spec_omit_default": True})
+    grid_rows: int = dataclasses.field(default=0, metadata={"spec_omit_default": True})
+    grid_cols: int = dataclasses.field(default=0, metadata={"spec_omit_default": True})
+    band_top_pct: int = dataclasses.field(default=0, metadata={"spec_omit_default": True})
+    band_bottom_pct: int = dataclasses.field(default=100, metadata={"spec_omit_default": True})
     _feature_counts: dict[tuple[int, int], list[int]] = dataclasses.field(
         default_factory=dict, init=False, repr=False, compare=False
     )
@@ -100,6 +139,40 @@ class HistogramHash(ImageHash):
             raise ValueError(
                 f"{component}: regions must be one of {REGION_CHOICES}; got regions={self.regions}"
             )
+        if (self.grid_rows, self.grid_cols) != (0, 0):
+            if self.grid_rows < 1 or self.grid_cols < 1:
+                raise ValueError(
+                    f"{component}: grid_rows and grid_cols must both be >= 1 (or both 0: the grid "
+                    f"of regions); got grid_rows={self.grid_rows}, grid_cols={self.grid_cols}"
+                )
+            if self.regions != 1:
+                raise ValueError(
+                    f"{component}: give regions or a grid, not both; got regions={self.regions}, "
+                    f"grid_rows={self.grid_rows}, grid_cols={self.grid_cols}"
+                )
+        if not 0 <= self.band_top_pct < self.band_bottom_pct <= 100:
+            raise ValueError(
+                f"{component}: the band must satisfy 0 <= band_top_pct < band_bottom_pct <= 100; "
+                f"got band_top_pct={self.band_top_pct}, band_bottom_pct={self.band_bottom_pct}"
+            )
+
+    @property
+    def grid(self) -> tuple[int, int]:
+        """``(rows, cols)`` of the region grid: the explicit grid, or the one ``regions`` names."""
+        if (self.grid_rows, self.grid_cols) != (0, 0):
+            return self.grid_rows, self.grid_cols
+        return REGION_GRIDS[self.regions]
+
+    @property
+    def n_regions(self) -> int:
+        """Cells of the region grid (``regions`` for the thesis hashes)."""
+        rows, cols = self.grid
+        return rows * cols
+
+    def region_slices(self, height: int, width: int) -> list[tuple[slice, slice]]:
+        """Row and column slices of each region (grid cell) of a ``height × width`` frame, in
+        channel order; empty cells are refused by the subclass's feature check."""
+        return grid_slices(height, width, *self.grid, self.band_top_pct, self.band_bottom_pct)
 
     @property
     def levels(self) -> int:
@@ -232,7 +305,7 @@ class TiledHash(HistogramHash):
         component = type(self).__name__
         if self.segment < 1:
             raise ValueError(f"{component}: segment must be >= 1 pixel; got segment={self.segment}")
-        slices = region_slices(height, width, self.regions)
+        slices = self.region_slices(height, width)
         region_h = min(r.stop - r.start for r, _ in slices)
         region_w = min(c.stop - c.start for _, c in slices)
         if region_h == 0 or region_w == 0:
@@ -254,7 +327,7 @@ class TiledHash(HistogramHash):
         self._check_fits(height, width)
         k = self.segment
         counts = []
-        for rows, cols in region_slices(height, width, self.regions):
+        for rows, cols in self.region_slices(height, width):
             region_h, region_w = rows.stop - rows.start, cols.stop - cols.start
             for direction in self.directions:
                 if direction == "h":
@@ -274,7 +347,7 @@ class TiledHash(HistogramHash):
         """
         batch, height, width = greys.shape
         k = self.segment
-        slices = region_slices(height, width, self.regions)
+        slices = self.region_slices(height, width)
         row_parts = list(dict.fromkeys((r.start, r.stop) for r, _ in slices))
         col_parts = list(dict.fromkeys((c.start, c.stop) for _, c in slices))
         rows_used, row_segments = _usable(row_parts, k)

@@ -13,7 +13,7 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import NDArray
 
-from privnav.hashes.histogram import Extrema, HistogramHash, region_slices
+from privnav.hashes.histogram import Extrema, HistogramHash
 
 Pixels = NDArray[np.int64]
 """Flat pixel indices ``row * W + col`` of one feature, without repeats."""
@@ -53,12 +53,12 @@ class RandomFeatureHash(HistogramHash):
         component = type(self).__name__
         features: list[Pixels] = []
         per_channel = []
-        for index, (rows, cols) in enumerate(region_slices(height, width, self.regions)):
+        for index, (rows, cols) in enumerate(self.region_slices(height, width)):
             region_h, region_w = rows.stop - rows.start, cols.stop - cols.start
             if min(region_h, region_w) < self._min_region_side():
                 raise ValueError(
                     f"{component}: a region of {region_h}x{region_w} pixels (frame "
-                    f"{height}x{width}, regions={self.regions}) is too small; need at least "
+                    f"{height}x{width}, {self.n_regions} regions) is too small; need at least "
                     f"{self._min_region_side()} pixels a side"
                 )
             rng = np.random.default_rng([self.seed, index, height, width])

@@ -14,7 +14,15 @@ from numpy.typing import NDArray
 from torch import nn
 
 from privnav.hashes import HistogramHash, make_hash
-from privnav.privacy.networks import Inverter, RegionInverter, Standardiser, batches, fit, mean_loss
+from privnav.privacy.networks import (
+    Inverter,
+    RegionInverter,
+    Standardiser,
+    batches,
+    fit,
+    mean_loss,
+    target_cells,
+)
 from privnav.privacy.protocol import (
     CONTROLS,
     TARGET_SHAPE,
@@ -41,9 +49,11 @@ def train_inverter(
     y_val: NDArray[np.uint8],
     seed: int,
     config: AttackConfig,
-    regions: int = 1,
+    cells: list[tuple[slice, slice]] | None = None,
 ) -> Callable[[NDArray[np.uint8]], NDArray[np.uint8]]:
-    """Train an inversion decoder (region-aware when ``regions`` > 1); returns hash → 32×40 uint8.
+    """Train an inversion decoder; returns hash → 32×40 uint8. With ``cells`` (the hash's
+    regions as slices of the target, :func:`~privnav.privacy.networks.target_cells`) it is the
+    region-aware decoder.
 
     Raises:
         AttackDidNotTrain: its training MSE does not beat the mean image's.
@@ -54,9 +64,7 @@ def train_inverter(
     mean = target.mean(dim=0)
     channels, size = x.shape[1], min(x.shape[2:])
     model: nn.Module = (
-        RegionInverter(channels, size, regions, mean)
-        if regions > 1
-        else Inverter(channels, size, mean)
+        RegionInverter(channels, size, cells, mean) if cells else Inverter(channels, size, mean)
     )
     xt = scale(x)
     model = fit(
@@ -72,7 +80,7 @@ def train_inverter(
     )
     baseline = float(nn.functional.mse_loss(mean.expand_as(target), target))
     gate(
-        "region decoder" if regions > 1 else "CNN decoder",
+        "region decoder" if cells else "CNN decoder",
         mean_loss(model, nn.functional.mse_loss, xt, target),
         baseline,
         config.gate_margin,
@@ -148,7 +156,11 @@ def image_attacks(
     config: AttackConfig,
 ) -> tuple[dict[str, Any], NDArray[np.uint8] | None]:
     h = make_hash(spec) if spec not in CONTROLS else None
-    regions = h.regions if isinstance(h, HistogramHash) else 1
+    cells = (
+        target_cells(h.grid, (h.band_top_pct, h.band_bottom_pct))
+        if isinstance(h, HistogramHash) and h.n_regions > 1
+        else None
+    )
     makers: dict[str, Callable[[int], Callable[[NDArray[np.uint8]], NDArray[np.uint8]]]] = {
         "cnn": lambda seed: train_inverter(
             x["train"], y["train"], x["val"], y["val"], seed, config
@@ -160,9 +172,9 @@ def image_attacks(
             x["train"], y["train"], x["val"], y["val"], config.gate_margin
         ),
     }
-    if regions > 1:
+    if cells:
         makers["region"] = lambda seed: train_inverter(
-            x["train"], y["train"], x["val"], y["val"], seed, config, regions=regions
+            x["train"], y["train"], x["val"], y["val"], seed, config, cells=cells
         )
     attacks: dict[str, Any] = {}
     recon: dict[str, NDArray[np.uint8]] = {}

@@ -12,6 +12,7 @@ import torch
 from numpy.typing import NDArray
 from torch import nn
 
+from privnav.hashes.histogram import grid_slices
 from privnav.privacy.protocol import TARGET_SHAPE, AttackConfig
 
 ModuleT = TypeVar("ModuleT", bound=nn.Module)
@@ -95,43 +96,59 @@ class Inverter(nn.Module):
 class RegionInverter(nn.Module):
     """A decoder that knows the hash's regions: each region's channels rebuild that region only.
 
-    ``regions=2`` hashes split the frame into left and right halves, ``regions=4`` into
-    quadrants (channels region-major); one shared encoder reads each region's channels, and a
-    per-region linear decoder writes that region's patch of the 32×40 target.
+    ``cells`` are the regions (grid cells) in channel order, as slices of the 32×40 target
+    (:func:`target_cells`): ``regions=2`` halves, ``regions=4`` quadrants, or any grid over a
+    band of rows. One shared encoder reads each region's channels, and a per-region linear
+    decoder writes that region's patch; target pixels outside every cell (rows outside a band)
+    stay the mean image's.
     """
 
     mean_image: torch.Tensor
 
-    def __init__(self, channels: int, size: int, regions: int, mean_image: torch.Tensor) -> None:
+    def __init__(
+        self,
+        channels: int,
+        size: int,
+        cells: list[tuple[slice, slice]],
+        mean_image: torch.Tensor,
+    ) -> None:
         super().__init__()
-        if regions not in (2, 4) or channels % regions:
+        n = len(cells)
+        if n < 2 or channels % n:
             raise ValueError(
-                f"RegionInverter: regions must be 2 or 4 and divide channels; got {regions}, {channels}"
+                f"RegionInverter: needs >= 2 regions that divide the channels; got {n} regions "
+                f"for {channels} channels"
             )
-        self.regions = regions
+        if any(r.stop <= r.start or c.stop <= c.start for r, c in cells):
+            raise ValueError(f"RegionInverter: a region has no target pixels; cells {cells}")
+        self.cells = cells
         self.register_buffer("mean_image", mean_image.reshape(1, 1, *TARGET_SHAPE))
-        height, width = TARGET_SHAPE
-        self.patch = (height, width // 2) if regions == 2 else (height // 2, width // 2)
-        self.encoder = Encoder(channels // regions, size)
+        self.encoder = Encoder(channels // n, size)
         self.decoders = nn.ModuleList(
             nn.Sequential(
-                nn.Linear(256, 256), nn.ReLU(), nn.Linear(256, self.patch[0] * self.patch[1])
+                nn.Linear(256, 256),
+                nn.ReLU(),
+                nn.Linear(256, (r.stop - r.start) * (c.stop - c.start)),
             )
-            for _ in range(regions)
+            for r, c in cells
         )
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         b, c, h, w = x.shape
-        per = self.encoder(x.view(b * self.regions, c // self.regions, h, w)).view(
-            b, self.regions, -1
-        )
-        patches = [dec(per[:, i]).view(b, 1, *self.patch) for i, dec in enumerate(self.decoders)]
-        if self.regions == 2:
-            residual = torch.cat(patches, dim=3)
-        else:
-            residual = torch.cat([torch.cat(patches[:2], 3), torch.cat(patches[2:], 3)], 2)
-        out: torch.Tensor = self.mean_image + residual
+        n = len(self.cells)
+        per = self.encoder(x.reshape(b * n, c // n, h, w)).view(b, n, -1)
+        out = self.mean_image.expand(b, 1, *TARGET_SHAPE).clone()
+        for i, ((rows, cols), decode) in enumerate(zip(self.cells, self.decoders, strict=True)):
+            patch = decode(per[:, i]).view(b, 1, rows.stop - rows.start, cols.stop - cols.start)
+            out[:, :, rows, cols] = out[:, :, rows, cols] + patch
         return out
+
+
+def target_cells(
+    grid: tuple[int, int], band_pct: tuple[int, int] = (0, 100)
+) -> list[tuple[slice, slice]]:
+    """A hash's region grid (and row band) as slices of the 32×40 target, in channel order."""
+    return grid_slices(*TARGET_SHAPE, *grid, *band_pct)
 
 
 class Classifier(nn.Module):
