@@ -196,8 +196,15 @@ class HistogramHash(ImageHash):
         """Uncached :meth:`channel_feature_counts`; validates that the features fit."""
 
     @abstractmethod
+    def feature_extrema(self, greys: NDArray[np.uint8]) -> tuple[Extrema, NDArray[np.intp]]:
+        """The (min, max) of every feature of a grey batch ``(B, H, W)``, each ``(B, N)``, and
+        the channel of each feature ``(N,)`` (features in any order: a histogram has none)."""
+
     def channel_extrema(self, greys: NDArray[np.uint8]) -> list[Extrema]:
         """Per channel, the (min, max) of every feature of a grey batch ``(B, H, W)``."""
+        (mn, mx), channel = self.feature_extrema(np.ascontiguousarray(greys))
+        n_channels = len(self.channel_feature_counts(*greys.shape[1:]))
+        return [(mn[:, channel == c], mx[:, channel == c]) for c in range(n_channels)]
 
     # -- the shared histogram ----------------------------------------------------------------
     def output_shape(self, height: int, width: int) -> tuple[int, int, int]:
@@ -222,23 +229,17 @@ class HistogramHash(ImageHash):
         self.channel_feature_counts(height, width)  # validates the shape with a clear message
         if self.agc:
             greys = automatic_gain(greys)
-        extrema = self.channel_extrema(np.ascontiguousarray(greys))
-        channels, levels = len(extrema), self.levels
+        (mn, mx), channel = self.feature_extrema(np.ascontiguousarray(greys))
+        channels, levels = len(self.channel_feature_counts(height, width)), self.levels
         cells = levels * levels
-        n_total = sum(mn.shape[1] for mn, _ in extrema)
-        index_dtype = np.intp  # bincount works in intp: building it directly saves a cast
-        index = np.empty((batch, n_total), dtype=index_dtype)
         shift = self.bin.bit_length() - 1  # bin is a power of two: value // bin == value >> shift
-        start = 0
-        for channel, (mn, mx) in enumerate(extrema):
-            part = index[:, start : start + mn.shape[1]]
-            # computed in intp: under numpy < 2's value-based casting uint8 * levels stays uint8
-            # and wraps (the donkeycar environment runs numpy 1.26)
-            np.multiply(mn >> shift, levels, out=part, dtype=index_dtype)
-            part += mx >> shift
-            part += channel * cells
-            start += mn.shape[1]
-        index += (np.arange(batch, dtype=index_dtype) * (channels * cells))[:, None]
+        # one pass over every feature, whatever the number of channels: bincount works in intp,
+        # and computing in intp from the start also keeps numpy < 2's value-based casting from
+        # doing uint8 * levels in uint8, where it wraps (the donkeycar environment runs 1.26)
+        index = np.multiply(mn >> shift, levels, dtype=np.intp)
+        index += mx >> shift
+        index += channel * cells
+        index += (np.arange(batch, dtype=np.intp) * (channels * cells))[:, None]
         counts = np.bincount(index.ravel(), minlength=batch * channels * cells)
         return counts.reshape(batch, channels, levels, levels)
 
@@ -297,6 +298,9 @@ class TiledHash(HistogramHash):
     """
 
     segment: int = 16
+    _tilings: dict[tuple[int, int], _Tiling] = dataclasses.field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
     directions: ClassVar[tuple[str, ...]]
     """Feature kinds per region, in channel order: "h" (k×1 along rows), "v" (along columns) or
     "patch" (k×k)."""
@@ -338,58 +342,87 @@ class TiledHash(HistogramHash):
                     counts.append((region_h // k) * (region_w // k))
         return counts
 
-    def channel_extrema(self, greys: NDArray[np.uint8]) -> list[Extrema]:
-        """One pass over the frame per direction, whatever the number of regions.
-
-        The usable rows (columns) of each region side by side, features reduced over them at
-        once, then each region's channel cut out of the result: 2-3x fewer numpy calls than
-        reducing each region on its own, the same features.
-        """
-        batch, height, width = greys.shape
+    def _tiling(self, height: int, width: int) -> _Tiling:
+        """Which rows and columns each direction reduces, and the channel of every reduced
+        position (cached per frame size)."""
+        key = (height, width)
+        if key in self._tilings:
+            return self._tilings[key]
         k = self.segment
         slices = self.region_slices(height, width)
         row_parts = list(dict.fromkeys((r.start, r.stop) for r, _ in slices))
         col_parts = list(dict.fromkeys((c.start, c.stop) for _, c in slices))
         rows_used, row_segments = _usable(row_parts, k)
         cols_used, col_segments = _usable(col_parts, k)
-        reduced: dict[str, tuple[NDArray[np.uint8], NDArray[np.uint8]]] = {}
-        for direction in self.directions:
-            if direction == "h":  # (B, H, segments along the used columns)
-                runs = _rows_leading(_take(greys, cols_used, axis=2), k)
-                reduced["h"] = (np.minimum.reduce(runs, axis=0), np.maximum.reduce(runs, axis=0))
-            elif direction == "v":  # (B, segments along the used rows, W)
-                used = _take(greys, rows_used, axis=1)
-                reduced["v"] = (
-                    _reduce_cols(used, k, np.minimum),
-                    _reduce_cols(used, k, np.maximum),
-                )
-            else:  # k×k blocks: vertical runs first, then horizontal runs of those
-                used = _take(greys, rows_used, axis=1)
-                low = _take(_reduce_cols(used, k, np.minimum), cols_used, axis=2)
-                high = _take(_reduce_cols(used, k, np.maximum), cols_used, axis=2)
-                reduced["patch"] = (
-                    np.minimum.reduce(_rows_leading(low, k), axis=0),
-                    np.maximum.reduce(_rows_leading(high, k), axis=0),
-                )
-        extrema = []
-        for rows, cols in slices:
+        band = np.arange(row_parts[0][0], row_parts[-1][1], dtype=np.intp)
+        n_dirs = len(self.directions)
+        shapes = {
+            "h": (len(band), len(cols_used) // k),
+            "v": (len(rows_used) // k, width),
+            "patch": (len(rows_used) // k, len(cols_used) // k),
+        }
+        channels = {d: np.empty(shapes[d], np.intp) for d in self.directions}
+        for cell, (rows, cols) in enumerate(slices):
             i = row_parts.index((rows.start, rows.stop))
             j = col_parts.index((cols.start, cols.stop))
-            for direction in self.directions:
-                mn, mx = reduced[direction]
-                if direction == "h":
-                    cut: tuple[slice, slice] = (rows, col_segments[j])
-                elif direction == "v":
-                    cut = (row_segments[i], cols)
-                else:
-                    cut = (row_segments[i], col_segments[j])
-                extrema.append(
-                    (
-                        mn[:, cut[0], cut[1]].reshape(batch, -1),
-                        mx[:, cut[0], cut[1]].reshape(batch, -1),
-                    )
-                )
-        return extrema
+            local_rows = slice(rows.start - band[0], rows.stop - band[0])
+            cuts = {
+                "h": (local_rows, col_segments[j]),
+                "v": (row_segments[i], cols),
+                "patch": (row_segments[i], col_segments[j]),
+            }
+            for d_index, direction in enumerate(self.directions):
+                channels[direction][cuts[direction]] = cell * n_dirs + d_index
+        tiling = _Tiling(
+            band=band,
+            rows_used=rows_used,
+            cols_used=cols_used,
+            channel=np.concatenate([channels[d].ravel() for d in self.directions]),
+        )
+        self._tilings[key] = tiling
+        return tiling
+
+    def feature_extrema(self, greys: NDArray[np.uint8]) -> tuple[Extrema, NDArray[np.intp]]:
+        """One pass over the frame per direction, whatever the number of regions.
+
+        The usable rows (columns) of every region side by side, features reduced over them at
+        once; each reduced position's channel comes from a map made once per frame size, so the
+        histogram is one vectorised pass however many cells the grid has.
+        """
+        batch, height, width = greys.shape
+        k = self.segment
+        tiling = self._tiling(height, width)
+        lows, highs = [], []
+        for direction in self.directions:
+            if direction == "h":  # (B, band rows, segments along the used columns)
+                band = _take(greys, tiling.band, axis=1)
+                runs = _rows_leading(_take(band, tiling.cols_used, axis=2), k)
+                mn, mx = np.minimum.reduce(runs, axis=0), np.maximum.reduce(runs, axis=0)
+            elif direction == "v":  # (B, segments along the used rows, W)
+                used = _take(greys, tiling.rows_used, axis=1)
+                mn, mx = _reduce_cols(used, k, np.minimum), _reduce_cols(used, k, np.maximum)
+            else:  # k×k blocks: vertical runs first, then horizontal runs of those
+                used = _take(greys, tiling.rows_used, axis=1)
+                low = _take(_reduce_cols(used, k, np.minimum), tiling.cols_used, axis=2)
+                high = _take(_reduce_cols(used, k, np.maximum), tiling.cols_used, axis=2)
+                mn = np.minimum.reduce(_rows_leading(low, k), axis=0)
+                mx = np.maximum.reduce(_rows_leading(high, k), axis=0)
+            lows.append(mn.reshape(batch, -1))
+            highs.append(mx.reshape(batch, -1))
+        if len(lows) == 1:
+            return (lows[0], highs[0]), tiling.channel
+        return (np.concatenate(lows, axis=1), np.concatenate(highs, axis=1)), tiling.channel
+
+
+@dataclasses.dataclass(frozen=True)
+class _Tiling:
+    """A tiled hash's layout for one frame size: the band's rows, the rows and columns whole
+    segments cover (side by side over the regions), and each reduced position's channel."""
+
+    band: NDArray[np.intp]
+    rows_used: NDArray[np.intp]
+    cols_used: NDArray[np.intp]
+    channel: NDArray[np.intp]
 
 
 def _usable(parts: list[tuple[int, int]], k: int) -> tuple[NDArray[np.intp], list[slice]]:

@@ -26,6 +26,7 @@ class _Layout:
     pixels: NDArray[np.intp]  # all features' flat indices, concatenated
     starts: NDArray[np.intp]  # where each feature begins in ``pixels``
     per_channel: list[int]  # features per channel, in channel order
+    channel: NDArray[np.intp]  # the channel of each feature
 
 
 GATHER_BYTES = 1 << 20
@@ -72,6 +73,7 @@ class RandomFeatureHash(HistogramHash):
             pixels=np.concatenate(features).astype(np.intp),
             starts=np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp),
             per_channel=per_channel,
+            channel=np.repeat(np.arange(len(per_channel), dtype=np.intp), per_channel),
         )
         self._layouts[(height, width)] = layout
         return layout
@@ -90,7 +92,7 @@ class RandomFeatureHash(HistogramHash):
             start += n
         return out
 
-    def channel_extrema(self, greys: NDArray[np.uint8]) -> list[Extrema]:
+    def feature_extrema(self, greys: NDArray[np.uint8]) -> tuple[Extrema, NDArray[np.intp]]:
         batch, height, width = greys.shape
         layout = self._layout(height, width)
         flat = greys.reshape(batch, height * width)
@@ -103,11 +105,7 @@ class RandomFeatureHash(HistogramHash):
             gathered = flat[i : i + chunk, layout.pixels]
             mn[i : i + chunk] = np.minimum.reduceat(gathered, layout.starts, axis=1)
             mx[i : i + chunk] = np.maximum.reduceat(gathered, layout.starts, axis=1)
-        extrema, start = [], 0
-        for n in layout.per_channel:
-            extrema.append((mn[:, start : start + n], mx[:, start : start + n]))
-            start += n
-        return extrema
+        return (mn, mx), layout.channel
 
 
 def _raster(rows: NDArray[np.float64], cols: NDArray[np.float64], width: int) -> Pixels:
