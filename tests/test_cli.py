@@ -106,10 +106,11 @@ def test_every_command_module_adds_its_commands_and_each_has_help():
         "report",
         "experiment",
         "demo",
+        "design",
         "privacy",
         "waypoints",
         "export",
     }
-    assert len(GROUPS) == 7
+    assert len(GROUPS) == 8
     for name, sub in choices.items():
         assert sub.format_help().startswith("usage: privnav " + name), name

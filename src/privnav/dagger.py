@@ -34,9 +34,21 @@ if TYPE_CHECKING:
 
 logger = logging.getLogger(__name__)
 
-DAGGER_FIELDS = ("round", "timestep", "beta", "samples", "loss", "collect_s", "update_s")
+DAGGER_FIELDS = (
+    "round",
+    "timestep",
+    "beta",
+    "samples",
+    "loss",
+    "train_rooms_loss",
+    "val_rooms_loss",
+    "collect_s",
+    "update_s",
+)
 """Columns of ``dagger.csv``: one row per round (loss: mean squared error of its last updates;
-seconds spent driving and labelling, and in the supervised updates)."""
+the policy's error on the expert's own states in training rooms and in validation rooms, never
+trained on (empty when ``probe_steps`` is 0); seconds spent driving and labelling, and in the
+supervised updates)."""
 
 
 def _expert(env: gym.Env[Any, Any], config: TrainConfig) -> Any:
@@ -97,6 +109,74 @@ def _student_actions(model: PPO, obs: NDArray[np.uint8]) -> NDArray[np.float32]:
     return np.clip(mean.cpu().numpy(), low, high).astype(np.float32)
 
 
+def expert_states(
+    config: TrainConfig, split: str, n_rooms: int, steps: int, seed: int
+) -> tuple[NDArray[np.uint8], NDArray[np.float32]]:
+    """``steps`` states the expert drives, an equal share in each of the first ``n_rooms`` rooms
+    of ``split`` (from random starts), with its labels: what the student should do there.
+
+    ``split="train"`` with ``config.rooms == 0`` drives the run's own room.
+    """
+    import gymnasium as gym
+
+    from privnav.config import to_mapping
+    from privnav.envs import RANDOM_ROOMS_ID, ROOM_LOOP_ID
+    from privnav.sim.rooms import room_ids
+
+    rooms: list[int | None]
+    if split == "train" and not config.rooms:
+        env = gym.make(ROOM_LOOP_ID, hash=config.hash, **to_mapping(config.env))
+        rooms = [None]
+    else:
+        n = min(n_rooms, config.rooms) if split == "train" else n_rooms
+        env = gym.make(
+            RANDOM_ROOMS_ID,
+            hash=config.hash,
+            rooms=split,
+            n_rooms=n,
+            cache_size=n,
+            **to_mapping(config.env),
+        )
+        rooms = list(room_ids(split, n))  # type: ignore[arg-type]
+    obs_list: list[NDArray[np.uint8]] = []
+    labels: list[NDArray[np.float32]] = []
+    per_room = math.ceil(steps / len(rooms))
+    try:
+        for index, room in enumerate(rooms):
+            options = {} if room is None else {"room": room}
+            obs, info = env.reset(seed=seed + index, options=options)
+            expert = _expert(env, config)
+            for _ in range(min(per_room, steps - len(obs_list))):
+                label = expert.act(info["pos"], info["yaw"])
+                obs_list.append(obs)
+                labels.append(label)
+                obs, _, terminated, truncated, info = env.step(label)
+                if terminated or truncated:
+                    obs, info = env.reset(options=options)
+                    expert = _expert(env, config)
+    finally:
+        env.close()
+    return np.stack(obs_list), np.asarray(labels, np.float32)
+
+
+def probe_loss(policy: Any, probe: tuple[NDArray[np.uint8], NDArray[np.float32]]) -> float:
+    import torch
+
+    obs, labels = probe
+    with torch.no_grad():
+        losses = [
+            float(
+                torch.nn.functional.mse_loss(
+                    _action_mean(policy, torch.as_tensor(obs[i : i + 512])),
+                    torch.as_tensor(labels[i : i + 512]),
+                    reduction="sum",
+                )
+            )
+            for i in range(0, len(obs), 512)
+        ]
+    return sum(losses) / (2 * len(obs))  # mean over both action dimensions, as the loss
+
+
 def train_dagger(
     config: TrainConfig,
     run_dir: Path,
@@ -138,6 +218,12 @@ def train_dagger(
         observations.append(obs)
         infos.append(info)
         experts.append(_expert(env, config))
+    probes = {}
+    if dagger.probe_steps:
+        for split in ("train", "val"):  # seeds of their own: the training envs' are untouched
+            probes[split] = expert_states(
+                config, split, dagger.probe_rooms, dagger.probe_steps, seed=10_000 + config.seed
+            )
     step = done_before
     model.num_timesteps = step
     next_validation = (step // config.val_every + 1) * config.val_every
@@ -194,6 +280,10 @@ def train_dagger(
         callback.flush()
         save_model(model, checkpoint_path(run_dir, step))
         loss_now = float(np.mean(losses[-10:])) if losses else float("nan")
+        probe_losses = {
+            f"{'train' if split == 'train' else 'val'}_rooms_loss": round(probe_loss(policy, p), 6)
+            for split, p in probes.items()
+        }
         append_rows(
             run_dir / "dagger.csv",
             DAGGER_FIELDS,
@@ -204,17 +294,20 @@ def train_dagger(
                     "beta": round(beta, 4),
                     "samples": data.size,
                     "loss": round(loss_now, 6),
+                    "train_rooms_loss": probe_losses.get("train_rooms_loss", ""),
+                    "val_rooms_loss": probe_losses.get("val_rooms_loss", ""),
                     **timing,
                 }
             ],
         )
         logger.info(
-            "DAgger round %d: %d steps, beta %.3f, %d samples, loss %.5f",
+            "DAgger round %d: %d steps, beta %.3f, %d samples, loss %.5f%s",
             round_index,
             step,
             beta,
             data.size,
             loss_now,
+            "".join(f", {k} {v:.5f}" for k, v in probe_losses.items()),
         )
         callback.on_rollout_end()
         round_index += 1
@@ -230,4 +323,11 @@ def remove_dataset(run_dir: Path) -> None:
     shutil.rmtree(run_dir / "dagger", ignore_errors=True)
 
 
-__all__ = ["DAGGER_FIELDS", "Dataset", "remove_dataset", "train_dagger"]
+__all__ = [
+    "DAGGER_FIELDS",
+    "Dataset",
+    "expert_states",
+    "probe_loss",
+    "remove_dataset",
+    "train_dagger",
+]

@@ -4,6 +4,10 @@
 * ``cifar``: the thesis's network, the PyTorch CIFAR-10 tutorial CNN (conv 5×5 ×6, pool, conv
   5×5 ×16, pool, fc 120, fc 84), adapted to any channel count and any size down to 4×4: inputs
   under 16 pixels a side get "same" padding, so 16×16 hashes (bin 16) and smaller still fit.
+* ``hist``: a network for (min, max) histograms and small grids of them: 3×3 kernels (a cell's
+  neighbours are the next bins, not the next pixels), stride 2 from 32 bins up, many channels
+  read together in the first layer, and an adaptive max-pool to 4×4 that keeps where in the
+  histogram the mass is for any side from 4 to 64.
 """
 
 from __future__ import annotations
@@ -51,9 +55,44 @@ class CifarCNN(BaseFeaturesExtractor):
         return self.head(self.cnn(observations))
 
 
+class HistogramCNN(BaseFeaturesExtractor):
+    """A feature extractor for histogram hashes, any side from 4 to 64 bins (256 features).
+
+    conv 3×3 ×32 (stride 2 when the side is >= 32), conv 3×3 ×64 stride 2, conv 3×3 ×64,
+    adaptive max-pool 4×4, fc 256. Measured against NatureCNN's 8×8 stride-4 first layer, which
+    blurs a 64-bin histogram into 15 cells at once.
+
+    Args:
+        observation_space: a channel-first ``Box`` ``(C, L, L)``.
+        features_dim: width of the last layer.
+    """
+
+    def __init__(self, observation_space: spaces.Box, features_dim: int = 256) -> None:
+        super().__init__(observation_space, features_dim)
+        channels, height, width = observation_space.shape
+        if min(height, width) < 4:
+            raise ValueError(f"HistogramCNN: inputs must be at least 4x4; got {height}x{width}")
+        first_stride = 2 if min(height, width) >= 32 else 1
+        self.cnn = nn.Sequential(
+            nn.Conv2d(channels, 32, 3, stride=first_stride, padding=1),
+            nn.ReLU(),
+            nn.Conv2d(32, 64, 3, stride=2, padding=1),
+            nn.ReLU(),
+            nn.Conv2d(64, 64, 3, padding=1),
+            nn.ReLU(),
+            nn.AdaptiveMaxPool2d(4),
+            nn.Flatten(),
+        )
+        self.head = nn.Sequential(nn.Linear(64 * 4 * 4, features_dim), nn.ReLU())
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        return self.head(self.cnn(observations))
+
+
 FEATURE_EXTRACTORS: dict[str, type[BaseFeaturesExtractor]] = {
     "nature": NatureCNN,
     "cifar": CifarCNN,
+    "hist": HistogramCNN,
 }
 
 

@@ -17,7 +17,7 @@ from privnav.envs.config import ROOM_LOOP_ID, RoomLoopConfig
 from privnav.hashes import make_hash
 
 VecEnvKind = Literal["subproc", "dummy"]
-FeaturesName = Literal["nature", "cifar"]
+FeaturesName = Literal["nature", "cifar", "hist"]
 AlgoName = Literal["ppo", "dagger"]
 ALGOS = ("ppo", "dagger")
 
@@ -79,6 +79,13 @@ class DaggerConfig:
     fine-tuning run (``init_from``) starts with."""
     expert_lookahead_m: float = 0.35
     expert_throttle: float = 0.6
+    probe_steps: int = 512
+    """Memorisation, measured: this many expert-driven, expert-labelled steps in training rooms
+    and as many in validation rooms (collected once, never trained on); every round logs the
+    policy's error on both (``dagger.csv``: ``train_rooms_loss``, ``val_rooms_loss``). 0: off."""
+    probe_rooms: int = 4
+    """Rooms each probe set drives (the first of the run's training rooms, and of the
+    validation split)."""
 
     def __post_init__(self) -> None:
         for key in ("steps_per_round", "batch_size"):
@@ -90,6 +97,11 @@ class DaggerConfig:
             raise ValueError(
                 f"DaggerConfig: epochs and learning_rate must be > 0; got epochs={self.epochs!r}, "
                 f"learning_rate={self.learning_rate!r}"
+            )
+        if self.probe_steps < 0 or self.probe_rooms < 1:
+            raise ValueError(
+                f"DaggerConfig: probe_steps must be >= 0 and probe_rooms >= 1; got "
+                f"probe_steps={self.probe_steps!r}, probe_rooms={self.probe_rooms!r}"
             )
         if not 0.0 <= self.expert_throttle <= 1.0:
             raise ValueError(
@@ -112,7 +124,8 @@ class TrainConfig:
     vec_env: VecEnvKind = "subproc"
     """"subproc" (one process per env) or "dummy" (all in this process)."""
     features: FeaturesName = "nature"
-    """CNN feature extractor: "nature" (NatureCNN, inputs >= 36x36) or "cifar" (the thesis's)."""
+    """CNN feature extractor: "nature" (NatureCNN, inputs >= 36x36), "cifar" (the thesis's) or
+    "hist" (for histograms and small grids of them, any side from 4)."""
     torch_threads: int = 1
     """Threads for the PPO update."""
     checkpoint_every: int = 10_000

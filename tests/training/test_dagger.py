@@ -31,7 +31,8 @@ def dagger_config(**changes) -> TrainConfig:
         "vec_env": "dummy",
         "checkpoint_every": 10**6,
         "env": SMALL_ENV,
-        "dagger": {"steps_per_round": 256, "epochs": 8, "batch_size": 64},
+        # no memorisation probe unless a test asks (it drives rooms of its own)
+        "dagger": {"steps_per_round": 256, "epochs": 8, "batch_size": 64, "probe_steps": 0},
     }
     base.update(changes)
     return from_mapping(TrainConfig, base)
@@ -192,6 +193,54 @@ def test_best_model_selection_drives_only_validation_rooms(tmp_path: Path, monke
         assert torch.equal(best.policy.state_dict()[name], tensor), name
 
 
+def test_dagger_logs_its_error_in_training_and_validation_rooms_every_round(
+    tmp_path: Path, monkeypatch
+):
+    driven: list[tuple[str, int]] = []
+    real_reset_room = RandomRoomsEnv._reset_room
+
+    def recording_reset_room(self, options):
+        real_reset_room(self, options)
+        driven.append((self.split, self.room_id))
+
+    monkeypatch.setattr(RandomRoomsEnv, "_reset_room", recording_reset_room)
+    dagger = {"steps_per_round": 256, "epochs": 8, "batch_size": 64}
+    config = dagger_config(
+        total_steps=768, rooms=2, dagger={**dagger, "probe_steps": 200, "probe_rooms": 2}
+    )
+    run = train(config, tmp_path / "run")
+    rows = list(csv.DictReader((run / "dagger.csv").open()))
+    assert len(rows) == 3
+    train_loss = [float(r["train_rooms_loss"]) for r in rows]
+    val_loss = [float(r["val_rooms_loss"]) for r in rows]
+    from privnav.dagger import expert_states as probe_states
+    from privnav.dagger import probe_loss
+
+    untrained = untrained_model(config).policy
+    for split, losses in (("train", train_loss), ("val", val_loss)):
+        before = probe_loss(untrained, probe_states(config, split, 2, 200, seed=10_000))
+        # every round fits the expert far better than the untrained network (0.22 here)
+        assert all(0 < loss < 0.6 * before for loss in losses), (split, losses, before)
+        assert min(losses) < 0.25 * before, (split, losses, before)
+    assert {room for split, room in driven if split == "val"} == set(room_ids("val", 2))
+    assert {room for split, room in driven if split == "train"} <= set(room_ids("train", 2))
+    # the probe never enters the dataset: 768 samples, all from the training envs
+    assert int(rows[-1]["samples"]) == 768
+
+
+def test_the_histogram_cnn_takes_any_side_from_4_to_64_and_many_channels():
+    from gymnasium import spaces
+
+    from privnav.policies import HistogramCNN
+
+    for shape in [(1, 64, 64), (24, 32, 32), (8, 4, 4), (24, 16, 16)]:
+        net = HistogramCNN(spaces.Box(0, 255, shape, dtype=np.uint8))
+        out = net(torch.zeros((3, *shape)))
+        assert out.shape == (3, 256), shape
+    with pytest.raises(ValueError, match="at least 4x4"):
+        HistogramCNN(spaces.Box(0, 255, (1, 2, 2), dtype=np.uint8))
+
+
 def test_dagger_and_room_settings_are_checked_by_name():
     with pytest.raises(ConfigError, match="algo"):
         from_mapping(TrainConfig, {"algo": "sac"})
@@ -199,6 +248,8 @@ def test_dagger_and_room_settings_are_checked_by_name():
         from_mapping(TrainConfig, {"rooms": -1})
     with pytest.raises(ConfigError, match="beta"):
         from_mapping(TrainConfig, {"dagger": {"beta": 1.5}})
+    with pytest.raises(ConfigError, match="probe_steps"):
+        from_mapping(TrainConfig, {"dagger": {"probe_steps": -1}})
     with pytest.raises(ConfigError, match="env_id"):
         from_mapping(TrainConfig, {"algo": "dagger", "env_id": "CarRacing-v3"})
     assert RoomLoopConfig().max_steps == 1000

@@ -1,7 +1,7 @@
 """The ``privnav`` command: parses arguments and calls the library. Nothing imports this package.
 
-One module per command group (``show``, ``train``, ``evaluate``, ``experiment``, ``privacy``,
-``waypoints``, ``export``), each with ``add_parsers(sub)`` and one ``cmd_*`` function per
+One module per command group (``show``, ``train``, ``evaluate``, ``experiment``, ``design``,
+``privacy``, ``waypoints``, ``export``), each with ``add_parsers(sub)`` and one ``cmd_*`` function per
 command. Building the parser imports only configs and constants (no torch, Stable-Baselines3,
 MuJoCo or the privacy attacks), so ``privnav --help`` answers at once; each ``cmd_*`` imports
 the library code it calls.
@@ -13,9 +13,9 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from privnav.cli import evaluate, experiment, export, privacy, show, train, waypoints
+from privnav.cli import design, evaluate, experiment, export, privacy, show, train, waypoints
 
-GROUPS = (show, train, evaluate, experiment, privacy, waypoints, export)
+GROUPS = (show, train, evaluate, experiment, design, privacy, waypoints, export)
 """The command modules, in the order ``privnav --help`` lists their commands."""
 
 

@@ -1,0 +1,38 @@
+"""``privnav design``: search the camera's hash on the privacy-utility front."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def cmd_design(args: argparse.Namespace) -> None:
+    from privnav.design import load_design, run_design
+
+    overrides = list(args.set or [])
+    if args.trials:
+        overrides.append(f"trials={args.trials}")
+    root = run_design(load_design(args.config, overrides), args.out, report=print)
+    print(f"front: {root}/front.md, front.json, front.png")
+
+
+def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``design`` to the ``privnav`` parser (light imports only)."""
+    p = sub.add_parser(
+        "design",
+        help="search hashes (feature, grid, band, segment, bin, AGC) for driving and privacy "
+        "with Optuna; resumable; writes the Pareto front (needs privnav[design])",
+    )
+    p.add_argument("config", help="design YAML, e.g. configs/design.yaml")
+    p.add_argument(
+        "--out", default="runs/design", help="parent of the design folder (default: %(default)s)"
+    )
+    p.add_argument(
+        "--trials",
+        type=int,
+        default=None,
+        help="completed candidates to reach (default: the config's)",
+    )
+    p.add_argument(
+        "--set", action="append", metavar="KEY=VALUE", help="override a field, e.g. parallel=1"
+    )
+    p.set_defaults(func=cmd_design)
