@@ -1,5 +1,5 @@
 # `make demo`: a short horizontal-line-hash training on the default room, its validation from 8
-# starts and the report, in well under 15 minutes on 2 cores. Results: runs/demo/report.md.
+# starts and the report: about 4 minutes from a fresh clone on 2 cores (docs/benchmarks.md). Results: runs/demo/report.md.
 name: demo
 steps: 40000
 seeds: [0]
