@@ -20,10 +20,10 @@ from typing import Any
 from privnav.config import from_mapping
 from privnav.hashes.base import ImageHash, RawImage, rgb_to_grey, to_grey, to_grey_batch
 from privnav.hashes.challenge import ChallengeCirclesHash
-from privnav.hashes.histogram import HistogramHash, TiledHash, grid_slices, region_slices
+from privnav.hashes.histogram import HistogramHash, grid_slices, region_slices
 from privnav.hashes.random_features import RandomCirclesHash, RandomLinesHash
 from privnav.hashes.symmetry import mirror_identical_fraction
-from privnav.hashes.tiled import HLineHash, HVLineHash, PatchHash, VLineHash
+from privnav.hashes.tiled import HLineHash, HVLineHash, PatchHash, TiledHash, VLineHash
 
 __all__ = [
     "HASHES",

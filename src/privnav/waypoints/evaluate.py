@@ -335,13 +335,8 @@ def waypoint_table(
         if n_other_rooms:
             result["other_rooms"] = other_rooms(spec, n_other_rooms, matchers, features_for)
         results.append(result)
-        write_figures(
-            out / "figures" / safe,
-            place_map,
-            evaluation.localisations,
-            evaluation.laps,
-            similarity=features is None,
-        )
+        figures, hash_features = out / "figures" / safe, features is None
+        write_figures(figures, place_map, evaluation.localisations, evaluation.laps, hash_features)
         logger.info("%s done", name)
     table = {"results": results, "wall_time_s": round(time.time() - start, 1)}
     _write(out, "waypoints.json", table)
