@@ -11,13 +11,14 @@ train:
   total_steps: 24576        # 12 DAgger rounds of 2048 steps
   rooms: 32
   val_rooms: 4
-  val_every: 8192
+  val_every: 12288          # validations at 12,288 and 24,576 steps
   val_starts: 2
   n_envs: 2
   vec_env: dummy
   features: hist            # one network for every candidate (histograms, grids, frames)
   checkpoint_every: 100000
-  dagger: {steps_per_round: 2048, epochs: 10, batch_size: 256, probe_steps: 512, probe_rooms: 4}
+  # 4 passes over each round's data (the generalise recipe's 10 made one candidate ~5.5 min)
+  dagger: {steps_per_round: 2048, epochs: 4, batch_size: 256, probe_steps: 512, probe_rooms: 4}
 space:
   kinds: [hline, vline, hvline, patch, random-lines]
   grid_rows: [1, 3]

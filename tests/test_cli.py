@@ -114,3 +114,19 @@ def test_every_command_module_adds_its_commands_and_each_has_help():
     assert len(GROUPS) == 8
     for name, sub in choices.items():
         assert sub.format_help().startswith("usage: privnav " + name), name
+
+
+def test_the_old_gym_notice_stays_out_of_privnav_output():
+    """SB3 imports ``gym`` whenever it is installed, and gym prints a four-line notice."""
+    pytest.importorskip("gym")
+    code = "import privnav.train, stable_baselines3.common.vec_env.patch_gym"
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert "unmaintained" not in result.stderr
+    # ...and the notice is real: without privnav first, gym prints it
+    bare = subprocess.run(
+        [sys.executable, "-c", "import stable_baselines3.common.vec_env.patch_gym"],
+        capture_output=True,
+        text=True,
+    )
+    assert "unmaintained" in bare.stderr
