@@ -104,6 +104,7 @@ def test_every_command_module_adds_its_commands_and_each_has_help():
         "train",
         "evaluate",
         "report",
+        "room-factors",
         "experiment",
         "demo",
         "design",

@@ -72,6 +72,29 @@ def cmd_report(args: argparse.Namespace) -> None:
     print(f"wrote {write_report(root, find_runs(root), privacy=args.privacy, suite=args.suite)}")
 
 
+def cmd_room_factors(args: argparse.Namespace) -> None:
+    import json
+
+    from privnav.room_factors import factors_markdown, failure_factors
+
+    files = [Path(run) / f"suite_{args.suite}.json" for run in args.runs]
+    missing = [str(f) for f in files if not f.is_file()]
+    if missing:
+        raise FileNotFoundError(f"no suite result {', '.join(missing)}: run evaluate --suite first")
+    result = failure_factors(files, args.condition)
+    markdown = factors_markdown(result, args.title or ", ".join(Path(r).name for r in args.runs))
+    if args.out:
+        out = Path(args.out)
+        if out.with_suffix(".json").exists():
+            raise FileExistsError(f"{out.with_suffix('.json')} exists; choose another --out")
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.with_suffix(".json").write_text(json.dumps(result, indent=2) + "\n")
+        out.with_suffix(".md").write_text(markdown)
+    print(markdown)
+    if args.out:
+        print(f"wrote {out.with_suffix('.json')} and .md")
+
+
 def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add this module's commands to the ``privnav`` parser (light imports only)."""
     from privnav.evaluate import MAX_STEPS, N_STARTS
@@ -116,3 +139,19 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         help="add the tables of this evaluation suite",
     )
     p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser(
+        "room-factors",
+        help="which room properties (tape contrast, bends, lane, light) predict a policy's "
+        "success in a suite's rooms",
+    )
+    p.add_argument("runs", nargs="+", help="run folders with suite_<SUITE>.json (seeds pooled)")
+    p.add_argument(
+        "--suite", default="heldout", choices=list(SUITES), help="the suite (default: %(default)s)"
+    )
+    p.add_argument(
+        "--condition", default="test rooms", help="the suite condition (default: %(default)s)"
+    )
+    p.add_argument("--title", default=None, help="the table's title (default: the run names)")
+    p.add_argument("--out", default=None, help="also write OUT.json and OUT.md (never overwritten)")
+    p.set_defaults(func=cmd_room_factors)
