@@ -8,17 +8,19 @@ parallel: 2
 seed: 0
 train:
   algo: dagger
-  total_steps: 24576        # 12 DAgger rounds of 2048 steps
+  total_steps: 16384        # 8 DAgger rounds of 2048 steps
   rooms: 32
   val_rooms: 4
-  val_every: 12288          # validations at 12,288 and 24,576 steps
+  val_every: 8192           # validations at 8,192 and 16,384 steps
   val_starts: 2
   n_envs: 2
   vec_env: dummy
   features: hist            # one network for every candidate (histograms, grids, frames)
   checkpoint_every: 100000
-  # 4 passes over each round's data (the generalise recipe's 10 made one candidate ~5.5 min)
-  dagger: {steps_per_round: 2048, epochs: 4, batch_size: 256, probe_steps: 512, probe_rooms: 4}
+  # the generalise recipe's 10 passes over each round's data: with 4, the student stalled and its
+  # stalled states flooded the dataset (training loss 0.28, validation coverage 0.08, raw and
+  # thumbnail alike); with 10 the thumbnail validated 0.25 at 8k steps and 0.50 at 16k
+  dagger: {steps_per_round: 2048, epochs: 10, batch_size: 256, probe_steps: 512, probe_rooms: 4}
 space:
   kinds: [hline, vline, hvline, patch, random-lines]
   grid_rows: [1, 3]
