@@ -15,7 +15,7 @@ train:
   val_starts: 2
   n_envs: 2
   vec_env: dummy
-  features: hist            # one network for every candidate (histograms, grids, frames)
+  features: cifar           # one network for every candidate: the thesis's CIFAR-10 CNN (any side >= 4)
   checkpoint_every: 100000
   # the generalise recipe's 10 passes over each round's data: with 4, the student stalled and its
   # stalled states flooded the dataset (training loss 0.28, validation coverage 0.08, raw and
