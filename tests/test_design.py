@@ -68,3 +68,13 @@ def test_the_smoke_design_runs_resumes_and_writes_the_front(tmp_path: Path):
     assert stamps == {run: (root / run / "model.zip").stat().st_mtime_ns for run in stamps}
     with pytest.raises(ValueError, match="different config"):
         run_design(load_design(CONFIGS / "design-smoke.yaml", ["seed=5"]), tmp_path)
+
+    # the front of a study as it stands, without new trials (also while a search runs)
+    from privnav.cli import main
+
+    (root / "front.json").unlink()
+    args = ["design", str(CONFIGS / "design-smoke.yaml"), "--out", str(tmp_path), "--front-only"]
+    assert main([*args, "--set", f"trials={again['completed']}"]) == 0
+    assert json.loads((root / "front.json").read_text())["completed"] == again["completed"]
+    assert main(["design", str(CONFIGS / "design-smoke.yaml"), "--out", str(tmp_path / "x"),
+                 "--front-only"]) == 2  # fmt: skip

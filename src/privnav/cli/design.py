@@ -6,12 +6,23 @@ import argparse
 
 
 def cmd_design(args: argparse.Namespace) -> None:
+    from pathlib import Path
+
     from privnav.design import load_design, run_design
+    from privnav.design.search import write_current_front
 
     overrides = list(args.set or [])
     if args.trials:
         overrides.append(f"trials={args.trials}")
-    root = run_design(load_design(args.config, overrides), args.out, report=print)
+    config = load_design(args.config, overrides)
+    if args.front_only:
+        root = Path(args.out) / config.name
+        if not (root / "study.db").is_file():
+            raise FileNotFoundError(f"{root} holds no design study (no study.db)")
+        front = write_current_front(root, config)
+        print(f"{front['completed']} candidates so far, {len(front['references'])} references")
+    else:
+        root = run_design(config, args.out, report=print)
     print(f"front: {root}/front.md, front.json, front.png")
 
 
@@ -34,5 +45,10 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
     )
     p.add_argument(
         "--set", action="append", metavar="KEY=VALUE", help="override a field, e.g. parallel=1"
+    )
+    p.add_argument(
+        "--front-only",
+        action="store_true",
+        help="write the front of the study as it stands (safe while a search runs); no new trials",
     )
     p.set_defaults(func=cmd_design)

@@ -109,10 +109,10 @@ def run_design(
         ValueError: the folder holds a design of another config.
         ImportError: Optuna is not installed (``pip install "privnav[design]"``).
     """
-    try:
-        from optuna.trial import TrialState
-    except ImportError:
-        raise ImportError('privnav design needs Optuna: pip install "privnav[design]"') from None
+    import importlib.util
+
+    if importlib.util.find_spec("optuna") is None:
+        raise ImportError('privnav design needs Optuna: pip install "privnav[design]"')
     from privnav.privacy.dataset import DatasetConfig, generate_dataset
 
     root = Path(out) / config.name
@@ -147,20 +147,31 @@ def run_design(
     start = time.time()
     context = multiprocessing.get_context("spawn")
     with concurrent.futures.ProcessPoolExecutor(config.parallel, mp_context=context) as pool:
-        references = _references(root, config, data, pool, report)
+        _references(root, config, data, pool, report)
         futures = [
             pool.submit(_search_worker, str(root), data, worker)
             for worker in range(config.parallel)
         ]
         for future in concurrent.futures.as_completed(futures):
             future.result()
+    write_current_front(root, config)
+    report(f"design {config.name}: {time.time() - start:.0f} s this call; front in {root}/front.md")
+    return root
+
+
+def write_current_front(root: Path, config: DesignConfig) -> dict[str, Any]:
+    """The front of the study as it stands (also while a search is running: it only reads the
+    study), with the references scored so far."""
+    from optuna.trial import TrialState
+
     study = _study(root, config, 0)
     completed = [t for t in study.trials if t.state == TrialState.COMPLETE]
     pruned = sum(t.state == TrialState.PRUNED for t in study.trials)
     rows = [{"trial": t.number, **t.user_attrs} for t in completed]
-    write_front(root, config.name, rows, pruned, references)
-    report(f"design {config.name}: {time.time() - start:.0f} s this call; front in {root}/front.md")
-    return root
+    path = root / "references.json"
+    scored = {r["spec"]: r for r in (json.loads(path.read_text()) if path.exists() else [])}
+    references = [scored[s] for s in (make_hash(s).spec for s in config.references) if s in scored]
+    return write_front(root, config.name, rows, pruned, references)
 
 
 def _references(
@@ -176,4 +187,4 @@ def _references(
     return [done[make_hash(s).spec] for s in config.references]
 
 
-__all__ = ["run_design"]
+__all__ = ["run_design", "write_current_front"]
