@@ -164,15 +164,21 @@ def test_init_from_copies_the_policy_weights_and_refuses_another_hash(tmp_path: 
     assert not (tmp_path / "never").exists()
 
 
-def test_best_model_selection_drives_only_validation_rooms(tmp_path: Path, monkeypatch):
-    driven: list[tuple[str, int]] = []
+@pytest.fixture
+def driven(monkeypatch) -> list[tuple[str, int]]:
+    """Every (split, room id) a ``RandomRoomsEnv`` of this test resets into."""
+    rooms: list[tuple[str, int]] = []
     real_reset_room = RandomRoomsEnv._reset_room
 
     def recording_reset_room(self, options):
         real_reset_room(self, options)
-        driven.append((self.split, self.room_id))
+        rooms.append((self.split, self.room_id))
 
     monkeypatch.setattr(RandomRoomsEnv, "_reset_room", recording_reset_room)
+    return rooms
+
+
+def test_best_model_selection_drives_only_validation_rooms(tmp_path: Path, driven):
     config = dagger_config(total_steps=512, rooms=2, val_rooms=2, val_every=256, val_starts=1)
     run = train(config, tmp_path / "run")
     splits = {split for split, _ in driven}
@@ -193,17 +199,7 @@ def test_best_model_selection_drives_only_validation_rooms(tmp_path: Path, monke
         assert torch.equal(best.policy.state_dict()[name], tensor), name
 
 
-def test_dagger_logs_its_error_in_training_and_validation_rooms_every_round(
-    tmp_path: Path, monkeypatch
-):
-    driven: list[tuple[str, int]] = []
-    real_reset_room = RandomRoomsEnv._reset_room
-
-    def recording_reset_room(self, options):
-        real_reset_room(self, options)
-        driven.append((self.split, self.room_id))
-
-    monkeypatch.setattr(RandomRoomsEnv, "_reset_room", recording_reset_room)
+def test_dagger_logs_its_error_in_training_and_validation_rooms_every_round(tmp_path: Path, driven):
     dagger = {"steps_per_round": 256, "epochs": 8, "batch_size": 64}
     config = dagger_config(
         total_steps=768, rooms=2, dagger={**dagger, "probe_steps": 200, "probe_rooms": 2}
