@@ -160,6 +160,7 @@ def expert_states(
 
 
 def probe_loss(policy: Any, probe: tuple[NDArray[np.uint8], NDArray[np.float32]]) -> float:
+    """The policy's mean squared error (action mean against the expert's labels) on a probe."""
     import torch
 
     obs, labels = probe
@@ -281,8 +282,8 @@ def train_dagger(
         save_model(model, checkpoint_path(run_dir, step))
         loss_now = float(np.mean(losses[-10:])) if losses else float("nan")
         probe_losses = {
-            f"{'train' if split == 'train' else 'val'}_rooms_loss": round(probe_loss(policy, p), 6)
-            for split, p in probes.items()
+            f"{split}_rooms_loss": round(probe_loss(policy, probe), 6)
+            for split, probe in probes.items()
         }
         append_rows(
             run_dir / "dagger.csv",

@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 from privnav.sim.rooms import random_scene
 from privnav.sim.scene import SceneConfig
 from privnav.sim.track import Track
+from privnav.stats import average_ranks
 
 PROPERTIES = {
     "edge_tape_contrast": "abs(luma(edge tape) - luma(floor)) / 255",
@@ -65,25 +66,13 @@ def room_properties(room_id: int, base: SceneConfig | None = None) -> dict[str, 
     }
 
 
-def _ranks(x: NDArray[np.float64]) -> NDArray[np.float64]:
-    order = np.argsort(x, kind="mergesort")
-    ranks = np.empty(len(x))
-    sorted_x = x[order]
-    start = 0
-    for end in range(1, len(x) + 1):  # average ranks over ties
-        if end == len(x) or sorted_x[end] != sorted_x[start]:
-            ranks[order[start:end]] = 0.5 * (start + end - 1)
-            start = end
-    return ranks
-
-
 def spearman(x: NDArray[np.float64], y: NDArray[np.float64]) -> float:
     """Spearman's rank correlation (ties averaged); 0 when either side is constant.
 
     >>> spearman(np.array([1.0, 2.0, 3.0]), np.array([10.0, 30.0, 20.0]))
     0.5
     """
-    rx, ry = _ranks(np.asarray(x, float)), _ranks(np.asarray(y, float))
+    rx, ry = average_ranks(x), average_ranks(y)
     if rx.std() == 0 or ry.std() == 0:
         return 0.0
     return float(np.corrcoef(rx, ry)[0, 1])

@@ -140,4 +140,29 @@ def iqm_ci(
     return Interval(iqm(x), float(low), float(high))
 
 
-__all__ = ["Interval", "bootstrap_ci", "bootstrap_statistic", "iqm", "iqm_ci"]
+def average_ranks(values: ArrayLike) -> NDArray[np.float64]:
+    """1-based ranks of ``values``, ties given the mean of the ranks they span.
+
+    >>> average_ranks([10.0, 30.0, 20.0, 20.0]).tolist()
+    [1.0, 4.0, 2.5, 2.5]
+    """
+    x = np.asarray(values, dtype=float)
+    order = np.argsort(x, kind="mergesort")
+    ranks = np.empty(len(x))
+    sorted_x = x[order]
+    start = 0
+    for end in range(1, len(x) + 1):
+        if end == len(x) or sorted_x[end] != sorted_x[start]:
+            ranks[order[start:end]] = 0.5 * (start + end - 1) + 1
+            start = end
+    return ranks
+
+
+__all__ = [
+    "Interval",
+    "average_ranks",
+    "bootstrap_ci",
+    "bootstrap_statistic",
+    "iqm",
+    "iqm_ci",
+]

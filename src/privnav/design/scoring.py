@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import time
 from pathlib import Path
 from typing import Any
@@ -59,7 +60,6 @@ def privacy_scores(spec: str, data: dict[str, Any], epochs: int, seed: int) -> d
 
 def evaluate_candidate(config: DesignConfig, root: Path, spec: str) -> dict[str, Any]:
     """Train (or resume) the candidate's DAgger run, validate it, attack its hash."""
-    from privnav.privacy.dataset import load_dataset
     from privnav.runs import holds_run, is_finished
     from privnav.train import train
 
@@ -70,7 +70,7 @@ def evaluate_candidate(config: DesignConfig, root: Path, spec: str) -> dict[str,
         train(train_config, run_dir, resume=holds_run(run_dir), progress_bar=False)
     rows = _read_validation(run_dir)
     best = max(rows, key=lambda r: (r["success"], r["mean_coverage"])) if rows else None
-    data = load_dataset(root / "privacy-data")
+    data = _dataset(str(root / "privacy-data"))
     privacy = privacy_scores(spec, data, config.privacy.detector_epochs, config.seed)
     return {
         "spec": spec,
@@ -81,6 +81,14 @@ def evaluate_candidate(config: DesignConfig, root: Path, spec: str) -> dict[str,
         **privacy,
         "wall_s": round(time.time() - start, 1),
     }
+
+
+@functools.lru_cache(maxsize=1)
+def _dataset(folder: str) -> dict[str, Any]:
+    """The design's privacy dataset, read once per worker process (every candidate uses it)."""
+    from privnav.privacy.dataset import load_dataset
+
+    return load_dataset(folder)
 
 
 def _read_validation(run_dir: Path) -> list[dict[str, float]]:

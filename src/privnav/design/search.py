@@ -58,7 +58,6 @@ def _search_worker(root: str, config_data: dict[str, Any], worker: int) -> int:
     from optuna.study import MaxTrialsCallback
     from optuna.trial import TrialState
 
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
     config = from_mapping(DesignConfig, config_data, "design.yaml")
     folder = Path(root)
     study = _study(folder, config, worker)
@@ -176,7 +175,8 @@ def write_current_front(root: Path, config: DesignConfig) -> dict[str, Any]:
 
 def _references(
     root: Path, config: DesignConfig, data: dict[str, Any], pool: Any, report: Callable[[str], None]
-) -> list[dict[str, Any]]:
+) -> None:
+    """Score the references not yet in ``references.json`` (on the pool), appending each."""
     path = root / "references.json"
     done = {r["spec"]: r for r in (json.loads(path.read_text()) if path.exists() else [])}
     todo = [make_hash(s).spec for s in config.references if make_hash(s).spec not in done]
@@ -184,7 +184,6 @@ def _references(
         done[result["spec"]] = result
         report(f"reference {result['spec']}: utility {result['utility']:.2f}")
         path.write_text(json.dumps(list(done.values()), indent=2) + "\n")
-    return [done[make_hash(s).spec] for s in config.references]
 
 
 __all__ = ["run_design", "write_current_front"]

@@ -199,12 +199,6 @@ class HistogramHash(ImageHash):
         """The (min, max) of every feature of a grey batch ``(B, H, W)``, each ``(B, N)``, and
         the channel of each feature ``(N,)`` (features in any order: a histogram has none)."""
 
-    def channel_extrema(self, greys: NDArray[np.uint8]) -> list[Extrema]:
-        """Per channel, the (min, max) of every feature of a grey batch ``(B, H, W)``."""
-        (mn, mx), channel = self.feature_extrema(np.ascontiguousarray(greys))
-        n_channels = len(self.channel_feature_counts(*greys.shape[1:]))
-        return [(mn[:, channel == c], mx[:, channel == c]) for c in range(n_channels)]
-
     # -- the shared histogram ----------------------------------------------------------------
     def output_shape(self, height: int, width: int) -> tuple[int, int, int]:
         return (len(self.channel_feature_counts(height, width)), self.levels, self.levels)
@@ -225,11 +219,11 @@ class HistogramHash(ImageHash):
         """Histograms of a batch ``(B, H, W)`` (or ``(B, H, W, 3)``) → int64 ``(B, C, L, L)``."""
         greys = to_grey_batch(greys, type(self).__name__)
         batch, height, width = greys.shape
-        self.channel_feature_counts(height, width)  # validates the shape with a clear message
+        # validates the shape with a clear message before any work
+        channels, levels = len(self.channel_feature_counts(height, width)), self.levels
         if self.agc:
             greys = automatic_gain(greys)
         (mn, mx), channel = self.feature_extrema(np.ascontiguousarray(greys))
-        channels, levels = len(self.channel_feature_counts(height, width)), self.levels
         cells = levels * levels
         shift = self.bin.bit_length() - 1  # bin is a power of two: value // bin == value >> shift
         # one pass over every feature, whatever the number of channels: bincount works in intp,

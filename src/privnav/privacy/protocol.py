@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from privnav.hashes import ImageHash, RawImage, make_hash
-from privnav.stats import bootstrap_ci
+from privnav.stats import average_ranks, bootstrap_ci
 
 TARGET_SHAPE = (32, 40)
 """(height, width) at which reconstructions are scored."""
@@ -126,15 +126,7 @@ def roc_auc(scores: NDArray[np.float64], labels: NDArray[np.bool_]) -> float:
         raise ValueError(
             f"roc_auc: needs both classes; got {n_pos} positives and {n_neg} negatives"
         )
-    order = np.argsort(scores, kind="mergesort")
-    ranks = np.empty(len(scores))
-    sorted_scores = np.asarray(scores)[order]
-    # average ranks over ties
-    start = 0
-    for end in range(1, len(scores) + 1):
-        if end == len(scores) or sorted_scores[end] != sorted_scores[start]:
-            ranks[order[start:end]] = 0.5 * (start + end - 1) + 1
-            start = end
+    ranks = average_ranks(scores)
     return float((ranks[labels].sum() - n_pos * (n_pos + 1) / 2) / (n_pos * n_neg))
 
 
