@@ -33,9 +33,9 @@ def run(tmp_path_factory) -> Path:
     return train(config, tmp_path_factory.mktemp("deploy") / "run")
 
 
-def _recorded(n: int = 40) -> tuple[list[np.ndarray], list[np.ndarray]]:
+def _recorded(n: int = 40, **env: object) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """Camera frames (debug view, for the pilot) and the env's observations of the same steps."""
-    env = gym.make(ROOM_LOOP_ID, hash="hvline:segment=8,regions=2", debug_view=True, **SMALL)
+    env = gym.make(ROOM_LOOP_ID, hash="hvline:segment=8,regions=2", debug_view=True, **SMALL, **env)
     obs, _ = env.reset(seed=0)
     frames, observations = [], []
     for i in range(n):
@@ -83,6 +83,28 @@ def test_the_pilot_drives_as_the_policy_and_keeps_no_frame(run: Path, tmp_path: 
     with pytest.raises(ValueError, match="48x64"):
         pilot.run(np.zeros((120, 160, 3), np.uint8))
     pilot.shutdown()
+
+
+def test_a_pilot_of_a_stacked_policy_keeps_the_last_hashes_as_the_env_does(tmp_path: Path):
+    config = load_train_config(
+        None,
+        hash="hvline:segment=8,regions=2",
+        total_steps=128,
+        n_envs=1,
+        vec_env="dummy",
+        checkpoint_every=128,
+        env={**SMALL, "frame_stack": 3},
+        ppo={"n_steps": 128, "batch_size": 64, "n_epochs": 1},
+    )
+    run = train(config, tmp_path / "run")
+    path = export_onnx(run, tmp_path / "policy.onnx")
+    assert read_metadata(path)["frame_stack"] == 3
+    assert read_metadata(path)["observation_shape"][0] == 3 * 2 * 2  # 3 hashes of 2 regions x h, v
+    pilot, model = HashPilot(path), load_model(run)
+    frames, observations = _recorded(8, frame_stack=3)
+    for frame, obs in zip(frames, observations, strict=True):
+        expected, _ = model.predict(obs, deterministic=True)
+        assert np.allclose(pilot.run(frame), expected, atol=1e-5)
 
 
 def test_training_on_carracing_through_hash_observation_produces_a_model(tmp_path: Path):

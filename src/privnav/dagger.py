@@ -134,6 +134,7 @@ def expert_states(
             hash=config.hash,
             rooms=split,
             n_rooms=n,
+            distribution=config.room_distribution if split == "train" else None,
             cache_size=n,
             **to_mapping(config.env),
         )

@@ -7,6 +7,7 @@ another to do it.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -27,9 +28,11 @@ def make_room_env(
     env_config: RoomLoopConfig,
     monitor_file: Path | None = None,
     rooms: int = 0,
+    distribution: Mapping[str, Any] | None = None,
 ) -> gym.Env[Any, Any]:
     """The training env in an SB3 ``Monitor``: ``privnav/RoomLoop-v0`` with this hash and task,
-    or with ``rooms`` > 0 ``privnav/RandomRooms-v0`` on that many rooms of the train split."""
+    or with ``rooms`` > 0 ``privnav/RandomRooms-v0`` on that many rooms of the train split
+    (drawn from ``distribution``'s ranges, :class:`~privnav.sim.rooms.RoomDistribution`)."""
     from stable_baselines3.common.monitor import Monitor
 
     if rooms:
@@ -38,6 +41,7 @@ def make_room_env(
             hash=hash,
             rooms="train",
             n_rooms=rooms,
+            distribution=distribution,
             cache_size=min(rooms, TRAIN_ROOMS_CACHE),
             **to_mapping(env_config),
         )
@@ -54,7 +58,9 @@ def make_room_env(
 def make_env(config: TrainConfig, monitor_file: Path | None = None) -> gym.Env[Any, Any]:
     """The run's env: privnav's room, or ``config.env_id`` behind ``HashObservation``."""
     if config.is_room_loop:
-        return make_room_env(config.hash, config.env, monitor_file, config.rooms)
+        return make_room_env(
+            config.hash, config.env, monitor_file, config.rooms, config.room_distribution
+        )
     from stable_baselines3.common.monitor import Monitor
 
     from privnav.wrappers import HashObservation
@@ -71,11 +77,15 @@ def make_env(config: TrainConfig, monitor_file: Path | None = None) -> gym.Env[A
 
 
 def observation_shape(config: TrainConfig) -> tuple[int, int, int]:
-    """``(C, H, W)`` of the run's policy input: the hash of its camera's frames (for privnav's
-    room, computed from the config alone; for another env, read from the env once made)."""
+    """``(C, H, W)`` of the run's policy input: the hash of its camera's frames, ``frame_stack``
+    of them along the channels (for privnav's room, computed from the config alone; for another
+    env, read from the env once made)."""
     if config.is_room_loop:
         camera = config.env.scene_config().camera
-        return make_hash(config.hash).output_shape(camera.height_px, camera.width_px)
+        channels, height, width = make_hash(config.hash).output_shape(
+            camera.height_px, camera.width_px
+        )
+        return channels * config.env.frame_stack, height, width
     env = make_env(config)
     shape = env.observation_space.shape
     env.close()

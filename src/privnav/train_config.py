@@ -149,6 +149,10 @@ class TrainConfig:
     rooms: int = 0
     """Train in this many rooms of the train split (``privnav/RandomRooms-v0``, a room drawn
     per episode, built on ``env``); 0: the one room of ``env``."""
+    room_distribution: dict[str, Any] = dataclasses.field(default_factory=dict)
+    """Overrides of :class:`privnav.sim.rooms.RoomDistribution` for the training rooms only
+    (e.g. ``{ambient: [0.3, 1.0]}`` for wider light); validation and test rooms keep the
+    default distribution, so they stay the same rooms whatever a run trained on."""
     val_rooms: int = 0
     """Keep ``best_model.zip`` by validating every ``val_every`` steps on this many rooms of the
     validation split (never the test split); 0: no validation, the last model is the result."""
@@ -176,6 +180,14 @@ class TrainConfig:
                 f"TrainConfig: rooms, val_rooms and algo='dagger' need privnav's room "
                 f"(env_id={ROOM_LOOP_ID!r}); got env_id={self.env_id!r}"
             )
+        if self.room_distribution:
+            if not self.rooms:
+                raise ValueError(
+                    "TrainConfig: room_distribution shapes the training rooms; it needs rooms > 0"
+                )
+            from privnav.sim.rooms import RoomDistribution
+
+            from_mapping(RoomDistribution, self.room_distribution, "TrainConfig room_distribution")
         if self.ppo.n_steps % self.n_envs:
             raise ValueError(
                 f"TrainConfig: ppo.n_steps={self.ppo.n_steps} must be a multiple of n_envs={self.n_envs}"

@@ -66,6 +66,26 @@ def test_observations_share_no_memory():
     raw.close()
 
 
+def test_frame_stack_sends_the_last_hashes_oldest_first():
+    spec = "hvline:segment=4,bin=8,grid_rows=2,grid_cols=3,band_top_pct=50"
+    single = gym.make("privnav/RoomLoop-v0", hash=spec)
+    stacked = gym.make("privnav/RoomLoop-v0", hash=spec, frame_stack=3)
+    c = single.observation_space.shape[0]
+    assert stacked.observation_space.shape == (3 * c, *single.observation_space.shape[1:])
+    hashes, _ = _rollout(single, seed=3, n=4)
+    stacks, _ = _rollout(stacked, seed=3, n=4)
+    assert len(hashes) == len(stacks) == 5
+    assert all(stacked.observation_space.contains(obs) for obs in stacks)
+    for t, obs in enumerate(stacks):
+        # slot j of step t holds the hash of step t - 2 + j (the first hash before the start)
+        for j in range(3):
+            expected = hashes[max(t - 2 + j, 0)]
+            assert np.array_equal(obs[j * c : (j + 1) * c], expected), (t, j)
+    assert not np.array_equal(stacks[4][:c], stacks[4][2 * c :])  # the car moved
+    single.close()
+    stacked.close()
+
+
 def test_initial_states_vary_and_cover_the_loop():
     env = gym.make("privnav/RoomLoop-v0", hash="hline")
     starts = []
@@ -213,6 +233,7 @@ def test_raw_frames_never_reach_obs_info_or_render(spec):
         ({"reward": "speed"}, ValueError, ["unknown reward", "speed", "donkey", "progress"]),
         ({"max_cte_m": -1.0}, ValueError, ["max_cte_m", "-1.0"]),
         ({"max_steps": 0}, ValueError, ["max_steps", "0"]),
+        ({"frame_stack": 0}, ValueError, ["frame_stack", ">= 1", "0"]),
         ({"hash": "hline:bin=3"}, ValueError, ["bin", "bin=3"]),
         ({"scene": {"camera": {"width_px": -5}}}, ValueError, ["width_px", "-5"]),
         ({"colour": "red"}, ValueError, ["RoomLoopEnv", "unknown key", "colour", "max_cte_m"]),

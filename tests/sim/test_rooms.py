@@ -91,6 +91,35 @@ def test_random_rooms_env_draws_a_room_per_episode_and_takes_one_by_id():
     env.close()
 
 
+def test_a_training_distribution_shapes_the_rooms_and_leaves_the_default_ones_alone():
+    from privnav.run_env import make_env
+    from privnav.sim.rooms import RoomDistribution
+    from privnav.train_config import load_train_config
+
+    assert random_scene(5) == random_scene(5, dist=RoomDistribution(floor_rgb=(70, 200)))
+    wide = {"floor_rgb": [30, 240], "ambient": [0.2, 1.0]}
+    rooms = [random_scene(i, dist=RoomDistribution(**wide)) for i in range(40)]
+    floors = np.array([room.floor_rgb for room in rooms])
+    ambients = np.array([room.light.ambient for room in rooms])
+    assert floors.min() < 70 and floors.max() >= 200  # outside the default [70, 200)
+    assert ambients.min() < 0.5 and ambients.max() > 0.85
+    config = load_train_config(
+        None,
+        hash="hline",
+        rooms=4,
+        room_distribution={"floor_rgb": [250, 251]},
+        env={"scene": SMALL},
+    )
+    env = make_env(config)
+    env.reset(seed=0)
+    assert tuple(env.unwrapped.scene_config.floor_rgb) == (250, 250, 250)
+    env.close()
+    with pytest.raises(ValueError, match=r"room_distribution.*rooms > 0"):
+        load_train_config(None, hash="hline", room_distribution={"ambient": [0.2, 1.0]})
+    with pytest.raises(ValueError, match=r"unknown key.*ambiant.*valid keys"):
+        load_train_config(None, hash="hline", rooms=4, room_distribution={"ambiant": [0, 1]})
+
+
 def test_every_suite_condition_renders_differently_from_the_training_room():
     from privnav.suite import SUITES, condition_env
 

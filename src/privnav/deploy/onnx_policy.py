@@ -98,6 +98,7 @@ def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | N
         "camera_height_px": camera.height_px,
         "camera_width_px": camera.width_px,
         "observation_shape": list(observation_shape(config)),
+        "frame_stack": config.env.frame_stack if config.is_room_loop else 1,
         "action": ["steering (-1 left .. +1 right)", "throttle (0 .. 1)"],
         "control_hz": camera.fps,
         "privnav_version": privnav.__version__,
@@ -136,15 +137,17 @@ class HashPilot:
               outputs=["pilot/angle", "pilot/throttle"], run_condition="run_pilot")
 
     Only the hash ever reaches the policy or any attribute of the part: nothing image-sized is
-    kept between calls.
+    kept between calls (a policy trained with ``frame_stack`` > 1 keeps that many hashes; the
+    first frame fills them).
     """
 
     def __init__(self, path: str | Path, threads: int = 1) -> None:
-        from privnav.hashes import make_hash
+        from privnav.hashes import HashHistory, make_hash
 
         ort = _require("onnxruntime")
         self.metadata = read_metadata(path)
         self.hash = make_hash(self.metadata["hash"])
+        self._history = HashHistory(int(self.metadata.get("frame_stack", 1)))
         self.frame_shape = (self.metadata["camera_height_px"], self.metadata["camera_width_px"])
         options = ort.SessionOptions()
         options.intra_op_num_threads = threads
@@ -168,7 +171,8 @@ class HashPilot:
                 f"HashPilot: the policy was trained on {self.frame_shape[0]}x{self.frame_shape[1]} "
                 f"frames; got {np.shape(image_array)}"
             )
-        observation = self.hash.encode(to_grey(np.asarray(image_array), "HashPilot"))[None]
+        hashed = self.hash.encode(to_grey(np.asarray(image_array), "HashPilot"))
+        observation = self._history.push(hashed)[None]
         (action,) = self._session.run(["action"], {"observation": observation})
         return float(action[0, 0]), float(action[0, 1])
 

@@ -45,6 +45,10 @@ class RoomLoopConfig:
     """Random starts: offset uniform within ± this of the centreline [m]."""
     trail_length: int = 450
     """Positions kept for the top-down view's trail."""
+    frame_stack: int = 1
+    """Hashes per observation: the last ``frame_stack`` of them, oldest first, stacked along the
+    channel axis (:class:`~privnav.hashes.HashHistory`; the camera holds that many counter
+    banks). 1: the current hash alone."""
 
     def __post_init__(self) -> None:
         self.scene_config()  # unknown preset or scene keys fail here, naming the valid ones
@@ -60,6 +64,14 @@ class RoomLoopConfig:
             or self.max_steps < 1
         ):
             raise ValueError(f"RoomLoopEnv: max_steps must be an int >= 1; got {self.max_steps!r}")
+        if (
+            isinstance(self.frame_stack, bool)
+            or not isinstance(self.frame_stack, int)
+            or self.frame_stack < 1
+        ):
+            raise ValueError(
+                f"RoomLoopEnv: frame_stack must be an int >= 1; got {self.frame_stack!r}"
+            )
         if self.start_heading_noise_deg < 0 or self.start_lateral_noise_m < 0:
             raise ValueError(
                 "RoomLoopEnv: start noise must be >= 0; got "

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from privnav.config import from_mapping
 from privnav.envs.config import RoomLoopConfig
 from privnav.envs.rewards import REWARDS
-from privnav.hashes import ImageHash, make_hash, rgb_to_grey
+from privnav.hashes import HashHistory, ImageHash, make_hash, rgb_to_grey
 from privnav.sim.car import BicycleModel, CarState
 from privnav.sim.scene import SceneConfig
 from privnav.sim.world import RoomSim
@@ -30,7 +30,8 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
 
     ## Observation Space
     ``hash=None``: the grey camera frame ``uint8 (1, H, W)`` (default 120×160). With a hash spec:
-    ``h.encode(frame)``, ``uint8 (C, L, L)``; the frame itself never leaves the env.
+    ``h.encode(frame)``, ``uint8 (C, L, L)``; the frame itself never leaves the env. With
+    ``frame_stack=k``: the last ``k`` of these, oldest first, ``(k * C, L, L)``.
 
     ## Rewards
     ``donkey`` (default): :func:`~privnav.envs.rewards.donkey_reward` on the car's forward speed
@@ -81,7 +82,11 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         self._use_room(self._first_room())
         self._reward = REWARDS[self.config.reward]
         cam = self.scene_config.camera
-        self.observation_space = self.hash.observation_space(cam.height_px, cam.width_px)  # type: ignore[assignment]
+        channels, height, width = self.hash.output_shape(cam.height_px, cam.width_px)
+        self._history = HashHistory(self.config.frame_stack)
+        self.observation_space = spaces.Box(
+            0, 255, (channels * self.config.frame_stack, height, width), dtype=np.uint8
+        )
         self.action_space = spaces.Box(
             np.array([-1.0, 0.0], np.float32), np.array([1.0, 1.0], np.float32), dtype=np.float32
         )
@@ -104,9 +109,11 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         self.dt_s = 1.0 / scene.camera.fps
 
     # -- the camera: the only place raw pixels exist --------------------------------------------
-    def _observe(self) -> NDArray[np.uint8]:
-        grey = rgb_to_grey(self.sim.render_camera())
-        return self.hash.encode(grey)
+    def _observe(self, first: bool = False) -> NDArray[np.uint8]:
+        """The camera's output: the hash of this frame (with ``frame_stack`` > 1, behind the
+        last hashes; ``first``: of a new episode, which fills the history)."""
+        hashed = self.hash.encode(rgb_to_grey(self.sim.render_camera()))
+        return self._history.start(hashed) if first else self._history.push(hashed)
 
     def debug_camera_frame(self) -> NDArray[np.uint8]:
         """The raw grey camera frame ``(H, W)``. Only with ``debug_view=True``: it breaks privacy."""
@@ -157,7 +164,7 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         self._trail.clear()
         self._trail.append((x, y))
         self.sim.set_time(0.0)
-        return self._observe(), self._info(projection.cte_m, "none", 0.0)
+        return self._observe(first=True), self._info(projection.cte_m, "none", 0.0)
 
     reset_options = frozenset({"start", "lateral_m", "heading_deg"})
     """``start``: arc-length fraction in [0, 1) (else a random start with the configured noise);

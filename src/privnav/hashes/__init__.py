@@ -21,6 +21,7 @@ from privnav.config import from_mapping
 from privnav.hashes.base import ImageHash, RawImage, rgb_to_grey, to_grey, to_grey_batch
 from privnav.hashes.challenge import ChallengeCirclesHash
 from privnav.hashes.histogram import HistogramHash, grid_slices, region_slices
+from privnav.hashes.history import HashHistory
 from privnav.hashes.random_features import RandomCirclesHash, RandomLinesHash
 from privnav.hashes.symmetry import mirror_identical_fraction
 from privnav.hashes.tiled import HLineHash, HVLineHash, PatchHash, TiledHash, VLineHash
@@ -31,6 +32,7 @@ __all__ = [
     "ChallengeCirclesHash",
     "HLineHash",
     "HVLineHash",
+    "HashHistory",
     "HistogramHash",
     "ImageHash",
     "PatchHash",

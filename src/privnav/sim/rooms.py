@@ -69,6 +69,9 @@ class RoomDistribution:
     """Loops with a tighter bend are redrawn (the car turns no tighter than ~0.55 m)."""
     wall_margin_m: float = 0.7
     """Least distance between the centreline and a wall [m]."""
+    floor_rgb: tuple[int, int] = (70, 200)
+    """Each floor channel uniform in ``[low, high)``; the tape colours are fixed palettes, so this
+    sets how close in grey the floor comes to the tape."""
     ambient: tuple[float, float] = (0.5, 0.85)
     diffuse: tuple[float, float] = (0.15, 0.45)
     sun: tuple[float, float] = (0.0, 0.35)
@@ -131,7 +134,7 @@ def random_scene(
             "n_obstacles": int(rng.integers(dist.n_obstacles[0], dist.n_obstacles[1] + 1)),
             "obstacle_clearance_m": float(rng.uniform(*dist.obstacle_clearance_m)),
             "texture_richness": float(rng.uniform(*dist.texture_richness)),
-            "floor_rgb": [int(c) for c in rng.integers(70, 200, 3)],
+            "floor_rgb": [int(c) for c in rng.integers(*dist.floor_rgb, 3)],
             "tape_edge_rgb": _colour(rng, TAPE_EDGE_COLOURS),
             "tape_centre_rgb": _colour(rng, TAPE_CENTRE_COLOURS),
             "wall_tint": [float(t) for t in rng.uniform(0.8, 1.15, 3)],
