@@ -50,6 +50,8 @@ class Condition:
     """A split of ``privnav/RandomRooms-v0`` (``"test"``); None: the (changed) training room."""
     n_rooms: int = 1
     starts_per_room: int = 8
+    skip_rooms: int = 0
+    """Rooms of the split left out before the ``n_rooms`` driven (those runs select on)."""
 
 
 def _scene(config: RoomLoopConfig, overrides: Mapping[str, Any]) -> RoomLoopConfig:
@@ -86,13 +88,27 @@ HELDOUT: tuple[Condition, ...] = (
     Condition("people", "4 people walking beside the lane", lambda c: _scene(c, {"walkers": 4})),
 )
 
+VALIDATION = (
+    Condition(
+        "validation rooms",
+        "16 rooms of the validation split, 2 starts each (rooms 8-23: no run selects on them)",
+        rooms="val",
+        n_rooms=16,
+        skip_rooms=8,
+        starts_per_room=2,
+    ),
+)
+
 SUITES: dict[str, tuple[Condition, ...]] = {
     "heldout": HELDOUT,
+    "validation": VALIDATION,
     "quick": tuple(
         dataclasses.replace(c, n_rooms=min(c.n_rooms, 2), starts_per_room=2) for c in HELDOUT
     ),
 }
-"""Suites by name: ``heldout`` (the full one) and ``quick`` (2 starts, 2 test rooms: for tests)."""
+"""Suites by name: ``heldout`` (the full one: the test), ``validation`` (validation rooms that
+training never selects on, ``val_rooms`` <= 8: to choose a recipe before the test) and ``quick``
+(2 starts, 2 test rooms: for tests)."""
 
 
 def condition_env(
@@ -113,7 +129,7 @@ def condition_env(
         RANDOM_ROOMS_ID,
         hash=hash,
         rooms=condition.rooms,
-        n_rooms=condition.n_rooms,
+        n_rooms=condition.skip_rooms + condition.n_rooms,
         cache_size=1,
         **to_mapping(changed),
         **env_kwargs,
@@ -181,7 +197,7 @@ def evaluate_suite_policy(
     for index, condition in enumerate(SUITES[suite]):
         env = condition_env(condition, hash, config, max_steps)
         room_env = env.unwrapped
-        rooms = getattr(room_env, "room_ids", [None])[: condition.n_rooms]
+        rooms = getattr(room_env, "room_ids", [None])[condition.skip_rooms :][: condition.n_rooms]
         attempts = []
         try:
             for room in rooms:
@@ -237,6 +253,13 @@ def evaluate_suite(
 
     run_dir = Path(run_dir)
     config = load_run_config(run_dir)
+    for condition in SUITES.get(suite, ()):
+        if condition.rooms == "val" and config.val_rooms > condition.skip_rooms:
+            raise ValueError(
+                f"evaluate_suite: {run_dir.name} selected its model on val_rooms="
+                f"{config.val_rooms} validation rooms; suite {suite!r} drives validation rooms "
+                f"from room {condition.skip_rooms} on, so it would score rooms the run chose on"
+            )
     result = evaluate_suite_policy(
         model_policy(load_model(run_dir)), config.hash, config.env, suite, max_steps
     )

@@ -141,3 +141,17 @@ def test_every_suite_condition_renders_differently_from_the_training_room():
     reference = frames.pop("training room")
     for name, shots in frames.items():
         assert not np.array_equal(shots, reference), name
+
+
+def test_the_validation_suite_drives_validation_rooms_no_run_selects_on():
+    from privnav.suite import evaluate_suite_policy
+
+    def stand_still(observation, info):
+        return np.array([0.0, 0.0], np.float32)
+
+    config = RoomLoopConfig(scene=SMALL)
+    result = evaluate_suite_policy(stand_still, "hline", config, suite="validation", max_steps=2)
+    (condition,) = result["conditions"]
+    rooms = [attempt["room"] for attempt in condition["attempts"]]
+    assert rooms == [room for room in room_ids("val", 24)[8:] for _ in range(2)]
+    assert condition["success"]["estimate"] == 0.0  # standing still is no lap
