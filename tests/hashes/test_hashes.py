@@ -389,6 +389,33 @@ def test_automatic_gain_makes_a_hash_see_through_a_global_change_of_light(name):
     assert make_hash(agc.spec) == agc
 
 
+@pytest.mark.parametrize(
+    "name",
+    [
+        "hline:bin=8",
+        "vline:segment=8,bin=1",
+        "patch:segment=4,bin=16",
+        "hvline:segment=4,bin=8,grid_rows=3,grid_cols=7,band_top_pct=40",
+        "random-lines:bin=8",
+        "random-circles:bin=4",
+    ],
+)
+@settings(max_examples=15, deadline=None)
+@given(
+    frames=arrays(np.uint8, (2, 36, 48), elements=st.integers(0, 255)),
+    scale=st.sampled_from([0.1, 0.5, 1.0]),
+)
+def test_agc_counts_are_the_plain_hash_of_the_gained_frame(name, frames, scale):
+    # the hash applies the gain to the features' extrema; defined on pixels, it is the same
+    from privnav.hashes.histogram import automatic_gain
+
+    frames = np.rint(frames * scale).astype(np.uint8)  # dark frames: gains far above 1, clipping
+    plain, agc = make_hash(name), make_hash(f"{name},agc=1")
+    gained = automatic_gain(frames)
+    assert np.array_equal(agc.counts_batch(frames), plain.counts_batch(gained))
+    assert np.array_equal(agc.counts(frames[1]), plain.counts(gained[1]))
+
+
 def test_agc_must_be_off_or_on():
     with pytest.raises(ValueError, match=r"agc must be 0 \(off\) or 1 \(on\); got agc=3"):
         make_hash("hline:agc=3")

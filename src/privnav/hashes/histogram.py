@@ -18,27 +18,35 @@ AGC_MEDIAN = 128
 """Median intensity the automatic gain control brings every frame to (``agc=1``)."""
 
 
-def automatic_gain(greys: NDArray[np.uint8], target: float = AGC_MEDIAN) -> NDArray[np.uint8]:
-    """Scale each frame of ``(B, H, W)`` so its median intensity is ``target`` (clipped to 255).
+def gain_tables(greys: NDArray[np.uint8], target: float = AGC_MEDIAN) -> NDArray[np.uint8]:
+    """The automatic gain of each frame of ``(B, H, W)`` as a lookup table ``(B, 256)``: the
+    intensity ``v`` becomes ``min(255, round(v · target / median))``.
 
-    The camera's gain stage ahead of the extrema: one gain per frame, metered on the frame's
-    median as a sensor's automatic exposure/gain control meters on its luminance histogram. A
-    global change of light (every intensity times ``g``) then leaves the hash nearly unchanged;
-    the median, unlike the mean, barely moves when a person walks into view or bright surfaces
-    clip (measured on place recognition: ``privnav.waypoints``).
+    One gain per frame, metered on the frame's median as a sensor's automatic exposure/gain
+    control meters on its luminance histogram. A global change of light (every intensity times
+    ``g``) then leaves the hash nearly unchanged; the median, unlike the mean, barely moves when
+    a person walks into view or bright surfaces clip (measured on place recognition:
+    ``privnav.waypoints``). Each table is non-decreasing, so it commutes with min and max.
+    """
+    levels = np.arange(256, dtype=np.float32)
+    tables = np.empty((len(greys), 256), np.uint8)
+    for b, frame in enumerate(greys):  # a 256-level histogram: no float frame
+        cumulative = np.cumsum(np.bincount(frame.ravel(), minlength=256))
+        median = int(np.searchsorted(cumulative, cumulative[-1] / 2))
+        tables[b] = np.clip(np.rint(levels * (target / max(median, 1))), 0, 255)
+    return tables
+
+
+def automatic_gain(greys: NDArray[np.uint8], target: float = AGC_MEDIAN) -> NDArray[np.uint8]:
+    """Scale each frame of ``(B, H, W)`` so its median intensity is ``target`` (clipped to 255):
+    the camera's gain stage ahead of the extrema (:func:`gain_tables`).
 
     >>> frame = np.full((1, 2, 2), 64, np.uint8)
     >>> automatic_gain(frame).tolist()
     [[[128, 128], [128, 128]]]
     """
-    out = np.empty_like(greys)
-    levels = np.arange(256, dtype=np.float32)
-    for b, frame in enumerate(greys):  # a 256-level histogram and a lookup table: no float frame
-        cumulative = np.cumsum(np.bincount(frame.ravel(), minlength=256))
-        median = int(np.searchsorted(cumulative, cumulative[-1] / 2))
-        lut = np.clip(np.rint(levels * (target / max(median, 1))), 0, 255).astype(np.uint8)
-        out[b] = lut[frame]
-    return out
+    tables = gain_tables(greys, target)
+    return np.stack([table[frame] for table, frame in zip(tables, greys, strict=True)])
 
 
 REGION_GRIDS = {1: (1, 1), 2: (1, 2), 4: (2, 2)}
@@ -118,6 +126,9 @@ class HistogramHash(ImageHash):
     band_top_pct: int = dataclasses.field(default=0, metadata={"spec_omit_default": True})
     band_bottom_pct: int = dataclasses.field(default=100, metadata={"spec_omit_default": True})
     _feature_counts: dict[tuple[int, int], list[int]] = dataclasses.field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
+    _encode_tables: dict[tuple[int, int], tuple[NDArray[np.uint8], int]] = dataclasses.field(
         default_factory=dict, init=False, repr=False, compare=False
     )
 
@@ -221,16 +232,27 @@ class HistogramHash(ImageHash):
         batch, height, width = greys.shape
         # validates the shape with a clear message before any work
         channels, levels = len(self.channel_feature_counts(height, width)), self.levels
-        if self.agc:
-            greys = automatic_gain(greys)
         (mn, mx), channel = self.feature_extrema(np.ascontiguousarray(greys))
         cells = levels * levels
+        # every intensity's bin, per frame, as a table: (B, 256) intp. With agc the gain comes
+        # first; it is non-decreasing, so the extrema of the gained frame are the gained extrema
+        # and the gain is a lookup of the features' (min, max), not of every pixel (exactly
+        # equal). Tables in intp also keep numpy < 2's value-based casting from doing
+        # uint8 * levels in uint8, where it wraps (the donkeycar environment runs 1.26).
         shift = self.bin.bit_length() - 1  # bin is a power of two: value // bin == value >> shift
-        # one pass over every feature, whatever the number of channels: bincount works in intp,
-        # and computing in intp from the start also keeps numpy < 2's value-based casting from
-        # doing uint8 * levels in uint8, where it wraps (the donkeycar environment runs 1.26)
-        index = np.multiply(mn >> shift, levels, dtype=np.intp)
-        index += mx >> shift
+        if self.agc:
+            bins = gain_tables(greys).astype(np.intp) >> shift
+        else:
+            bins = np.broadcast_to(np.arange(256, dtype=np.intp) >> shift, (batch, 256))
+        if batch == 1:  # the camera's case: index the one table with the uint8 extrema directly
+            low, high = bins[0] * levels, bins[0]
+            index = low[mn]
+            index += high[mx]
+        else:
+            offset = (np.arange(batch, dtype=np.intp) * 256)[:, None]
+            index = (bins * levels).reshape(-1)[mn + offset]
+            index += bins.reshape(-1)[mx + offset]
+        # one pass over every feature, whatever the number of channels
         index += channel * cells
         index += (np.arange(batch, dtype=np.intp) * (channels * cells))[:, None]
         counts = np.bincount(index.ravel(), minlength=batch * channels * cells)
@@ -245,9 +267,30 @@ class HistogramHash(ImageHash):
         """
         greys = to_grey_batch(greys, type(self).__name__)
         counts = self.counts_batch(greys)
-        scale = self._encode_scale(*greys.shape[1:])
-        encoded = np.log1p(counts.astype(np.float32)) * scale
-        return np.rint(encoded, out=encoded).astype(np.uint8)
+        # a cell holds at most N_c features, so the scaling is a table per channel, and it is
+        # looked up only where a cell is not empty (1-10 % of them): no float histogram
+        table, stride = self._encode_table(*greys.shape[1:])
+        channels, cells = counts.shape[1], counts.shape[2] * counts.shape[3]
+        flat = counts.reshape(-1)
+        full = np.flatnonzero(flat != 0)  # 6x faster than flatnonzero of the int64 counts
+        channel = (full // cells) % channels
+        encoded = np.zeros(flat.shape, np.uint8)
+        encoded[full] = table[channel * stride + flat[full]]
+        return encoded.reshape(counts.shape)
+
+    def _encode_table(self, height: int, width: int) -> tuple[NDArray[np.uint8], int]:
+        """``round(255 · log(1 + n) / log(1 + N_c))`` for every channel ``c`` and count ``n`` up
+        to the largest ``N_c``, flat with ``stride`` entries a channel (cached per frame size)."""
+        key = (height, width)
+        if key not in self._encode_tables:
+            n_features = self.channel_feature_counts(height, width)
+            stride = max(n_features) + 1
+            n = np.arange(stride, dtype=np.float32)
+            scale = self._encode_scale(height, width).reshape(-1, 1)
+            encoded = np.log1p(n)[None, :] * scale
+            table = np.rint(encoded, out=encoded).clip(0, 255).astype(np.uint8).reshape(-1)
+            self._encode_tables[key] = (table, stride)
+        return self._encode_tables[key]
 
     def _encode_scale(self, height: int, width: int) -> NDArray[np.float32]:
         n_features = np.asarray(self.channel_feature_counts(height, width), dtype=np.float32)
