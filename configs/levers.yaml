@@ -1,7 +1,8 @@
 # Issue 18's levers, each ablated against the design's recipe on validation rooms only: the
 # front's most useful hash (docs/results/design/front.md) trained as configs/lane.yaml trains it,
 # changing one thing at a time, 2 seeds; every run then through the `validation` suite (16
-# validation rooms x 2 starts that no run selects on). Test rooms are not driven.
+# validation rooms x 2 starts that no run selects on). Test rooms are not driven. Longer runs
+# are read from configs/lane.yaml's validations at 8k-41k steps instead (3 seeds x 3 inputs).
 # Results: docs/results/levers/.
 name: levers
 steps: 40960
@@ -26,8 +27,6 @@ runs:
   - {name: base, hash: "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40"}
   # many more rooms: 256 instead of 32 (nearly a fresh room per episode)
   - {name: rooms-256, hash: "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40", train: {rooms: 256}}
-  # a longer run: twice the steps
-  - {name: steps-81920, hash: "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40", steps: 81920}
   # a short history: the last 3 hashes (200 ms at 15 fps)
   - {name: stack-3, hash: "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40", train: {env: {frame_stack: 3}}}
   # a feature extractor meant for histograms (3x3 kernels, adaptive max-pool) instead of the CIFAR CNN
