@@ -56,9 +56,14 @@ def _execute_local(
     logs = root / "logs"
     logs.mkdir(exist_ok=True)
     report(f"running {len(plan)} run(s), {workers} at a time; logs in {logs}")
-    context = multiprocessing.get_context("spawn")  # a fresh interpreter per run, as a CLI call
+    # a fresh interpreter per run, as a CLI call: spawned, and never reused for a second run (a
+    # reused worker kept what its earlier runs had allocated -- compiled rooms, renderers, the
+    # DAgger data -- and two of them reached 7-8 GB each until the OOM killer ended one)
+    context = multiprocessing.get_context("spawn")
     start = time.time()
-    with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
+    with concurrent.futures.ProcessPoolExecutor(
+        workers, mp_context=context, max_tasks_per_child=1
+    ) as pool:
         futures = {
             pool.submit(
                 run_one,
