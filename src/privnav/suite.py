@@ -197,7 +197,8 @@ def evaluate_suite_policy(
     for index, condition in enumerate(SUITES[suite]):
         env = condition_env(condition, hash, config, max_steps)
         room_env = env.unwrapped
-        rooms = getattr(room_env, "room_ids", [None])[condition.skip_rooms :][: condition.n_rooms]
+        skip = condition.skip_rooms
+        rooms = getattr(room_env, "room_ids", [None])[skip : skip + condition.n_rooms]
         attempts = []
         try:
             for room in rooms:

@@ -167,8 +167,7 @@ def write_current_front(root: Path, config: DesignConfig) -> dict[str, Any]:
     completed = [t for t in study.trials if t.state == TrialState.COMPLETE]
     pruned = sum(t.state == TrialState.PRUNED for t in study.trials)
     rows = [{"trial": t.number, **t.user_attrs} for t in completed]
-    path = root / "references.json"
-    scored = {r["spec"]: r for r in (json.loads(path.read_text()) if path.exists() else [])}
+    scored = _scored_references(root)
     references = [scored[s] for s in (make_hash(s).spec for s in config.references) if s in scored]
     return write_front(root, config.name, rows, pruned, references)
 
@@ -178,12 +177,18 @@ def _references(
 ) -> None:
     """Score the references not yet in ``references.json`` (on the pool), appending each."""
     path = root / "references.json"
-    done = {r["spec"]: r for r in (json.loads(path.read_text()) if path.exists() else [])}
+    done = _scored_references(root)
     todo = [make_hash(s).spec for s in config.references if make_hash(s).spec not in done]
     for result in pool.map(_reference_worker, [str(root)] * len(todo), [data] * len(todo), todo):
         done[result["spec"]] = result
         report(f"reference {result['spec']}: utility {result['utility']:.2f}")
         path.write_text(json.dumps(list(done.values()), indent=2) + "\n")
+
+
+def _scored_references(root: Path) -> dict[str, dict[str, Any]]:
+    """The references scored so far (``references.json``), by canonical spec."""
+    path = root / "references.json"
+    return {r["spec"]: r for r in (json.loads(path.read_text()) if path.exists() else [])}
 
 
 __all__ = ["run_design", "write_current_front"]

@@ -25,8 +25,8 @@ class RandomRoomsEnv(RoomLoopEnv):
     ## Arguments
     ``rooms``: ``"train"``, ``"val"`` or ``"test"``; ``n_rooms``: how many rooms of that split
     episodes draw from (uniformly); ``distribution``: overrides of :class:`RoomDistribution`
-    (its ranges; a room id then names another room than by default); ``cache_size``: compiled rooms kept (a new room costs
-    ~0.5-1 s to build and upload; a cached one nothing); the rest as :class:`RoomLoopEnv`, whose
+    (its ranges; a room id then names another room than by default); ``cache_size``: compiled
+    rooms kept (a new room costs ~0.5-1 s to build and upload; a cached one nothing); the rest as :class:`RoomLoopEnv`, whose
     ``preset`` and ``scene`` give the base of every room (camera size, car, room size).
     ``reset(options={"room": id})`` picks a room of the split (ids from
     :func:`privnav.sim.rooms.room_ids`).
@@ -43,7 +43,7 @@ class RandomRoomsEnv(RoomLoopEnv):
         hash: str | Mapping[str, Any] | ImageHash | None = None,
         rooms: Split = "train",
         n_rooms: int = 64,
-        distribution: Mapping[str, Any] | RoomDistribution | None = None,
+        distribution: Mapping[str, Any] | None = None,
         cache_size: int = 64,
         render_mode: str | None = None,
         debug_view: bool = False,
@@ -53,12 +53,9 @@ class RandomRoomsEnv(RoomLoopEnv):
             raise ValueError(f"RandomRoomsEnv: cache_size must be >= 1; got {cache_size!r}")
         self.room_ids = room_ids(rooms, n_rooms)
         self.split = rooms
-        if isinstance(distribution, RoomDistribution):
-            self.distribution = distribution
-        else:
-            self.distribution = from_mapping(
-                RoomDistribution, dict(distribution or {}), "RandomRoomsEnv distribution"
-            )
+        self.distribution = from_mapping(
+            RoomDistribution, dict(distribution or {}), "RandomRoomsEnv distribution"
+        )
         self.cache_size = cache_size
         self._cache: OrderedDict[int, RoomSim] = OrderedDict()
         self.room_id = self.room_ids[0]

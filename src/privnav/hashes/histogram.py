@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 from abc import abstractmethod
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -244,14 +245,13 @@ class HistogramHash(ImageHash):
             bins = gain_tables(greys).astype(np.intp) >> shift
         else:
             bins = np.broadcast_to(np.arange(256, dtype=np.intp) >> shift, (batch, 256))
-        if batch == 1:  # the camera's case: index the one table with the uint8 extrema directly
-            low, high = bins[0] * levels, bins[0]
-            index = low[mn]
-            index += high[mx]
-        else:
+        low: NDArray[np.integer[Any]] = mn
+        high: NDArray[np.integer[Any]] = mx
+        if batch > 1:  # one flat table for the batch; a single frame indexes it with its uint8s
             offset = (np.arange(batch, dtype=np.intp) * 256)[:, None]
-            index = (bins * levels).reshape(-1)[mn + offset]
-            index += bins.reshape(-1)[mx + offset]
+            low, high = mn + offset, mx + offset
+        index = (bins * levels).reshape(-1)[low]
+        index += bins.reshape(-1)[high]
         # one pass over every feature, whatever the number of channels
         index += channel * cells
         index += (np.arange(batch, dtype=np.intp) * (channels * cells))[:, None]
