@@ -2,11 +2,12 @@
 
     python benchmarks/ppo_diagnosis.py RUN [--starts 8]
 
-For every checkpoint of a PPO run (and its final model) this drives the run's room from evenly
+For every checkpoint of a PPO (or SAC) run (and its final model) this drives the run's room from evenly
 spaced starts twice, with the policy's deterministic mean (as the evaluation does) and with
 sampled actions (as training does), and prints per checkpoint: laps of each, the policy's
-Gaussian std, the fraction of steps whose deterministic throttle is clipped to 0 by the action
-bounds (mean <= 0: the car stops) and whose steering mean lies beyond +-1 (saturated), and the
+Gaussian std (in env units, mean over the states it visits: gSDE's depends on them), the
+fraction of steps whose deterministic throttle is 0 (the car stops; the thesis policy clips a
+mean <= 0 there) and whose steering mean lies beyond +-1 (saturated), and the
 update statistics TensorBoard logged nearest that step (approx KL, clip fraction, explained
 variance, value loss). Writes ``ppo_diagnosis.json`` into the run folder.
 """
@@ -43,20 +44,46 @@ def nearest(series: dict[int, float], step: int) -> float | None:
     return round(series[key], 4)
 
 
+def step_policy(model: Any, obs: np.ndarray, deterministic: bool) -> tuple[np.ndarray, ...]:
+    """One forward pass (SAC: two): the policy's Gaussian mean (in its own action space), its std
+    (in env units) and the action (the mean's, or a sample's, mapped as ``predict`` does).
+
+    PPO's ``CnnPolicy`` (std on env units), the symmetric policy and SAC (std on [-1, 1]: half of
+    it in throttle units), gSDE (a state-dependent std)."""
+    from privnav.policies import env_actions
+
+    policy = model.policy
+    space = model.action_space
+    with torch.no_grad():
+        tensor = policy.obs_to_tensor(obs)[0]
+        if hasattr(policy, "actor"):  # SAC: the Gaussian before its tanh (mean after it)
+            mean, log_std, _ = policy.actor.get_action_dist_params(tensor)
+            std = log_std.exp().numpy()[0] * (space.high - space.low) / 2
+            action = model.predict(obs, deterministic=deterministic)[0]
+            return np.tanh(mean.numpy()[0]), std, np.asarray(action, np.float32)
+        distribution = policy.get_distribution(tensor)
+        mean = distribution.distribution.mean.numpy()[0]
+        std = distribution.distribution.stddev.numpy()[0]
+        raw = mean if deterministic else distribution.get_actions(deterministic=False).numpy()[0]
+    if policy.squash_output:
+        std = std * (space.high - space.low) / 2
+    return mean, std, env_actions(policy, raw[None])[0]
+
+
 def drive(model: Any, config: Any, starts: int, deterministic: bool) -> dict[str, Any]:
     from privnav.evaluate import STALL_STEPS, drive_attempt
+    from privnav.policies import env_actions
     from privnav.run_env import make_room_env
 
     env = make_room_env(config.hash, config.env)
     means: list[np.ndarray] = []
+    stds: list[np.ndarray] = []
 
     def policy(obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        with torch.no_grad():
-            tensor = model.policy.obs_to_tensor(obs)[0]
-            mean = model.policy.get_distribution(tensor).distribution.mean.numpy()[0]
+        mean, std, action = step_policy(model, obs, deterministic)
         means.append(mean)
-        action, _ = model.predict(obs, deterministic=deterministic)
-        return np.asarray(action, np.float32)
+        stds.append(std)
+        return action
 
     ends = []
     try:
@@ -65,13 +92,15 @@ def drive(model: Any, config: Any, starts: int, deterministic: bool) -> dict[str
     finally:
         env.close()
     stacked = np.stack(means)
+    mode = env_actions(model.policy, stacked)  # the deterministic actions
     return {
         "laps": sum(d.end == "lap" for d in ends),
         "ends": [d.end for d in ends],
         "coverage": round(float(np.mean([d.coverage for d in ends])), 3),
-        "throttle_clipped_to_0": round(float(np.mean(stacked[:, 1] <= 0.0)), 3),
-        "mean_throttle": round(float(np.mean(np.clip(stacked[:, 1], 0, 1))), 3),
+        "throttle_clipped_to_0": round(float(np.mean(mode[:, 1] <= 0.0)), 3),
+        "mean_throttle": round(float(np.mean(mode[:, 1])), 3),
         "steering_saturated": round(float(np.mean(np.abs(stacked[:, 0]) > 1.0)), 3),
+        "std": [round(float(s), 3) for s in np.mean(stds, axis=0)],
     }
 
 
@@ -106,8 +135,8 @@ def main() -> None:
     )
     for step, path in models:
         model = load_model(args.run, path)
-        std = torch.exp(model.policy.log_std).detach().numpy()
         det = drive(model, config, args.starts, deterministic=True)
+        std = det["std"]  # mean over the states the deterministic policy visits, env units
         sampled = (
             {"laps": -1}
             if args.no_sampled
@@ -117,7 +146,7 @@ def main() -> None:
             "step": step,
             "deterministic": det,
             "sampled": sampled,
-            "std": [round(float(s), 3) for s in std],
+            "std": std,
             **{
                 name: nearest(scalars.get(f"train/{name}", {}), step)
                 for name in ("approx_kl", "clip_fraction", "explained_variance", "value_loss")

@@ -64,6 +64,39 @@ def test_onnx_actions_match_sb3_on_recorded_observations(run: Path, tmp_path: Pa
         export_onnx(run, path)
 
 
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"ppo": {"n_steps": 128, "batch_size": 64, "n_epochs": 1, "action": "symmetric"}},
+        {"algo": "sac", "sac": {"learning_starts": 64, "batch_size": 16, "buffer_size": 256}},
+    ],
+    ids=["symmetric-ppo", "sac"],
+)
+def test_onnx_maps_actions_as_predict_does_for_every_policy_kind(tmp_path: Path, changes):
+    import onnxruntime as ort
+
+    config = load_train_config(
+        None,
+        hash="hvline:segment=8,regions=2",
+        total_steps=128,
+        n_envs=1,
+        vec_env="dummy",
+        checkpoint_every=128,
+        env=SMALL,
+        **changes,
+    )
+    run = train(config, tmp_path / "run")
+    session = ort.InferenceSession(
+        str(export_onnx(run, tmp_path / "policy.onnx")), providers=["CPUExecutionProvider"]
+    )
+    model = load_model(run)
+    _, observations = _recorded(10)
+    for obs in observations:
+        onnx_action = session.run(["action"], {"observation": obs[None]})[0][0]
+        assert np.max(np.abs(onnx_action - model.predict(obs, deterministic=True)[0])) <= 1e-5
+        assert 0.0 <= onnx_action[1] <= 1.0
+
+
 def test_the_pilot_drives_as_the_policy_and_keeps_no_frame(run: Path, tmp_path: Path):
     path = export_onnx(run, tmp_path / "policy.onnx")
     pilot = HashPilot(path)

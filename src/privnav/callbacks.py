@@ -16,6 +16,7 @@ from privnav.runs import (
     append_rows,
     checkpoint_path,
     save_model,
+    save_replay_buffer,
     write_json,
 )
 
@@ -24,7 +25,8 @@ RECENT_EPISODES = 20
 
 
 class RunLogCallback(BaseCallback):
-    """Episodes and positions to CSV, ``progress.json`` each rollout, atomic checkpoints.
+    """Episodes and positions to CSV, ``progress.json`` each rollout, atomic checkpoints (an
+    off-policy model's replay buffer saved beside its newest one).
 
     Args:
         run_dir: the run folder.
@@ -95,6 +97,8 @@ class RunLogCallback(BaseCallback):
                 self.max_cte[i] = 0.0
         if step >= self.next_checkpoint:
             self.flush()
+            if hasattr(self.model, "replay_buffer"):  # SAC: its memory, to resume with
+                save_replay_buffer(self.model, self.run_dir, step)
             save_model(self.model, checkpoint_path(self.run_dir, step))
             self.next_checkpoint += self.checkpoint_every
         return True

@@ -103,10 +103,11 @@ def _action_mean(policy: Any, obs: Any) -> Any:
 def _student_actions(model: PPO, obs: NDArray[np.uint8]) -> NDArray[np.float32]:
     import torch
 
+    from privnav.policies import env_actions
+
     with torch.no_grad():
         mean = _action_mean(model.policy, model.policy.obs_to_tensor(obs)[0])
-    low, high = model.action_space.low, model.action_space.high  # type: ignore[attr-defined]
-    return np.clip(mean.cpu().numpy(), low, high).astype(np.float32)
+    return env_actions(model.policy, mean.cpu().numpy())
 
 
 def expert_states(
@@ -161,10 +162,14 @@ def expert_states(
 
 
 def probe_loss(policy: Any, probe: tuple[NDArray[np.uint8], NDArray[np.float32]]) -> float:
-    """The policy's mean squared error (action mean against the expert's labels) on a probe."""
+    """The policy's mean squared error (action mean against the expert's labels, in the
+    policy's own action space) on a probe."""
     import torch
 
+    from privnav.policies import policy_targets
+
     obs, labels = probe
+    labels = policy_targets(policy, labels)
     with torch.no_grad():
         losses = [
             float(
@@ -200,6 +205,8 @@ def train_dagger(
         done_before: env steps done by the checkpoint ``model`` came from (0: a new run).
     """
     import torch
+
+    from privnav.policies import policy_targets
 
     dagger = config.dagger
     n_envs = len(envs)
@@ -262,7 +269,7 @@ def train_dagger(
         policy.set_training_mode(True)
         for _ in range(math.ceil(dagger.epochs * (data.size - start) / dagger.batch_size)):
             batch = rng.integers(data.size, size=dagger.batch_size)
-            target = torch.as_tensor(data.actions[batch])
+            target = torch.as_tensor(policy_targets(policy, data.actions[batch]))
             mean = _action_mean(policy, torch.as_tensor(data.obs[batch]))
             loss = torch.nn.functional.mse_loss(mean, target)
             optimiser.zero_grad()

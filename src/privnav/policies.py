@@ -8,14 +8,23 @@
   neighbours are the next bins, not the next pixels), stride 2 from 32 bins up, many channels
   read together in the first layer, and an adaptive max-pool to 4×4 that keeps where in the
   histogram the mass is for any side from 4 to 64.
+
+The action parameterisation (``PPOConfig.action``): SB3's ``CnnPolicy`` puts its Gaussian on the
+env's own units and clips samples to the bounds ([-1, 1] steering, [0, 1] throttle: a mean of 0
+stops the car); :class:`SymmetricActionPolicy` puts it on [-1, 1] for both and maps linearly to
+the bounds, so a new policy starts at half throttle. :func:`env_actions` and
+:func:`policy_targets` convert between the two spaces for any of them.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 import torch
 from gymnasium import spaces
+from numpy.typing import NDArray
+from stable_baselines3.common.policies import ActorCriticCnnPolicy
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, NatureCNN
 from torch import nn
 
@@ -113,3 +122,52 @@ def policy_kwargs(features: str, observation_space: spaces.Space[Any]) -> dict[s
             f"the observation is {shape[1]}x{shape[2]}: use features='cifar'"
         )
     return {"features_extractor_class": FEATURE_EXTRACTORS[features]}
+
+
+class SymmetricActionPolicy(ActorCriticCnnPolicy):
+    """SB3's ``CnnPolicy`` with its Gaussian on [-1, 1] per action, mapped linearly to the env's
+    bounds: steering unchanged, throttle ``(a + 1) / 2``, so a fresh policy (mean 0) drives at
+    half throttle instead of stopping half its samples (the thesis's ``CnnPolicy`` clips a
+    throttle mean of 0 to a standstill).
+
+    Samples are clipped to [-1, 1] and then mapped, in rollouts and in ``predict`` alike (SB3
+    maps every action of a policy whose ``squash_output`` is set through ``unscale_action``;
+    the distribution itself is the plain Gaussian, so PPO's log-probabilities are those of the
+    unclipped samples, as with the thesis's policy).
+    """
+
+    def __init__(self, *args: Any, squash_output: bool = False, **kwargs: Any) -> None:
+        del squash_output  # SB3 allows it only with gSDE; the mapping is this class's own
+        super().__init__(*args, **kwargs)
+        self._squash_output = True
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data: dict[str, Any] = super()._get_constructor_parameters()
+        data.pop("squash_output", None)
+        return data
+
+    def unscale_action(self, scaled_action: NDArray[np.float32]) -> NDArray[np.float32]:
+        return super().unscale_action(np.clip(scaled_action, -1.0, 1.0))
+
+
+def env_actions(policy: Any, actions: NDArray[np.float32]) -> NDArray[np.float32]:
+    """The env actions of a batch of actions in ``policy``'s own space (its Gaussian's mean or
+    samples), as ``predict`` makes them: clipped to the bounds, or mapped from [-1, 1]."""
+    if policy.squash_output:
+        return np.asarray(policy.unscale_action(actions), np.float32)
+    space = policy.action_space
+    return np.clip(actions, space.low, space.high).astype(np.float32)
+
+
+def policy_targets(policy: Any, actions: NDArray[np.float32]) -> NDArray[np.float32]:
+    """Env actions (an expert's labels) in ``policy``'s own space: what its mean should be."""
+    if policy.squash_output:
+        return np.asarray(policy.scale_action(actions), np.float32)
+    return np.asarray(actions, np.float32)
+
+
+POLICY_CLASSES: dict[str, type[ActorCriticCnnPolicy]] = {
+    "clip": ActorCriticCnnPolicy,
+    "symmetric": SymmetricActionPolicy,
+}
+"""``PPOConfig.action`` → the SB3 policy class PPO and DAgger train."""

@@ -33,7 +33,6 @@ from privnav.config import from_mapping, to_mapping
 from privnav.train_config import TrainConfig
 
 if TYPE_CHECKING:
-    from stable_baselines3 import PPO
     from stable_baselines3.common.base_class import BaseAlgorithm
 
 EPISODE_FIELDS = (
@@ -157,6 +156,24 @@ def checkpoint_path(run_dir: Path, step: int) -> Path:
     return run_dir / "checkpoints" / f"model_{step}_steps.zip"
 
 
+def replay_buffer_path(run_dir: Path, step: int) -> Path:
+    """An off-policy run's replay buffer as of its checkpoint at ``step`` (only to resume)."""
+    return run_dir / "checkpoints" / f"replay_{step}_steps.pkl"
+
+
+def save_replay_buffer(model: Any, run_dir: Path, step: int) -> None:
+    """Save ``model``'s replay buffer beside its checkpoint at ``step``, atomically, and delete
+    the buffers of earlier checkpoints (one buffer is the run's whole memory)."""
+    path = replay_buffer_path(run_dir, step)
+    tmp = path.with_suffix(".tmp")
+    with tmp.open("wb") as file:
+        model.save_replay_buffer(file)
+    os.replace(tmp, path)
+    for old in path.parent.glob("replay_*_steps.pkl"):
+        if old != path:
+            old.unlink()
+
+
 def latest_checkpoint(run_dir: str | Path) -> tuple[Path, int] | None:
     """The newest complete checkpoint ``checkpoints/model_<steps>_steps.zip`` and its step."""
     found = []
@@ -189,16 +206,17 @@ def result_model_path(run_dir: str | Path) -> Path:
     return best if best.is_file() and (run_dir / "model.zip").is_file() else run_dir / "model.zip"
 
 
-def load_model(run_dir: str | Path, path: Path | None = None) -> PPO:
+def load_model(run_dir: str | Path, path: Path | None = None) -> Any:
     """The trained model of a run (the checkpoint ``path``, or :func:`result_model_path`).
 
-    Both trainers save a PPO model (DAgger trains the same policy)."""
-    from stable_baselines3 import PPO
+    PPO and DAgger runs save a PPO model (DAgger trains the same policy), SAC runs a SAC one."""
+    from stable_baselines3 import PPO, SAC
 
     path = path or result_model_path(run_dir)
     if not path.is_file():
         raise FileNotFoundError(f"{run_dir} has no {path.name}: train it first (or resume it)")
-    return PPO.load(path, device="cpu")
+    algo = load_run_config(run_dir).algo if holds_run(run_dir) else "ppo"
+    return (SAC if algo == "sac" else PPO).load(path, device="cpu")
 
 
 # -- result files ----------------------------------------------------------------------------------

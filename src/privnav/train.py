@@ -35,6 +35,7 @@ from privnav.runs import (
     load_model,
     load_run_config,
     read_json,
+    replay_buffer_path,
     save_model,
     truncate_rows,
     write_json,
@@ -42,7 +43,7 @@ from privnav.runs import (
 from privnav.train_config import PPOConfig, TrainConfig
 
 if TYPE_CHECKING:
-    from stable_baselines3 import PPO
+    pass
 
 logger = logging.getLogger(__name__)
 
@@ -89,30 +90,119 @@ def policy_kwargs_for(config: TrainConfig) -> dict[str, Any]:
         raise ValueError(f"TrainConfig: {error}") from None
 
 
-def _new_model(config: TrainConfig, venv: Any, run_dir: Path) -> PPO:
+def _ppo_schedules(ppo: PPOConfig) -> dict[str, Any]:
+    if ppo.schedule == "constant":
+        return {"learning_rate": ppo.learning_rate, "clip_range": ppo.clip_range}
+    from stable_baselines3.common.utils import LinearSchedule
+
+    return {
+        "learning_rate": LinearSchedule(ppo.learning_rate, 0.0, 1.0),
+        "clip_range": LinearSchedule(ppo.clip_range, 0.0, 1.0),
+    }
+
+
+def _new_model(config: TrainConfig, venv: Any, run_dir: Path) -> Any:
+    """A fresh SB3 model of the run's algorithm (DAgger keeps its policy in a PPO model)."""
+    if config.algo == "sac":
+        from stable_baselines3 import SAC
+
+        sac = config.sac
+        return SAC(
+            "CnnPolicy",
+            venv,
+            learning_rate=sac.learning_rate,
+            buffer_size=sac.buffer_size,
+            learning_starts=sac.learning_starts,
+            batch_size=sac.batch_size,
+            tau=sac.tau,
+            gamma=sac.gamma,
+            train_freq=sac.train_freq,
+            gradient_steps=sac.gradient_steps,
+            ent_coef=sac.ent_coef,
+            policy_kwargs={
+                **policy_kwargs_for(config),
+                "share_features_extractor": sac.share_features,
+            },
+            tensorboard_log=str(run_dir / "tb"),
+            seed=config.seed,
+            device="cpu",
+            verbose=0,
+        )
     from stable_baselines3 import PPO
+
+    from privnav.policies import POLICY_CLASSES
 
     ppo: PPOConfig = config.ppo
     return PPO(
-        "CnnPolicy",
+        POLICY_CLASSES[ppo.action],
         venv,
         n_steps=ppo.n_steps // config.n_envs,
         batch_size=ppo.batch_size,
         n_epochs=ppo.n_epochs,
-        learning_rate=ppo.learning_rate,
         gamma=ppo.gamma,
         gae_lambda=ppo.gae_lambda,
-        clip_range=ppo.clip_range,
         ent_coef=ppo.ent_coef,
         vf_coef=ppo.vf_coef,
         max_grad_norm=ppo.max_grad_norm,
         target_kl=ppo.target_kl,
+        use_sde=ppo.use_sde,
+        sde_sample_freq=ppo.sde_sample_freq,
         policy_kwargs={**policy_kwargs_for(config), "log_std_init": ppo.log_std_init},
         tensorboard_log=str(run_dir / "tb"),
         seed=config.seed,
         device="cpu",
         verbose=0,
+        **_ppo_schedules(ppo),
     )
+
+
+def algo_class(algo: str) -> Any:
+    """The SB3 class a run of ``algo`` saves (DAgger's policy lives in a PPO model)."""
+    from stable_baselines3 import PPO, SAC
+
+    return SAC if algo == "sac" else PPO
+
+
+def warm_up_value(model: Any, steps: int, callbacks: list[Any]) -> dict[str, float]:
+    """Fit the value head of ``model`` (a PPO model holding a loaded policy) to the returns of
+    ``steps`` env steps that policy drives, leaving every policy weight as it is.
+
+    The rollouts are PPO's own (``collect_rollouts``: sampled actions, GAE returns, bootstrapped
+    from the value estimates, refitted for ``n_epochs`` per rollout), and they count as the run's
+    env steps; only ``value_net`` is optimised, on features the policy shares. Returns the value
+    loss before and after (the mean squared error over the last rollout).
+    """
+    import torch
+    from torch.nn import functional
+
+    policy = model.policy
+    head = policy.value_net.parameters()
+    optimizer = torch.optim.Adam(head, lr=model.lr_schedule(1.0))
+    total, callback = model._setup_learn(steps, callbacks, False, "warmup", False)
+    callback.on_training_start(locals(), globals())
+    losses: list[float] = []
+    while model.num_timesteps < total:
+        model.collect_rollouts(model.env, callback, model.rollout_buffer, model.n_steps)
+        for _ in range(model.n_epochs):
+            for batch in model.rollout_buffer.get(model.batch_size):
+                with torch.no_grad():
+                    features = policy.extract_features(batch.observations)
+                    if isinstance(features, tuple):  # separate actor and critic extractors
+                        features = features[1]
+                    latent = policy.mlp_extractor.forward_critic(features)
+                values = policy.value_net(latent).flatten()
+                loss = functional.mse_loss(values, batch.returns)
+                optimizer.zero_grad()
+                loss.backward()
+                optimizer.step()
+                losses.append(loss.item())
+    per_rollout = max(1, len(losses) // max(1, steps // model.n_steps))
+    result = {
+        "value_loss_first": losses[0],
+        "value_loss_last": float(np.mean(losses[-per_rollout:])),
+    }
+    logger.info("value warm-up over %d steps: loss %.3f -> %.3f", steps, *result.values())
+    return result
 
 
 def check_init_from(config: TrainConfig) -> Path:
@@ -120,7 +210,8 @@ def check_init_from(config: TrainConfig) -> Path:
 
     Raises:
         FileNotFoundError: ``init_from`` is not a run folder.
-        ValueError: its observation or feature extractor differs from this run's.
+        ValueError: its observation, feature extractor or action parameterisation differs from
+            this run's.
     """
     source = Path(str(config.init_from))
     if not holds_run(source):
@@ -133,6 +224,11 @@ def check_init_from(config: TrainConfig) -> Path:
             f"TrainConfig: init_from={str(source)!r} has observation {observation_shape(other)} "
             f"and features {other.features!r}; this run has {observation_shape(config)} and "
             f"{config.features!r}"
+        )
+    if other.ppo.action != config.ppo.action:
+        raise ValueError(
+            f"TrainConfig: init_from={str(source)!r} has ppo.action={other.ppo.action!r}; this "
+            f"run has {config.ppo.action!r} (the same weights would mean other actions)"
         )
     return source
 
@@ -174,7 +270,6 @@ def train(
     >>> train(TrainConfig(total_steps=64, ppo=PPOConfig(n_steps=64)), "runs/doc")  # doctest: +SKIP
     """
     import torch
-    from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
     from privnav.callbacks import RunLogCallback
@@ -209,6 +304,10 @@ def train(
         else DummyVecEnv(factories)  # DAgger steps the envs itself, in this process
     )
     venv = channels_first(envs)
+    if config.ppo.normalize_reward and config.algo == "ppo":
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        venv = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=config.ppo.gamma)
     checkpoint = latest_checkpoint(run_dir) if resume else None
     if checkpoint is None:
         for name in ("episodes.csv", "positions.csv"):
@@ -225,8 +324,13 @@ def train(
         logger.info("resuming %s from %s", run_dir, path.name)
         truncate_rows(run_dir / "episodes.csv", EPISODE_FIELDS, done_before)
         truncate_rows(run_dir / "positions.csv", POSITION_FIELDS, done_before)
-        model = PPO.load(path, env=venv, device="cpu", tensorboard_log=str(run_dir / "tb"))
+        model = algo_class(config.algo).load(
+            path, env=venv, device="cpu", tensorboard_log=str(run_dir / "tb")
+        )
         model.set_random_seed(config.seed + done_before)
+        buffer = replay_buffer_path(run_dir, done_before)
+        if config.algo == "sac" and buffer.is_file():
+            model.load_replay_buffer(buffer)
     previous = read_json(run_dir, "training.json")
     start = time.time()
     callback = RunLogCallback(
@@ -263,11 +367,14 @@ def train(
             callbacks: list[Any] = [callback]
             if keeper is not None:
                 callbacks.append(ValidationCallback(keeper, config.val_every))
+            if config.ppo.value_warmup_steps and model.num_timesteps == 0:
+                warm_up_value(model, config.ppo.value_warmup_steps, callbacks)
+                remaining = config.total_steps - model.num_timesteps
             model.learn(
                 total_timesteps=remaining,
                 callback=callbacks,
                 reset_num_timesteps=False,
-                tb_log_name="PPO",
+                tb_log_name=config.algo.upper(),
                 progress_bar=progress_bar,
             )
         wall = previous.get("wall_time_s", 0.0) + time.time() - start
@@ -290,6 +397,8 @@ def train(
             from privnav.dagger import remove_dataset
 
             remove_dataset(run_dir)
+        for buffer in (run_dir / "checkpoints").glob("replay_*_steps.pkl"):
+            buffer.unlink()  # it exists only to resume
     finally:
         venv.close()
         if keeper is not None:

@@ -18,8 +18,10 @@ from privnav.hashes import make_hash
 
 VecEnvKind = Literal["subproc", "dummy"]
 FeaturesName = Literal["nature", "cifar", "hist"]
-AlgoName = Literal["ppo", "dagger"]
-ALGOS = ("ppo", "dagger")
+AlgoName = Literal["ppo", "dagger", "sac"]
+ALGOS = ("ppo", "dagger", "sac")
+ActionName = Literal["clip", "symmetric"]
+ScheduleName = Literal["constant", "linear"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -44,8 +46,41 @@ class PPOConfig:
     1.5x this (SB3's); None: never (the thesis)."""
     log_std_init: float = 0.0
     """Initial log std of the Gaussian policy (SB3's default 0: std 1 on actions of range 1-2)."""
+    action: ActionName = "clip"
+    """Where the Gaussian lives: "clip" (the thesis, SB3's ``CnnPolicy``: on the env's units,
+    samples clipped to steering [-1, 1] and throttle [0, 1], so a mean of 0 stands still) or
+    "symmetric" (:class:`~privnav.policies.SymmetricActionPolicy`: on [-1, 1] for both, throttle
+    ``(a + 1) / 2``: a new policy starts at half throttle). DAgger trains the same policy."""
+    use_sde: bool = False
+    """Generalised state-dependent exploration (gSDE, Raffin et al. 2021): noise from the
+    policy's features, its scale learned (SB3's ``use_sde``)."""
+    sde_sample_freq: int = -1
+    """With ``use_sde``: steps between new noise matrices (-1: once per rollout)."""
+    schedule: ScheduleName = "constant"
+    """Learning rate and clip range over the run: "constant" (the thesis) or "linear" (both fall
+    linearly to 0 at ``total_steps``)."""
+    normalize_reward: bool = False
+    """Scale rewards by a running estimate of the discounted return's std (SB3's
+    ``VecNormalize(norm_obs=False)``; image observations are already scaled to [0, 1]). The
+    statistics restart on resume."""
+    value_warmup_steps: int = 0
+    """With ``init_from``: env steps driven by the loaded policy, whose returns fit the value head
+    alone (the policy frozen) before PPO updates anything; counted in ``total_steps``. A DAgger
+    policy otherwise starts PPO with an untrained value function. 0: no warm-up."""
 
     def __post_init__(self) -> None:
+        if self.action not in ("clip", "symmetric"):
+            raise ValueError(
+                f"PPOConfig: action must be 'clip' or 'symmetric'; got {self.action!r}"
+            )
+        if self.schedule not in ("constant", "linear"):
+            raise ValueError(
+                f"PPOConfig: schedule must be 'constant' or 'linear'; got {self.schedule!r}"
+            )
+        if self.value_warmup_steps < 0:
+            raise ValueError(
+                f"PPOConfig: value_warmup_steps must be >= 0; got {self.value_warmup_steps!r}"
+            )
         if self.target_kl is not None and not self.target_kl > 0:
             raise ValueError(f"PPOConfig: target_kl must be > 0 or null; got {self.target_kl!r}")
         for key in ("n_steps", "batch_size", "n_epochs"):
@@ -110,6 +145,61 @@ class DaggerConfig:
 
 
 @dataclasses.dataclass(frozen=True)
+class SACConfig:
+    """Soft actor-critic (Haarnoja et al. 2018), SB3's ``SAC`` with a ``CnnPolicy``; defaults
+    after the rl-baselines3-zoo's donkey-car settings (tau 0.02, automatic entropy), with fewer
+    gradient steps per env step than its 1:1 so that a CNN's update fits two cores.
+
+    The actor's tanh squashes both actions into [-1, 1] and SB3 maps them to the env's bounds
+    (throttle ``(a + 1) / 2``). The replay buffer holds what the policy sees, uint8 hashes (or the
+    raw baseline's resized frames), twice per transition: ``2 * buffer_size * C*H*W`` bytes
+    (a 64x64 hash, 100,000 transitions: 0.82 GB).
+    """
+
+    learning_rate: float = 3e-4
+    buffer_size: int = 100_000
+    """Transitions kept (uint8 observations)."""
+    learning_starts: int = 1_000
+    """Env steps of uniform random actions before the first update."""
+    batch_size: int = 64
+    """Minibatch of each gradient step (SB3's 256 trains at ~10-30 env steps/s here: NatureCNN
+    on four 256-batches per step; 64 at ~60 under load, ~2x that idle)."""
+    tau: float = 0.02
+    """Target networks' soft update rate."""
+    gamma: float = 0.99
+    train_freq: int = 4
+    """Env steps between updates."""
+    gradient_steps: int = 1
+    """Gradient steps per update."""
+    ent_coef: str | float = "auto"
+    """Entropy coefficient, or "auto" (learned towards the target entropy -dim(A))."""
+    share_features: bool = True
+    """One CNN for actor and critics, trained by the critics' loss (SB3's
+    ``share_features_extractor``): half the convolutions of separate ones."""
+
+    def __post_init__(self) -> None:
+        for key in ("buffer_size", "batch_size", "train_freq", "gradient_steps"):
+            if getattr(self, key) < 1:
+                raise ValueError(f"SACConfig: {key} must be >= 1; got {getattr(self, key)!r}")
+        if self.learning_starts < 0:
+            raise ValueError(
+                f"SACConfig: learning_starts must be >= 0; got {self.learning_starts!r}"
+            )
+        if not self.learning_rate > 0 or not 0 < self.tau <= 1:
+            raise ValueError(
+                f"SACConfig: learning_rate must be > 0 and tau in (0, 1]; got "
+                f"learning_rate={self.learning_rate!r}, tau={self.tau!r}"
+            )
+        ent = self.ent_coef
+        if not (
+            ent == "auto"
+            or (isinstance(ent, str) and ent.startswith("auto_"))
+            or (isinstance(ent, (int, float)) and ent > 0)
+        ):
+            raise ValueError(f"SACConfig: ent_coef must be 'auto' or a number > 0; got {ent!r}")
+
+
+@dataclasses.dataclass(frozen=True)
 class TrainConfig:
     """One training run. ``hash`` is stored as its canonical spec (normalised once, here)."""
 
@@ -142,10 +232,12 @@ class TrainConfig:
     """Keyword arguments of ``gym.make`` for another ``env_id``."""
     ppo: PPOConfig = dataclasses.field(default_factory=PPOConfig)
     algo: AlgoName = "ppo"
-    """Trainer: "ppo" (Stable-Baselines3 PPO on the reward) or "dagger" (imitation of the
-    privileged expert, :class:`DaggerConfig`); both train the same SB3 ``CnnPolicy`` and save a
-    PPO ``model.zip``."""
+    """Trainer: "ppo" (Stable-Baselines3 PPO on the reward), "dagger" (imitation of the
+    privileged expert, :class:`DaggerConfig`) or "sac" (SB3's SAC on the reward,
+    :class:`SACConfig`). PPO and DAgger train the same policy (``ppo.action``) and save a PPO
+    ``model.zip``; SAC saves a SAC one."""
     dagger: DaggerConfig = dataclasses.field(default_factory=DaggerConfig)
+    sac: SACConfig = dataclasses.field(default_factory=SACConfig)
     rooms: int = 0
     """Train in this many rooms of the train split (``privnav/RandomRooms-v0``, a room drawn
     per episode, built on ``env``); 0: the one room of ``env``."""
@@ -188,6 +280,16 @@ class TrainConfig:
             from privnav.sim.rooms import RoomDistribution
 
             from_mapping(RoomDistribution, self.room_distribution, "TrainConfig room_distribution")
+        if self.algo == "sac" and self.init_from is not None:
+            raise ValueError(
+                "TrainConfig: init_from starts PPO from a PPO or DAgger run; SAC's actor and "
+                "critics have no counterpart there (algo='sac' needs init_from=null)"
+            )
+        if self.ppo.value_warmup_steps and self.init_from is None:
+            raise ValueError(
+                "TrainConfig: ppo.value_warmup_steps warms up the value head of a policy loaded "
+                "by init_from; it needs init_from"
+            )
         if self.ppo.n_steps % self.n_envs:
             raise ValueError(
                 f"TrainConfig: ppo.n_steps={self.ppo.n_steps} must be a multiple of n_envs={self.n_envs}"
@@ -226,4 +328,4 @@ def load_train_config(
     return from_mapping(TrainConfig, data, str(path) if path else "TrainConfig")
 
 
-__all__ = ["ALGOS", "DaggerConfig", "PPOConfig", "TrainConfig", "load_train_config"]
+__all__ = ["ALGOS", "DaggerConfig", "PPOConfig", "SACConfig", "TrainConfig", "load_train_config"]

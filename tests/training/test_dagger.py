@@ -14,6 +14,7 @@ import torch
 from privnav.config import ConfigError, from_mapping
 from privnav.envs import RandomRoomsEnv, RoomLoopConfig
 from privnav.evaluate import ExpertPolicy, drive_attempt
+from privnav.policies import env_actions
 from privnav.run_env import make_room_env
 from privnav.runs import load_model, result_model_path
 from privnav.sim.rooms import room_ids
@@ -63,10 +64,12 @@ def untrained_model(config: TrainConfig):
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv
 
+    from privnav.policies import POLICY_CLASSES
     from privnav.train import policy_kwargs_for
 
     venv = DummyVecEnv([lambda: make_room_env(config.hash, config.env)])
-    model = PPO("CnnPolicy", venv, policy_kwargs=policy_kwargs_for(config), seed=config.seed)
+    policy = POLICY_CLASSES[config.ppo.action]
+    model = PPO(policy, venv, policy_kwargs=policy_kwargs_for(config), seed=config.seed)
     venv.close()
     return model
 
@@ -75,19 +78,21 @@ def imitation_error(model, obs: np.ndarray, labels: np.ndarray) -> float:
     with torch.no_grad():
         tensor = model.policy.obs_to_tensor(obs)[0]
         mean = model.policy.get_distribution(tensor).distribution.mean.numpy()
-    clipped = np.clip(mean, [-1.0, 0.0], [1.0, 1.0])
-    return float(np.mean((clipped - labels) ** 2))
+    return float(np.mean((env_actions(model.policy, mean) - labels) ** 2))
 
 
+@pytest.mark.parametrize("action", ["clip", "symmetric"])
 def test_dagger_moves_the_policy_towards_the_expert_on_states_it_never_trained_on(
-    tmp_path: Path,
+    tmp_path: Path, action: str
 ):
-    config = dagger_config()
+    config = dagger_config(ppo={"action": action})
     run = train(config, tmp_path / "run")
     obs, labels = expert_states(config)
     before = imitation_error(untrained_model(config), obs, labels)
     after = imitation_error(load_model(run), obs, labels)
-    assert after < 0.25 * before, (before, after)
+    # measured: clip 0.23 -> 0.037, symmetric 0.053 -> 0.031 (it starts at half throttle,
+    # near the expert's 0.6); both end within ~0.2 rms of the expert's actions
+    assert after < min(0.6 * before, 0.045), (before, after)
     rows = list(csv.DictReader((run / "dagger.csv").open()))
     assert [int(r["round"]) for r in rows] == [0, 1, 2]
     assert [float(r["beta"]) for r in rows] == [1.0, 0.5, 0.25]
@@ -239,7 +244,7 @@ def test_the_histogram_cnn_takes_any_side_from_4_to_64_and_many_channels():
 
 def test_dagger_and_room_settings_are_checked_by_name():
     with pytest.raises(ConfigError, match="algo"):
-        from_mapping(TrainConfig, {"algo": "sac"})
+        from_mapping(TrainConfig, {"algo": "a2c"})
     with pytest.raises(ConfigError, match="rooms"):
         from_mapping(TrainConfig, {"rooms": -1})
     with pytest.raises(ConfigError, match="beta"):

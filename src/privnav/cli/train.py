@@ -1,4 +1,4 @@
-"""``privnav train``: train a policy (PPO or DAgger) into a run folder."""
+"""``privnav train``: train a policy (PPO, DAgger or SAC) into a run folder."""
 
 from __future__ import annotations
 
@@ -49,18 +49,19 @@ def cmd_train(args: argparse.Namespace) -> None:
 def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add this module's commands to the ``privnav`` parser (light imports only)."""
     from privnav.config import field_defaults
-    from privnav.train_config import TrainConfig
+    from privnav.train_config import ALGOS, TrainConfig
 
     train_defaults = field_defaults(TrainConfig, "hash", "total_steps", "seed", "algo")
 
     p = sub.add_parser(
-        "train", help="train a policy (PPO or DAgger) from a hash (or raw frames) on the room loop"
+        "train",
+        help="train a policy (PPO, DAgger or SAC) from a hash (or raw frames) on the room loop",
     )
     p.add_argument(
         "--algo",
-        choices=("ppo", "dagger"),
+        choices=ALGOS,
         default=None,
-        help="trainer: ppo (the reward) or dagger (imitate the privileged expert) "
+        help="trainer: ppo or sac (the reward) or dagger (imitate the privileged expert) "
         f"(default: the config's, {train_defaults['algo']})",
     )
     p.add_argument(
@@ -68,7 +69,8 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         default=None,
         metavar="RUN",
         help="start from the policy weights of this run folder (e.g. a DAgger run, to fine-tune "
-        "with PPO); same hash and features",
+        "with PPO; --set ppo.value_warmup_steps=N fits its value head first); same hash, "
+        "features and ppo.action",
     )
     p.add_argument(
         "--rooms",

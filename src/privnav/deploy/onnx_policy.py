@@ -24,13 +24,19 @@ def _require(module: str) -> Any:
 
 
 def _policy_module(model: Any) -> Any:
-    """The deterministic SB3 actor as a plain torch module: uint8 (B, C, H, W) → (B, 2) actions."""
+    """The deterministic SB3 actor as a plain torch module: uint8 (B, C, H, W) → (B, 2) actions.
+
+    As ``predict`` makes them: a PPO ``CnnPolicy``'s mean clipped to the bounds; a
+    :class:`~privnav.policies.SymmetricActionPolicy`'s clipped to [-1, 1] and mapped to them; a
+    SAC actor's mean through tanh and mapped."""
     import torch
     from torch import nn
 
     policy = model.policy
     low = torch.as_tensor(model.action_space.low, dtype=torch.float32)
     high = torch.as_tensor(model.action_space.high, dtype=torch.float32)
+    sac = hasattr(policy, "actor")
+    mapped = sac or policy.squash_output
 
     class Actor(nn.Module):
         low: torch.Tensor
@@ -38,15 +44,25 @@ def _policy_module(model: Any) -> Any:
 
         def __init__(self) -> None:
             super().__init__()
-            self.features = policy.pi_features_extractor
-            self.latent = policy.mlp_extractor.policy_net
-            self.action = policy.action_net
+            if sac:
+                self.features = policy.actor.features_extractor
+                self.latent = policy.actor.latent_pi
+                self.action = policy.actor.mu
+            else:
+                self.features = policy.pi_features_extractor
+                self.latent = policy.mlp_extractor.policy_net
+                self.action = policy.action_net
             self.register_buffer("low", low)
             self.register_buffer("high", high)
 
         def forward(self, observation: torch.Tensor) -> torch.Tensor:
             x = observation.float() / 255.0  # SB3 normalises image observations so
             mean = self.action(self.latent(self.features(x)))
+            if sac:
+                mean = torch.tanh(mean)
+            if mapped:
+                unit = torch.clamp(mean, -1.0, 1.0)
+                return self.low + 0.5 * (unit + 1.0) * (self.high - self.low)
             return torch.maximum(torch.minimum(mean, self.high), self.low)  # predict() clips
 
     return Actor().eval()
