@@ -36,7 +36,8 @@ class RunSpec:
     steps: int = 0
     """Training steps; 0 takes the experiment's ``steps``."""
     train: dict[str, Any] = dataclasses.field(default_factory=dict)
-    """TrainConfig overrides for this run only (e.g. ``features: cifar``)."""
+    """TrainConfig overrides for this run only (e.g. ``features: cifar``). An ``init_from``
+    may name its seed: ``runs/lane/raw-s{seed}`` starts each seed from that seed's run."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,6 +109,8 @@ class ExperimentConfig:
                 "total_steps": steps or run.steps or self.steps,
             }
         )
+        if isinstance(merged.get("init_from"), str):
+            merged["init_from"] = merged["init_from"].replace("{seed}", str(seed))
         return from_mapping(TrainConfig, merged, f"ExperimentConfig run {run.name!r}")
 
 

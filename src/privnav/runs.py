@@ -7,8 +7,10 @@ one source of the run's hash and env), ``command.txt``, ``versions.txt`` (with t
 each rollout), ``training.json`` and finally ``model.zip``; after evaluation ``eval.json``,
 ``eval_trajectories.npz`` and ``validation.png``. A run that validates on the validation rooms
 also holds ``validation.csv`` and ``best_model.zip`` (the model its results come from); a DAgger
-run ``dagger.csv`` (and ``dagger/``, its dataset, until it finishes). A run folder is never
-overwritten.
+run ``dagger.csv`` (and ``dagger/``, its dataset, until it finishes); a SAC run its replay
+buffer beside its newest checkpoint (``checkpoints/replay_<steps>_steps.pkl``, until it
+finishes); a PPO run started from another with a value warm-up ``value_warmup.json``. A run
+folder is never overwritten.
 """
 
 from __future__ import annotations

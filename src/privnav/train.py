@@ -368,7 +368,8 @@ def train(
             if keeper is not None:
                 callbacks.append(ValidationCallback(keeper, config.val_every))
             if config.ppo.value_warmup_steps and model.num_timesteps == 0:
-                warm_up_value(model, config.ppo.value_warmup_steps, callbacks)
+                warmup = warm_up_value(model, config.ppo.value_warmup_steps, callbacks)
+                write_json(run_dir / "value_warmup.json", warmup)
                 remaining = config.total_steps - model.num_timesteps
             model.learn(
                 total_timesteps=remaining,

@@ -113,6 +113,17 @@ def test_experiment_configs_are_checked_before_anything_runs(tmp_path: Path):
     assert (
         thesis.steps == 75_000 and thesis.followup is not None and thesis.followup.steps == 150_000
     )
+    # a fine-tuning run starts each seed from that seed's run
+    tune = tmp_path / "tune.yaml"
+    tune.write_text(
+        "name: t\nseeds: [0, 2]\nruns:\n  - {name: a, hash: hline, train: "
+        "{init_from: 'runs/lane/raw-s{seed}'}}\n"
+    )
+    config = load_experiment(tune)
+    assert [config.train_config(config.runs[0], s).init_from for s in (0, 2)] == [
+        "runs/lane/raw-s0",
+        "runs/lane/raw-s2",
+    ]
 
 
 def test_the_ray_backend_finishes_an_interrupted_sweep_into_the_same_files(

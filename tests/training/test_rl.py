@@ -111,6 +111,8 @@ def test_value_warm_up_fits_the_value_head_and_leaves_the_policy_as_loaded(tmp_p
     run = train(warm, tmp_path / "warm")
     loaded, tuned = load_model(source).policy.state_dict(), load_model(run).policy.state_dict()
     assert json.loads((run / "training.json").read_text())["total_steps"] == 256  # warm-up counts
+    fit = json.loads((run / "value_warmup.json").read_text())
+    assert fit["value_loss_last"] < fit["value_loss_first"]
     changed = {name for name in loaded if not torch.equal(loaded[name], tuned[name])}
     assert changed and changed <= {"value_net.weight", "value_net.bias"}, changed
     with pytest.raises(ConfigError, match="value_warmup_steps"):
