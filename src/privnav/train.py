@@ -1,15 +1,16 @@
 """Training from hashes (or raw frames) on privnav's room, with resumable runs.
 
-Two trainers share one policy network (SB3's ``CnnPolicy``) and one run folder: PPO on the
-gym-donkeycar reward (``algo: ppo``) and DAgger from the privileged expert (``algo: dagger``,
-:mod:`privnav.dagger`). A run trains in one room (``privnav/RoomLoop-v0``) or in ``rooms`` rooms
-of the train split (``privnav/RandomRooms-v0``), may keep ``best_model.zip`` by validation on
+Three trainers share one run folder: PPO on the gym-donkeycar reward (``algo: ppo``) and DAgger
+from the privileged expert (``algo: dagger``, :mod:`privnav.dagger`), which train the same
+policy network (SB3's ``CnnPolicy`` or :class:`~privnav.policies.SymmetricActionPolicy`), and
+SB3's SAC on the reward (``algo: sac``). A run trains in one room (``privnav/RoomLoop-v0``)
+or in ``rooms`` rooms of the train split (``privnav/RandomRooms-v0``), may keep ``best_model.zip`` by validation on
 the validation split (:mod:`privnav.validation`), and may start from another run's weights
-(``init_from``).
+(``init_from``; PPO can first fit its value head alone, ``ppo.value_warmup_steps``).
 
 The run folder's contents are :mod:`privnav.runs`'s contract. A run folder is never overwritten:
 ``resume=True`` continues it from its last checkpoint, losing at most one checkpoint interval
-(PPO) or one round (DAgger) even after ``kill -9``.
+(PPO, SAC with its replay buffer) or one round (DAgger) even after ``kill -9``.
 """
 
 from __future__ import annotations
