@@ -1,6 +1,6 @@
 """Why a PPO run laps at one checkpoint and not at the next: evidence from its checkpoints.
 
-    python benchmarks/ppo_diagnosis.py RUN [--starts 8]
+    python benchmarks/ppo_diagnosis.py RUN [--starts 8] [--final-starts N]
 
 For every checkpoint of a PPO (or SAC) run (and its final model) this drives the run's room from evenly
 spaced starts twice, with the policy's deterministic mean (as the evaluation does) and with
@@ -109,6 +109,12 @@ def main() -> None:
     parser.add_argument("run", type=Path, help="a PPO run folder with checkpoints and tb/")
     parser.add_argument("--starts", type=int, default=8, help="starts per checkpoint")
     parser.add_argument(
+        "--final-starts",
+        type=int,
+        default=None,
+        help="starts for the final model (default: --starts); e.g. --starts 4 --final-starts 8",
+    )
+    parser.add_argument(
         "--no-sampled", action="store_true", help="drive only the deterministic policy"
     )
     args = parser.parse_args()
@@ -135,12 +141,13 @@ def main() -> None:
     )
     for step, path in models:
         model = load_model(args.run, path)
-        det = drive(model, config, args.starts, deterministic=True)
+        starts = (
+            args.final_starts if path.name == "model.zip" and args.final_starts else args.starts
+        )
+        det = drive(model, config, starts, deterministic=True)
         std = det["std"]  # mean over the states the deterministic policy visits, env units
         sampled = (
-            {"laps": -1}
-            if args.no_sampled
-            else drive(model, config, args.starts, deterministic=False)
+            {"laps": -1} if args.no_sampled else drive(model, config, starts, deterministic=False)
         )
         row = {
             "step": step,
@@ -154,7 +161,7 @@ def main() -> None:
         }
         rows.append(row)
         print(
-            f"{step:7d} {det['laps']:>4d}/{args.starts:<3d} {sampled['laps']:>4d}/{args.starts:<3d} "
+            f"{step:7d} {det['laps']:>4d}/{starts:<3d} {sampled['laps']:>4d}/{starts:<3d} "
             f"{std[0]:5.2f},{std[1]:4.2f} {det['throttle_clipped_to_0']:7.2f} "
             f"{det['mean_throttle']:5.2f} {det['steering_saturated']:7.2f} "
             f"{row['approx_kl'] or 0:7.4f} {row['clip_fraction'] or 0:6.3f} "
