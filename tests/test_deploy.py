@@ -16,21 +16,27 @@ from privnav.train import train
 from privnav.train_config import load_train_config
 
 SMALL = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
+PPO = {"n_steps": 128, "batch_size": 64, "n_epochs": 1}
+
+
+def small_run(out: Path, steps: int = 128, **changes) -> Path:
+    """A tiny trained run on the small camera (hvline on 2 regions: a (4, 64, 64) observation)."""
+    fields = {"env": SMALL, "ppo": PPO, **changes}
+    config = load_train_config(
+        None,
+        hash="hvline:segment=8,regions=2",
+        total_steps=steps,
+        n_envs=1,
+        vec_env="dummy",
+        checkpoint_every=steps,
+        **fields,
+    )
+    return train(config, out)
 
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory) -> Path:
-    config = load_train_config(
-        None,
-        hash="hvline:segment=8,regions=2",
-        total_steps=256,
-        n_envs=1,
-        vec_env="dummy",
-        checkpoint_every=256,
-        env=SMALL,
-        ppo={"n_steps": 128, "batch_size": 64, "n_epochs": 1},
-    )
-    return train(config, tmp_path_factory.mktemp("deploy") / "run")
+    return small_run(tmp_path_factory.mktemp("deploy") / "run", steps=256)
 
 
 def _recorded(n: int = 40, **env: object) -> tuple[list[np.ndarray], list[np.ndarray]]:
@@ -67,7 +73,7 @@ def test_onnx_actions_match_sb3_on_recorded_observations(run: Path, tmp_path: Pa
 @pytest.mark.parametrize(
     "changes",
     [
-        {"ppo": {"n_steps": 128, "batch_size": 64, "n_epochs": 1, "action": "symmetric"}},
+        {"ppo": {**PPO, "action": "symmetric"}},
         {"algo": "sac", "sac": {"learning_starts": 64, "batch_size": 16, "buffer_size": 256}},
     ],
     ids=["symmetric-ppo", "sac"],
@@ -75,17 +81,7 @@ def test_onnx_actions_match_sb3_on_recorded_observations(run: Path, tmp_path: Pa
 def test_onnx_maps_actions_as_predict_does_for_every_policy_kind(tmp_path: Path, changes):
     import onnxruntime as ort
 
-    config = load_train_config(
-        None,
-        hash="hvline:segment=8,regions=2",
-        total_steps=128,
-        n_envs=1,
-        vec_env="dummy",
-        checkpoint_every=128,
-        env=SMALL,
-        **changes,
-    )
-    run = train(config, tmp_path / "run")
+    run = small_run(tmp_path / "run", **changes)
     session = ort.InferenceSession(
         str(export_onnx(run, tmp_path / "policy.onnx")), providers=["CPUExecutionProvider"]
     )
@@ -119,17 +115,7 @@ def test_the_pilot_drives_as_the_policy_and_keeps_no_frame(run: Path, tmp_path: 
 
 
 def test_a_pilot_of_a_stacked_policy_keeps_the_last_hashes_as_the_env_does(tmp_path: Path):
-    config = load_train_config(
-        None,
-        hash="hvline:segment=8,regions=2",
-        total_steps=128,
-        n_envs=1,
-        vec_env="dummy",
-        checkpoint_every=128,
-        env={**SMALL, "frame_stack": 3},
-        ppo={"n_steps": 128, "batch_size": 64, "n_epochs": 1},
-    )
-    run = train(config, tmp_path / "run")
+    run = small_run(tmp_path / "run", env={**SMALL, "frame_stack": 3})
     path = export_onnx(run, tmp_path / "policy.onnx")
     assert read_metadata(path)["frame_stack"] == 3
     assert read_metadata(path)["observation_shape"][0] == 3 * 2 * 2  # 3 hashes of 2 regions x h, v

@@ -10,29 +10,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from test_train import tiny_config as tiny  # the same tiny run (tests/training on sys.path)
 
 from privnav.config import ConfigError, from_mapping
 from privnav.policies import SymmetricActionPolicy, env_actions, policy_targets
 from privnav.runs import load_model
 from privnav.train import TrainConfig, train
 
-SMALL_ENV = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
 OBS = np.zeros((1, 64, 64), np.uint8)  # hline:segment=8's (1, 64, 64), whatever the frame
-
-
-def tiny(**changes) -> TrainConfig:
-    base = {
-        "hash": "hline:segment=8",
-        "total_steps": 128,
-        "n_envs": 1,
-        "vec_env": "dummy",
-        "checkpoint_every": 64,
-        "env": SMALL_ENV,
-        "ppo": {"n_steps": 64, "batch_size": 32, "n_epochs": 1},
-    }
-    for key, value in changes.items():
-        base[key] = {**base[key], **value} if isinstance(value, dict) and key in base else value
-    return from_mapping(TrainConfig, base)
 
 
 def _mean(model, obs: np.ndarray) -> np.ndarray:

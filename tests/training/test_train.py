@@ -35,7 +35,8 @@ def tiny_config(**changes) -> TrainConfig:
         "env": SMALL_ENV,
         "ppo": {"n_steps": 64, "batch_size": 32, "n_epochs": 1},
     }
-    base.update(changes)
+    for key, value in changes.items():  # sections (ppo, sac, dagger) merge with the base's
+        base[key] = {**base[key], **value} if isinstance(value, dict) and key in base else value
     return from_mapping(TrainConfig, base)
 
 
