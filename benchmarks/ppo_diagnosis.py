@@ -2,8 +2,8 @@
 
     python benchmarks/ppo_diagnosis.py RUN [--starts 8] [--final-starts N]
 
-For every checkpoint of a PPO (or SAC) run (and its final model) this drives the run's room from evenly
-spaced starts twice, with the policy's deterministic mean (as the evaluation does) and with
+For every checkpoint of a PPO (or SAC) run (and its final model) this drives the run's room
+from evenly spaced starts twice, with the policy's deterministic mean (as the evaluation does) and with
 sampled actions (as training does), and prints per checkpoint: laps of each, the policy's
 Gaussian std (in env units, mean over the states it visits: gSDE's depends on them), the
 fraction of steps whose deterministic throttle is 0 (the car stops; the thesis policy clips a

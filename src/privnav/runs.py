@@ -208,17 +208,23 @@ def result_model_path(run_dir: str | Path) -> Path:
     return best if best.is_file() and (run_dir / "model.zip").is_file() else run_dir / "model.zip"
 
 
+def algo_class(algo: str) -> Any:
+    """The SB3 class a run of ``algo`` saves: SAC, or PPO (DAgger's policy lives in a PPO
+    model)."""
+    from stable_baselines3 import PPO, SAC
+
+    return SAC if algo == "sac" else PPO
+
+
 def load_model(run_dir: str | Path, path: Path | None = None) -> Any:
     """The trained model of a run (the checkpoint ``path``, or :func:`result_model_path`).
 
     PPO and DAgger runs save a PPO model (DAgger trains the same policy), SAC runs a SAC one."""
-    from stable_baselines3 import PPO, SAC
-
     path = path or result_model_path(run_dir)
     if not path.is_file():
         raise FileNotFoundError(f"{run_dir} has no {path.name}: train it first (or resume it)")
     algo = load_run_config(run_dir).algo if holds_run(run_dir) else "ppo"
-    return (SAC if algo == "sac" else PPO).load(path, device="cpu")
+    return algo_class(algo).load(path, device="cpu")
 
 
 # -- result files ----------------------------------------------------------------------------------

@@ -4,8 +4,8 @@ Three trainers share one run folder: PPO on the gym-donkeycar reward (``algo: pp
 from the privileged expert (``algo: dagger``, :mod:`privnav.dagger`), which train the same
 policy network (SB3's ``CnnPolicy`` or :class:`~privnav.policies.SymmetricActionPolicy`), and
 SB3's SAC on the reward (``algo: sac``). A run trains in one room (``privnav/RoomLoop-v0``)
-or in ``rooms`` rooms of the train split (``privnav/RandomRooms-v0``), may keep ``best_model.zip`` by validation on
-the validation split (:mod:`privnav.validation`), and may start from another run's weights
+or in ``rooms`` rooms of the train split (``privnav/RandomRooms-v0``), may keep
+``best_model.zip`` by validation on the validation split (:mod:`privnav.validation`), and may start from another run's weights
 (``init_from``; PPO can first fit its value head alone, ``ppo.value_warmup_steps``).
 
 The run folder's contents are :mod:`privnav.runs`'s contract. A run folder is never overwritten:
@@ -19,7 +19,7 @@ import logging
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -29,6 +29,7 @@ from privnav.runs import (
     EPISODE_FIELDS,
     POSITION_FIELDS,
     RunExistsError,
+    algo_class,
     create_run,
     holds_run,
     is_finished,
@@ -42,9 +43,6 @@ from privnav.runs import (
     write_json,
 )
 from privnav.train_config import PPOConfig, TrainConfig
-
-if TYPE_CHECKING:
-    pass
 
 logger = logging.getLogger(__name__)
 
@@ -157,13 +155,6 @@ def _new_model(config: TrainConfig, venv: Any, run_dir: Path) -> Any:
     )
 
 
-def algo_class(algo: str) -> Any:
-    """The SB3 class a run of ``algo`` saves (DAgger's policy lives in a PPO model)."""
-    from stable_baselines3 import PPO, SAC
-
-    return SAC if algo == "sac" else PPO
-
-
 def warm_up_value(model: Any, steps: int, callbacks: list[Any]) -> dict[str, float]:
     """Fit the value head of ``model`` (a PPO model holding a loaded policy) to the returns of
     ``steps`` env steps that policy drives, leaving every policy weight as it is.
@@ -181,9 +172,10 @@ def warm_up_value(model: Any, steps: int, callbacks: list[Any]) -> dict[str, flo
     optimizer = torch.optim.Adam(head, lr=model.lr_schedule(1.0))
     total, callback = model._setup_learn(steps, callbacks, False, "warmup", False)
     callback.on_training_start(locals(), globals())
-    losses: list[float] = []
+    first: float | None = None
     while model.num_timesteps < total:
         model.collect_rollouts(model.env, callback, model.rollout_buffer, model.n_steps)
+        losses: list[float] = []  # this rollout's
         for _ in range(model.n_epochs):
             for batch in model.rollout_buffer.get(model.batch_size):
                 with torch.no_grad():
@@ -197,11 +189,8 @@ def warm_up_value(model: Any, steps: int, callbacks: list[Any]) -> dict[str, flo
                 loss.backward()
                 optimizer.step()
                 losses.append(loss.item())
-    per_rollout = max(1, len(losses) // max(1, steps // model.n_steps))
-    result = {
-        "value_loss_first": losses[0],
-        "value_loss_last": float(np.mean(losses[-per_rollout:])),
-    }
+        first = losses[0] if first is None else first
+    result = {"value_loss_first": float(first or 0.0), "value_loss_last": float(np.mean(losses))}
     logger.info("value warm-up over %d steps: loss %.3f -> %.3f", steps, *result.values())
     return result
 

@@ -26,8 +26,9 @@ class RandomRoomsEnv(RoomLoopEnv):
     ``rooms``: ``"train"``, ``"val"`` or ``"test"``; ``n_rooms``: how many rooms of that split
     episodes draw from (uniformly); ``distribution``: overrides of :class:`RoomDistribution`
     (its ranges; a room id then names another room than by default); ``cache_size``: compiled
-    rooms kept (a new room costs ~0.5-1 s to build and upload; a cached one nothing); the rest as :class:`RoomLoopEnv`, whose
-    ``preset`` and ``scene`` give the base of every room (camera size, car, room size).
+    rooms kept (a new room costs ~0.5-1 s to build and upload; a cached one nothing); the rest
+    as :class:`RoomLoopEnv`, whose ``preset`` and ``scene`` give the base of every room (camera
+    size, car, room size).
     ``reset(options={"room": id})`` picks a room of the split (ids from
     :func:`privnav.sim.rooms.room_ids`).
 
