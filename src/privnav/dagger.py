@@ -55,6 +55,8 @@ def _expert(env: gym.Env[Any, Any], config: TrainConfig) -> Any:
     from privnav.sim import PurePursuitDriver
 
     room = env.unwrapped
+    if hasattr(room, "route_expert"):  # a road network: the expert drives the env's route
+        return room.route_expert(config.dagger.expert_lookahead_m, config.dagger.expert_throttle)
     return PurePursuitDriver(
         room.track,  # type: ignore[attr-defined]
         room.scene_config.car,  # type: ignore[attr-defined]
@@ -64,22 +66,75 @@ def _expert(env: gym.Env[Any, Any], config: TrainConfig) -> Any:
 
 
 class Dataset:
-    """The aggregated (observation, expert action) pairs, preallocated for the whole run."""
+    """The aggregated (observation, expert action) pairs, preallocated for the whole run.
 
-    def __init__(self, capacity: int, shape: tuple[int, ...]) -> None:
-        self.obs = np.zeros((capacity, *shape), np.uint8)
+    ``shape`` is the observation's shape, or for a dict observation (the road network's hash
+    and command) a dict of shapes: ``obs`` is then a dict of arrays too.
+    """
+
+    def __init__(self, capacity: int, shape: tuple[int, ...] | dict[str, tuple[int, ...]]) -> None:
+        shapes = shape if isinstance(shape, dict) else {"": shape}
+        self._keys = list(shapes)
+        self._obs: dict[str, NDArray[Any]] = {
+            key: np.zeros((capacity, *s), _dtype(key)) for key, s in shapes.items()
+        }
         self.actions = np.zeros((capacity, 2), np.float32)
         self.size = 0
 
-    def add(self, obs: NDArray[np.uint8], actions: NDArray[np.float32]) -> None:
-        n = len(obs)
-        if self.size + n > len(self.obs):  # a resumed run's rounds can end past the plan
-            grow = max(n, len(self.obs) // 4)
-            self.obs = np.concatenate([self.obs, np.zeros((grow, *self.obs.shape[1:]), np.uint8)])
+    @property
+    def obs(self) -> Any:
+        return self._obs[""] if self._keys == [""] else self._obs
+
+    def rows(self, index: Any) -> Any:
+        """The observations at ``index`` (an array, or a dict of arrays)."""
+        return (
+            self._obs[""][index]
+            if self._keys == [""]
+            else {k: v[index] for k, v in self._obs.items()}
+        )
+
+    def add(self, obs: Any, actions: NDArray[np.float32]) -> None:
+        parts = obs if isinstance(obs, dict) else {"": obs}
+        n = len(actions)
+        if self.size + n > len(self.actions):  # a resumed run's rounds can end past the plan
+            grow = max(n, len(self.actions) // 4)
+            for key, array in self._obs.items():
+                extra = np.zeros((grow, *array.shape[1:]), array.dtype)
+                self._obs[key] = np.concatenate([array, extra])
             self.actions = np.concatenate([self.actions, np.zeros((grow, 2), np.float32)])
-        self.obs[self.size : self.size + n] = obs
+        for key in self._keys:
+            self._obs[key][self.size : self.size + n] = parts[key]
         self.actions[self.size : self.size + n] = actions
         self.size += n
+
+    def saved(self, start: int) -> dict[str, Any]:
+        """``np.savez`` keywords of the rows from ``start``."""
+        return {
+            f"obs{'_' + key if key else ''}": array[start : self.size]
+            for key, array in self._obs.items()
+        } | {"actions": self.actions[start : self.size]}
+
+    def add_saved(self, saved: Any) -> None:
+        obs = {key: saved[f"obs{'_' + key if key else ''}"] for key in self._keys}
+        self.add(obs if self._keys != [""] else obs[""], saved["actions"])
+
+
+def _dtype(key: str) -> type:
+    return np.int64 if key == "command" else np.uint8
+
+
+def _stack(observations: list[Any]) -> Any:
+    if isinstance(observations[0], dict):
+        return {key: np.stack([o[key] for o in observations]) for key in observations[0]}
+    return np.stack(observations)
+
+
+def _tensor(obs: Any) -> Any:
+    import torch
+
+    if isinstance(obs, dict):
+        return {key: torch.as_tensor(value) for key, value in obs.items()}
+    return torch.as_tensor(obs)
 
 
 def _round_file(run_dir: Path, round_index: int, step: int) -> Path:
@@ -210,12 +265,19 @@ def train_dagger(
 
     dagger = config.dagger
     n_envs = len(envs)
-    shape = tuple(envs[0].observation_space.shape)  # type: ignore[arg-type]
+    from gymnasium import spaces
+
+    space = envs[0].observation_space
+    shape: Any = (
+        {key: tuple(sub.shape or ()) for key, sub in space.spaces.items()}
+        if isinstance(space, spaces.Dict)
+        else tuple(space.shape or ())
+    )
     data = Dataset(config.total_steps + dagger.steps_per_round, shape)
     round_index = 0
     for index, _, path in _saved_rounds(run_dir, done_before):
         with np.load(path) as saved:
-            data.add(saved["obs"], saved["actions"])
+            data.add_saved(saved)
         round_index = index + 1
     (run_dir / "dagger").mkdir(exist_ok=True)
     policy = model.policy
@@ -228,7 +290,7 @@ def train_dagger(
         infos.append(info)
         experts.append(_expert(env, config))
     probes = {}
-    if dagger.probe_steps:
+    if dagger.probe_steps and config.task == "loop":
         for split in ("train", "val"):  # seeds of their own: the training envs' are untouched
             probes[split] = expert_states(
                 config, split, dagger.probe_rooms, dagger.probe_steps, seed=10_000 + config.seed
@@ -242,7 +304,7 @@ def train_dagger(
         per_env = max(1, math.ceil(min(dagger.steps_per_round, config.total_steps - step) / n_envs))
         start, collect_start = data.size, time.time()
         for _ in range(per_env):
-            obs_batch = np.stack(observations)
+            obs_batch = _stack(observations)
             labels = np.stack(
                 [experts[i].act(infos[i]["pos"], infos[i]["yaw"]) for i in range(n_envs)]
             )
@@ -270,7 +332,7 @@ def train_dagger(
         for _ in range(math.ceil(dagger.epochs * (data.size - start) / dagger.batch_size)):
             batch = rng.integers(data.size, size=dagger.batch_size)
             target = torch.as_tensor(policy_targets(policy, data.actions[batch]))
-            mean = _action_mean(policy, torch.as_tensor(data.obs[batch]))
+            mean = _action_mean(policy, _tensor(data.rows(batch)))
             loss = torch.nn.functional.mse_loss(mean, target)
             optimiser.zero_grad()
             loss.backward()
@@ -281,11 +343,7 @@ def train_dagger(
             "collect_s": round(update_start - collect_start, 2),
             "update_s": round(time.time() - update_start, 2),
         }
-        np.savez(
-            _round_file(run_dir, round_index, step),
-            obs=data.obs[start : data.size],
-            actions=data.actions[start : data.size],
-        )
+        np.savez(_round_file(run_dir, round_index, step), **data.saved(start))
         callback.flush()
         save_model(model, checkpoint_path(run_dir, step))
         loss_now = float(np.mean(losses[-10:])) if losses else float("nan")

@@ -24,7 +24,7 @@ import numpy as np
 import torch
 from gymnasium import spaces
 from numpy.typing import NDArray
-from stable_baselines3.common.policies import ActorCriticCnnPolicy
+from stable_baselines3.common.policies import ActorCriticCnnPolicy, MultiInputActorCriticPolicy
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, NatureCNN
 from torch import nn
 
@@ -124,7 +124,24 @@ def policy_kwargs(features: str, observation_space: spaces.Space[Any]) -> dict[s
     return {"features_extractor_class": FEATURE_EXTRACTORS[features]}
 
 
-class SymmetricActionPolicy(ActorCriticCnnPolicy):
+class _SymmetricActions:
+    """The symmetric action mapping of :class:`SymmetricActionPolicy`, for any SB3 policy."""
+
+    def __init__(self, *args: Any, squash_output: bool = False, **kwargs: Any) -> None:
+        del squash_output  # SB3 allows it only with gSDE; the mapping is this class's own
+        super().__init__(*args, **kwargs)
+        self._squash_output = True
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data: dict[str, Any] = super()._get_constructor_parameters()  # type: ignore[misc]
+        data.pop("squash_output", None)
+        return data
+
+    def unscale_action(self, scaled_action: NDArray[np.float32]) -> NDArray[np.float32]:
+        return super().unscale_action(np.clip(scaled_action, -1.0, 1.0))  # type: ignore[misc]
+
+
+class SymmetricActionPolicy(_SymmetricActions, ActorCriticCnnPolicy):
     """SB3's ``CnnPolicy`` with its Gaussian on [-1, 1] per action, mapped linearly to the env's
     bounds: steering unchanged, throttle ``(a + 1) / 2``, so a fresh policy (mean 0) drives at
     half throttle instead of stopping half its samples (the thesis's ``CnnPolicy`` clips a
@@ -136,18 +153,39 @@ class SymmetricActionPolicy(ActorCriticCnnPolicy):
     unclipped samples, as with the thesis's policy).
     """
 
-    def __init__(self, *args: Any, squash_output: bool = False, **kwargs: Any) -> None:
-        del squash_output  # SB3 allows it only with gSDE; the mapping is this class's own
-        super().__init__(*args, **kwargs)
-        self._squash_output = True
 
-    def _get_constructor_parameters(self) -> dict[str, Any]:
-        data: dict[str, Any] = super()._get_constructor_parameters()
-        data.pop("squash_output", None)
-        return data
+class SymmetricMultiInputPolicy(_SymmetricActions, MultiInputActorCriticPolicy):
+    """:class:`SymmetricActionPolicy` for dict observations (a hash and a command)."""
 
-    def unscale_action(self, scaled_action: NDArray[np.float32]) -> NDArray[np.float32]:
-        return super().unscale_action(np.clip(scaled_action, -1.0, 1.0))
+
+class CommandCNN(BaseFeaturesExtractor):
+    """Features of a dict observation ``{"hash": (C, L, L), "command": Discrete(4)}``: the named
+    CNN on the hash, its features and the command (one-hot, as SB3 preprocesses a ``Discrete``)
+    through two fully connected layers, so the command can change how the lane is read rather
+    than only add a bias to the action (conditional imitation, Codevilla et al. 2018).
+
+    Args:
+        observation_space: a ``Dict`` with ``hash`` (a channel-first ``Box``) and ``command``.
+        cnn: the hash's feature extractor, a name of :data:`FEATURE_EXTRACTORS`.
+        features_dim: width of the two layers.
+    """
+
+    def __init__(
+        self, observation_space: spaces.Dict, cnn: str = "nature", features_dim: int = 256
+    ) -> None:
+        super().__init__(observation_space, features_dim)
+        self.cnn = FEATURE_EXTRACTORS[cnn](observation_space["hash"])
+        n_commands = int(observation_space["command"].n)  # type: ignore[attr-defined]
+        self.head = nn.Sequential(
+            nn.Linear(self.cnn.features_dim + n_commands, features_dim),
+            nn.ReLU(),
+            nn.Linear(features_dim, features_dim),
+            nn.ReLU(),
+        )
+
+    def forward(self, observations: dict[str, torch.Tensor]) -> torch.Tensor:
+        features = self.cnn(observations["hash"])
+        return self.head(torch.cat([features, observations["command"].float()], dim=1))
 
 
 def env_actions(policy: Any, actions: NDArray[np.float32]) -> NDArray[np.float32]:
@@ -171,3 +209,8 @@ POLICY_CLASSES: dict[str, type[ActorCriticCnnPolicy]] = {
     "symmetric": SymmetricActionPolicy,
 }
 """``PPOConfig.action`` → the SB3 policy class PPO and DAgger train."""
+COMMAND_POLICY_CLASSES: dict[str, type[MultiInputActorCriticPolicy]] = {
+    "clip": MultiInputActorCriticPolicy,
+    "symmetric": SymmetricMultiInputPolicy,
+}
+"""The same for the road-network task's dict observations (``TrainConfig.task="network"``)."""

@@ -14,7 +14,13 @@ from typing import Any
 import gymnasium as gym
 
 from privnav.config import to_mapping
-from privnav.envs import RANDOM_ROOMS_ID, ROOM_LOOP_ID, RoomLoopConfig
+from privnav.envs import (
+    RANDOM_NETWORKS_ID,
+    RANDOM_ROOMS_ID,
+    ROAD_NETWORK_ID,
+    ROOM_LOOP_ID,
+    RoomLoopConfig,
+)
 from privnav.hashes import ImageHash, make_hash
 from privnav.train_config import TrainConfig
 
@@ -29,15 +35,18 @@ def make_room_env(
     monitor_file: Path | None = None,
     rooms: int = 0,
     distribution: Mapping[str, Any] | None = None,
+    task: str = "loop",
 ) -> gym.Env[Any, Any]:
     """The training env in an SB3 ``Monitor``: ``privnav/RoomLoop-v0`` with this hash and task,
     or with ``rooms`` > 0 ``privnav/RandomRooms-v0`` on that many rooms of the train split
-    (drawn from ``distribution``'s ranges, :class:`~privnav.sim.rooms.RoomDistribution`)."""
+    (drawn from ``distribution``'s ranges, :class:`~privnav.sim.rooms.RoomDistribution`);
+    ``task="network"``: ``privnav/RoadNetwork-v0`` and ``privnav/RandomNetworks-v0``."""
     from stable_baselines3.common.monitor import Monitor
 
+    network = task == "network"
     if rooms:
         env = gym.make(
-            RANDOM_ROOMS_ID,
+            RANDOM_NETWORKS_ID if network else RANDOM_ROOMS_ID,
             hash=hash,
             rooms="train",
             n_rooms=rooms,
@@ -46,7 +55,9 @@ def make_room_env(
             **to_mapping(env_config),
         )
     else:
-        env = gym.make(ROOM_LOOP_ID, hash=hash, **to_mapping(env_config))
+        env = gym.make(
+            ROAD_NETWORK_ID if network else ROOM_LOOP_ID, hash=hash, **to_mapping(env_config)
+        )
     return Monitor(
         env,
         filename=str(monitor_file) if monitor_file else None,
@@ -59,7 +70,12 @@ def make_env(config: TrainConfig, monitor_file: Path | None = None) -> gym.Env[A
     """The run's env: privnav's room, or ``config.env_id`` behind ``HashObservation``."""
     if config.is_room_loop:
         return make_room_env(
-            config.hash, config.env, monitor_file, config.rooms, config.room_distribution
+            config.hash,
+            config.env,
+            monitor_file,
+            config.rooms,
+            config.room_distribution,
+            config.task,
         )
     from stable_baselines3.common.monitor import Monitor
 

@@ -64,10 +64,14 @@ def channels_first(venv: Any) -> Any:
     network scrambled. privnav's observations are channel-first by contract, so the venv is
     wrapped in SB3's own no-op ``VecTransposeImage(skip=True)``, which SB3 then leaves alone.
     """
+    from gymnasium import spaces
     from stable_baselines3.common.preprocessing import is_image_space
     from stable_baselines3.common.vec_env import VecTransposeImage
 
-    if not is_image_space(venv.observation_space, check_channels=False):
+    space = venv.observation_space
+    if isinstance(space, spaces.Dict):  # the road network's hash and command
+        space = space["hash"]
+    if not is_image_space(space, check_channels=False):
         return venv
     return VecTransposeImage(venv, skip=True)
 
@@ -84,9 +88,17 @@ def policy_kwargs_for(config: TrainConfig) -> dict[str, Any]:
 
     space = spaces.Box(0, 255, observation_shape(config), dtype=np.uint8)
     try:
-        return policy_kwargs(config.features, space)
+        kwargs = policy_kwargs(config.features, space)
     except ValueError as error:
         raise ValueError(f"TrainConfig: {error}") from None
+    if config.task == "network":
+        from privnav.policies import CommandCNN
+
+        return {
+            "features_extractor_class": CommandCNN,
+            "features_extractor_kwargs": {"cnn": config.features},
+        }
+    return kwargs
 
 
 def _ppo_schedules(ppo: PPOConfig) -> dict[str, Any]:
@@ -129,11 +141,12 @@ def _new_model(config: TrainConfig, venv: Any, run_dir: Path) -> Any:
         )
     from stable_baselines3 import PPO
 
-    from privnav.policies import POLICY_CLASSES
+    from privnav.policies import COMMAND_POLICY_CLASSES, POLICY_CLASSES
 
     ppo: PPOConfig = config.ppo
+    classes = COMMAND_POLICY_CLASSES if config.task == "network" else POLICY_CLASSES
     return PPO(
-        POLICY_CLASSES[ppo.action],
+        classes[ppo.action],
         venv,
         n_steps=ppo.n_steps // config.n_envs,
         batch_size=ppo.batch_size,

@@ -230,6 +230,10 @@ class TrainConfig:
     privnav's room are wrapped in ``HashObservation`` and evaluated by mean episode return."""
     env_kwargs: dict[str, Any] = dataclasses.field(default_factory=dict)
     """Keyword arguments of ``gym.make`` for another ``env_id``."""
+    task: str = "loop"
+    """privnav's room task: "loop" (follow the loop) or "network" (drive a taped road network,
+    told a command at each junction: ``privnav/RoadNetwork-v0``, with ``rooms`` > 0
+    ``privnav/RandomNetworks-v0``; the policy reads a dict observation, hash and command)."""
     ppo: PPOConfig = dataclasses.field(default_factory=PPOConfig)
     algo: AlgoName = "ppo"
     """Trainer: "ppo" (Stable-Baselines3 PPO on the reward), "dagger" (imitation of the
@@ -271,6 +275,16 @@ class TrainConfig:
             raise ValueError(
                 f"TrainConfig: rooms, val_rooms and algo='dagger' need privnav's room "
                 f"(env_id={ROOM_LOOP_ID!r}); got env_id={self.env_id!r}"
+            )
+        if self.task not in ("loop", "network"):
+            raise ValueError(f"TrainConfig: task must be 'loop' or 'network'; got {self.task!r}")
+        if self.task == "network" and (
+            not self.is_room_loop or self.val_rooms or self.algo == "sac"
+        ):
+            raise ValueError(
+                "TrainConfig: task='network' trains PPO or DAgger in privnav's room without "
+                f"lap validation (val_rooms=0); got env_id={self.env_id!r}, "
+                f"val_rooms={self.val_rooms!r}, algo={self.algo!r}"
             )
         if self.room_distribution:
             if not self.rooms:

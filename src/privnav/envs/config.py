@@ -18,7 +18,11 @@ ROOM_LOOP_ID = "privnav/RoomLoop-v0"
 ROOM_LOOP_PLAIN_ID = "privnav/RoomLoopPlain-v0"
 RANDOM_ROOMS_ID = "privnav/RandomRooms-v0"
 """A room drawn per episode from a split: ``rooms="train" | "val" | "test"``."""
-ENV_IDS = (ROOM_LOOP_ID, ROOM_LOOP_PLAIN_ID, RANDOM_ROOMS_ID)
+ROAD_NETWORK_ID = "privnav/RoadNetwork-v0"
+"""A taped road network with junctions, a command per junction (dict observation)."""
+RANDOM_NETWORKS_ID = "privnav/RandomNetworks-v0"
+"""The road-network task in a room (and network) drawn per episode from a split."""
+ENV_IDS = (ROOM_LOOP_ID, ROOM_LOOP_PLAIN_ID, RANDOM_ROOMS_ID, ROAD_NETWORK_ID, RANDOM_NETWORKS_ID)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -84,4 +88,12 @@ class RoomLoopConfig:
         return make_scene(self.preset, self.scene)
 
 
-__all__ = ["ENV_IDS", "RANDOM_ROOMS_ID", "ROOM_LOOP_ID", "ROOM_LOOP_PLAIN_ID", "RoomLoopConfig"]
+__all__ = [
+    "ENV_IDS",
+    "RANDOM_NETWORKS_ID",
+    "RANDOM_ROOMS_ID",
+    "ROAD_NETWORK_ID",
+    "ROOM_LOOP_ID",
+    "ROOM_LOOP_PLAIN_ID",
+    "RoomLoopConfig",
+]

@@ -62,6 +62,9 @@ def place_obstacles(scene: SceneConfig, track: Track) -> list[Obstacle]:
     """
     rng = np.random.default_rng([scene.seed, 1])
     clear_m = track.half_width_m + scene.obstacle_clearance_m
+    tape_points = (  # every taped edge of a road network, the loop alone as it always was
+        track.points[::4] if track.config.network == "loop" else track.network.all_points()[::4]
+    )
     order = rng.permutation(len(FURNITURE))[: scene.n_obstacles]
     placed: list[Obstacle] = []
     for count, index in enumerate(order):
@@ -83,7 +86,7 @@ def place_obstacles(scene: SceneConfig, track: Track) -> list[Obstacle]:
                 np.abs(fill[:, 1]) > scene.room_y_m / 2 - 0.03
             ):
                 continue
-            gap = np.min(np.linalg.norm(fill[:, None, :] - track.points[None, ::4, :], axis=2))
+            gap = np.min(np.linalg.norm(fill[:, None, :] - tape_points[None, :, :], axis=2))
             if gap < clear_m or (count % 2 == 0 and gap > clear_m + 0.6):
                 continue
             if any(_overlap(candidate, other) for other in placed):
@@ -131,12 +134,27 @@ def walker_paths(scene: SceneConfig, track: Track) -> list[WalkerPath]:
     for i in range(scene.walkers):
         s0 = (i + rng.uniform(0.2, 0.8)) * track.length_m / max(scene.walkers, 1)
         side = float(rng.choice([-1.0, 1.0]))
-        paths.append(
-            WalkerPath(
-                s0, side * offset, float(rng.uniform(0, 2 * math.pi)), scene.walker_speed_mps
-            )
+        path = WalkerPath(
+            s0, side * offset, float(rng.uniform(0, 2 * math.pi)), scene.walker_speed_mps
         )
+        if track.config.network != "loop":  # a road network: never pace across another edge
+            for _ in range(50):
+                if _clear_of_network(path, track):
+                    break
+                path = dataclasses.replace(path, s0_m=float(rng.uniform(0, track.length_m)))
+            else:
+                continue
+        paths.append(path)
     return paths
+
+
+def _clear_of_network(path: WalkerPath, track: Track) -> bool:
+    points = track.network.all_points()[::3]
+    for s in np.linspace(-WALKER_SPAN_M / 2, WALKER_SPAN_M / 2, 9):
+        x, y, _ = track.pose_at(path.s0_m + s, path.offset_m)
+        if np.min(np.hypot(points[:, 0] - x, points[:, 1] - y)) < track.half_width_m + 0.15:
+            return False
+    return True
 
 
 def person_pose(scene: SceneConfig, track: Track) -> tuple[float, float]:

@@ -75,11 +75,17 @@ class RoomDistribution:
     ambient: tuple[float, float] = (0.5, 0.85)
     diffuse: tuple[float, float] = (0.15, 0.45)
     sun: tuple[float, float] = (0.0, 0.35)
+    networks: tuple[str, ...] = ("loop",)
+    """Taped layouts a room draws from (:mod:`privnav.sim.network`); the loop alone by default
+    (rooms are then exactly those of earlier versions)."""
     camera_height_jitter_m: float = 0.005
     camera_tilt_jitter_deg: float = 1.5
 
 
 def _track(rng: np.random.Generator, base: SceneConfig, dist: RoomDistribution) -> TrackConfig:
+    network = "loop"
+    if tuple(dist.networks) != ("loop",):  # drawn once, so every kind is as likely
+        network = str(dist.networks[int(rng.integers(len(dist.networks)))])
     for _ in range(200):
         total = rng.uniform(*dist.harmonic_amplitude_sum)
         weights = rng.dirichlet(np.ones(3))
@@ -95,7 +101,21 @@ def _track(rng: np.random.Generator, base: SceneConfig, dist: RoomDistribution) 
             lane_width_m=round(float(rng.uniform(*dist.lane_width_m)), 3),
             clockwise=bool(rng.random() < dist.clockwise_probability),
         )
+        if network != "loop":  # a road network: where its junctions lie
+            config = dataclasses.replace(
+                config,
+                network=network,
+                junction_fraction=round(float(rng.uniform(0.0, 1.0)), 4),
+                chord_fraction=round(float(rng.uniform(0.35, 0.55)), 4),
+            )
         track = Track(config)
+        if config.network != "loop":
+            try:
+                misfit = track.network.check(base.room_x_m, base.room_y_m, dist.wall_margin_m - 0.2)
+            except ValueError as error:
+                misfit = str(error)
+            if misfit is not None:
+                continue
         radius = 1.0 / max(float(np.max(np.abs(track.curvature))), 1e-9)
         reach_x = float(np.max(np.abs(track.points[:, 0])))
         reach_y = float(np.max(np.abs(track.points[:, 1])))

@@ -69,6 +69,15 @@ def floor_texture(
     image = _shade(base, shade)
     half = track.half_width_m
     tape_px = track.config.tape_width_m * px_per_m / 2
+    if track.config.network != "loop":  # every edge taped, open where it meets another
+        edges, centres = track.network.tape_curves()
+        for curve in edges:
+            _paint_curve(image, curve, size_m, px_per_m, tape_px, tape_edge_rgb, closed=False)
+        for curve in centres:
+            s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(curve, axis=0), axis=1))])
+            dashes = (s % (2 * CENTRE_DASH_M)) < CENTRE_DASH_M
+            _paint_curve(image, curve[dashes], size_m, px_per_m, tape_px, tape_centre_rgb)
+        return image
     for offset in (-half, half):
         _paint_curve(image, track.offset_curve(offset), size_m, px_per_m, tape_px, tape_edge_rgb)
     dashes = (track.s_m % (2 * CENTRE_DASH_M)) < CENTRE_DASH_M
@@ -92,16 +101,19 @@ def _paint_curve(
     px_per_m: float,
     radius_px: float,
     rgb: tuple[int, int, int],
+    closed: bool = True,
 ) -> None:
     # Densify to half-pixel spacing, then stamp a disc at every sample.
-    closed = np.vstack([points_m, points_m[:1]])
-    steps = np.linalg.norm(np.diff(closed, axis=0), axis=1)
-    keep = steps < 0.05  # dashes: do not join the gaps
+    if not len(points_m):
+        return
+    ends = np.vstack([points_m, points_m[:1]]) if closed else points_m
+    steps = np.linalg.norm(np.diff(ends, axis=0), axis=1)
+    keep = steps < 0.05  # dashes and cut tape: do not join the gaps
     samples = [points_m]
     n_sub = max(1, int(np.ceil(np.max(steps[keep], initial=0.0) * px_per_m * 2)))
     for k in range(1, n_sub):
         t = k / n_sub
-        samples.append((closed[:-1] * (1 - t) + closed[1:] * t)[keep])
+        samples.append((ends[:-1] * (1 - t) + ends[1:] * t)[keep])
     pixels = floor_pixel(np.vstack(samples), size_m, px_per_m)
     r = int(np.ceil(radius_px))
     dr, dc = np.mgrid[-r : r + 1, -r : r + 1]

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from privnav.sim.network import RoadNetwork
 
 
 @dataclasses.dataclass(frozen=True)
@@ -33,12 +37,37 @@ class TrackConfig:
     """Resolution of the sampled centreline [m]."""
     clockwise: bool = False
     """Drive the loop clockwise: the same curve, arc length running the other way (mirrored turns)."""
+    network: str = "loop"
+    """The taped layout (:mod:`privnav.sim.network`): ``loop`` (the loop alone), ``chord`` (the
+    loop and a chord across it: two Y-junctions), ``dock`` (the loop and a spur into its interior
+    ending at the dock: a T-junction) or ``eight`` (a figure-of-eight instead of the loop, its
+    crossing driven straight over; ``harmonics`` are then unused)."""
+    junction_fraction: float = 0.1
+    """Where along the loop (arc-length fraction) the chord leaves or the spur branches off."""
+    chord_fraction: float = 0.45
+    """Arc-length fraction of the loop between the chord's two junctions."""
+    branch_radius_m: float = 0.8
+    """Radius of the chord's and the spur's bends [m] (the car turns no tighter than ~0.55 m)."""
+    spur_length_m: float = 0.9
+    """Straight part of the spur after its bend, up to the dead end [m]."""
 
     def __post_init__(self) -> None:
         for key in ("scale_x_m", "scale_y_m", "lane_width_m", "tape_width_m", "spacing_m"):
             value = getattr(self, key)
             if not isinstance(value, int | float) or not value > 0:
                 raise ValueError(f"TrackConfig: {key} must be a number > 0; got {value!r}")
+        if self.network not in ("loop", "chord", "dock", "eight"):
+            raise ValueError(
+                "TrackConfig: network must be one of loop, chord, dock, eight; got "
+                f"{self.network!r}"
+            )
+        if not 0.1 <= self.chord_fraction <= 0.9:
+            raise ValueError(
+                f"TrackConfig: chord_fraction must be in [0.1, 0.9]; got {self.chord_fraction!r}"
+            )
+        for key in ("branch_radius_m", "spur_length_m"):
+            if not getattr(self, key) > 0:
+                raise ValueError(f"TrackConfig: {key} must be > 0; got {getattr(self, key)!r}")
         if sum(abs(a) for _, a, _ in self.harmonics) >= 1.0:
             raise ValueError(
                 "TrackConfig: the harmonic amplitudes must sum to < 1 so the loop stays "
@@ -73,13 +102,26 @@ class Track:
         theta = np.linspace(0.0, 2 * math.pi, 20000, endpoint=False)
         if config.clockwise:  # same start point, travelled the other way round
             theta = (-theta) % (2 * math.pi)
-        radius = np.ones_like(theta)
-        for order, amplitude, phase in config.harmonics:
-            radius += amplitude * np.cos(order * theta + phase)
-        dense = np.stack(
-            [config.scale_x_m * radius * np.cos(theta), config.scale_y_m * radius * np.sin(theta)],
-            1,
-        )
+        if config.network == "eight":  # Bernoulli's lemniscate, stretched: crosses at the centre
+            denominator = 1.0 + np.sin(theta) ** 2
+            dense = np.stack(
+                [
+                    config.scale_x_m * np.cos(theta) / denominator,
+                    1.6 * config.scale_y_m * np.sin(theta) * np.cos(theta) / denominator,
+                ],
+                1,
+            )
+        else:
+            radius = np.ones_like(theta)
+            for order, amplitude, phase in config.harmonics:
+                radius += amplitude * np.cos(order * theta + phase)
+            dense = np.stack(
+                [
+                    config.scale_x_m * radius * np.cos(theta),
+                    config.scale_y_m * radius * np.sin(theta),
+                ],
+                1,
+            )
         dense -= 0.5 * (dense.min(axis=0) + dense.max(axis=0))  # centre the loop in the room
         closed = np.vstack([dense, dense[:1]])
         cumulative = np.concatenate(
@@ -106,6 +148,13 @@ class Track:
     @property
     def half_width_m(self) -> float:
         return 0.5 * self.config.lane_width_m
+
+    @functools.cached_property
+    def network(self) -> RoadNetwork:
+        """The taped road network of this room (``config.network``) built on this loop."""
+        from privnav.sim.network import RoadNetwork
+
+        return RoadNetwork.from_track(self)
 
     def project(self, x: float, y: float) -> Projection:
         """Closest point of the centreline to ``(x, y)``, refined onto its two segments."""

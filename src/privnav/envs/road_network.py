@@ -1,0 +1,323 @@
+"""``privnav/RoadNetwork-v0`` and ``privnav/RandomNetworks-v0``: drive a taped road network
+with junctions, told at each junction which way to go.
+
+The task of Codevilla et al. (ICRA 2018) in privnav's room: the observation is the camera's
+hash and a high-level command (``follow``, ``left``, ``right``, ``straight``) for the next
+junction, given from :data:`~privnav.sim.network.ANNOUNCE_M` before it and held until the car
+is on the new edge. The env plans its own route (a ``route`` reset option, or a random way at
+every junction); the cross-track error, the lane criterion and the reward follow the edge the
+car is actually on (:class:`~privnav.sim.network.EdgeTracker`), so a car that takes the wrong
+branch is not penalised for the lane, only reported (``info["edge"]``).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import NDArray
+
+from privnav.envs.random_rooms import RandomRoomsEnv
+from privnav.envs.room_loop import RoomLoopEnv
+from privnav.hashes import ImageHash
+from privnav.sim.network import ANNOUNCE_M, COMMANDS, HOLD_M, EdgeTracker, RouteExpert
+
+END_MARGIN_M = 1.2
+"""Random starts keep this far from a dead end [m]."""
+
+
+class _RouteAdapter:
+    """The env's :class:`RouteExpert` behind the ``act(pos, yaw)`` of the loop's expert."""
+
+    def __init__(self, env: _NetworkTask, lookahead_m: float, throttle: float) -> None:
+        self.env = env
+        car = env.scene_config.car
+        self.expert = RouteExpert(
+            env.network, car.wheelbase_m, car.max_steer_deg, lookahead_m, throttle
+        )
+
+    def act(self, pos: Any, yaw_rad: float) -> NDArray[np.float32]:
+        env = self.env
+        tracker = env.tracker
+        edge, s = tracker.edge, tracker.s_m
+        next_edge = env.next_edge
+        if not tracker.committed:  # between two branches: drive the planned one
+            edge = env.planned_edge or edge
+            s = tracker.candidates.get(edge, s)
+            next_edge = None
+        return self.expert.act((float(pos[0]), float(pos[1])), yaw_rad, edge, s, next_edge)
+
+
+if TYPE_CHECKING:
+    _Room = RoomLoopEnv
+else:
+    _Room = object
+
+
+class _NetworkTask(_Room):
+    """What turns a room env into the road-network task (a mixin before the room env)."""
+
+    def _setup_network(self) -> None:
+        self.hash_space = self.observation_space
+        self.observation_space = spaces.Dict(  # type: ignore[assignment]
+            {"hash": self.hash_space, "command": spaces.Discrete(len(COMMANDS))}
+        )
+        self.tracker = EdgeTracker(self.network, next(iter(self.network.edges)), 0.0)
+        self.next_edge: str | None = None
+        """Where the env's route goes at the end of the current edge (None: a dead end)."""
+        self.planned_edge: str | None = None
+        """While between two branches: the one the route takes."""
+        self._route: list[str] = []
+        self._held = "follow"
+
+    @property
+    def network(self) -> Any:
+        return self.sim.track.network
+
+    def route_expert(self, lookahead_m: float = 0.35, throttle: float = 0.6) -> _RouteAdapter:
+        """The privileged driver of the env's route, ``act(pos, yaw)`` as the loop's expert."""
+        return _RouteAdapter(self, lookahead_m, throttle)
+
+    # -- the route and its commands ----------------------------------------------------------
+    def _plan(self) -> None:
+        """Choose where to go at the end of the current edge."""
+        edge = self.network.edges[self.tracker.edge]
+        if self._route and self._route[0] == edge.name and len(self._route) > 1:
+            self.next_edge = self._route[1]
+        elif edge.successors:
+            self._route = []
+            self.next_edge = edge.successors[int(self.np_random.integers(len(edge.successors)))]
+        else:
+            self.next_edge = None
+
+    def _entered(self, previous: str) -> None:
+        """The car has passed the end of ``previous``: hold its command, plan the next one."""
+        junction = self.network.junctions[previous]
+        planned = self.next_edge if self.next_edge in junction.commands else self.tracker.edge
+        self._held = junction.commands[planned]
+        self.planned_edge = planned if not self.tracker.committed else None
+        if self._route and self._route[0] == previous:
+            self._route = self._route[1:]
+
+    def command(self) -> str:
+        """The command the car is given now (``follow`` away from junctions)."""
+        tracker = self.tracker
+        if self._held != "follow" and (not tracker.committed or tracker.s_m < HOLD_M):
+            return self._held
+        edge = self.network.edges[tracker.edge]
+        junction = self.network.junctions.get(edge.name)
+        if junction is None or self.next_edge is None or edge.length_m - tracker.s_m > ANNOUNCE_M:
+            return "follow"
+        return junction.commands[self.next_edge]
+
+    def _observe_network(self, hashed: NDArray[np.uint8]) -> dict[str, Any]:
+        return {"hash": hashed, "command": COMMANDS.index(self.command())}
+
+    # -- the Gymnasium API ---------------------------------------------------------------------
+    reset_options = RoomLoopEnv.reset_options | {"edge", "s_m", "route"}
+
+    def reset(  # type: ignore[override]
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, Any], dict[str, Any]]:
+        import gymnasium as gym
+
+        gym.Env.reset(self, seed=seed)
+        options = dict(options or {})
+        self._reset_room(options)
+        route = list(options.pop("route", None) or [])
+        edge_name = options.pop("edge", route[0] if route else None)
+        s_m = options.pop("s_m", None)
+        lateral_m = float(options.pop("lateral_m", 0.0))
+        heading_deg = float(options.pop("heading_deg", 0.0))
+        options.pop("start", None)
+        if options:
+            raise ValueError(
+                f"{type(self).__name__}.reset: unknown option(s) {sorted(options)}; valid: "
+                f"{sorted(self.reset_options)}"
+            )
+        edges = self.network.edges
+        for name in [*route, *([edge_name] if edge_name else [])]:
+            if name not in edges:
+                raise ValueError(
+                    f"{type(self).__name__}.reset: unknown edge {name!r}; edges: {sorted(edges)}"
+                )
+        if route and route[0] != edge_name:
+            raise ValueError(
+                f"reset: the route must start on the start edge {edge_name!r}; got {route}"
+            )
+        for a, b in itertools.pairwise(route):
+            if b not in edges[a].successors:
+                raise ValueError(f"reset: route {route}: no way from {a!r} onto {b!r}")
+        config = self.config
+        if edge_name is None:
+            names = list(edges)
+            lengths = np.array([edges[n].length_m for n in names])
+            edge_name = names[int(self.np_random.choice(len(names), p=lengths / lengths.sum()))]
+        edge = edges[edge_name]
+        usable = edge.length_m - (END_MARGIN_M if not edge.successors else 0.0)
+        random_start = s_m is None
+        if random_start:
+            s_m = float(self.np_random.uniform(0.0, max(usable, 0.1)))
+            lateral_m = float(self.np_random.uniform(-1, 1)) * config.start_lateral_noise_m
+            heading_deg = float(self.np_random.uniform(-1, 1)) * config.start_heading_noise_deg
+        if not 0.0 <= float(s_m) <= edge.length_m:
+            raise ValueError(
+                f"reset: options['s_m'] must be in [0, {edge.length_m:.2f}] on edge {edge_name!r}; "
+                f"got {s_m!r}"
+            )
+        x, y, heading = edge.pose_at(float(s_m), lateral_m)
+        from privnav.sim.car import CarState
+
+        self._state = CarState(x, y, heading + math.radians(heading_deg))
+        self.sim.set_car_pose(x, y, self._state.yaw_rad)
+        self.tracker = EdgeTracker(self.network, edge_name, float(s_m))
+        self._route = route
+        self._held = "follow"
+        self.planned_edge = None
+        self._plan()
+        self._logged_junctions = 0
+        self.edges_driven = [edge_name]
+        """The edges the car has been on this episode, in order."""
+        self._progress_m = 0.0
+        self._steps = 0
+        self._trail.clear()
+        self._trail.append((x, y))
+        self.sim.set_time(0.0)
+        projection = edge.project(x, y, near_s_m=float(s_m))
+        hashed = self._observe(first=True)
+        return self._observe_network(hashed), self._info(projection.cte_m, "none", 0.0)
+
+    def step(  # type: ignore[override]
+        self, action: NDArray[np.float32]
+    ) -> tuple[dict[str, Any], float, bool, bool, dict[str, Any]]:
+        steering, throttle = (float(a) for a in np.asarray(action, dtype=np.float64).reshape(2))
+        self._state = self.car.step(self._state, steering, throttle, self.dt_s)
+        state = self._state
+        self.sim.set_time((self._steps + 1) * self.dt_s)
+        self.sim.set_car_pose(state.x_m, state.y_m, state.yaw_rad)
+        touching = self.sim.touching()
+        hit = touching[0] if touching else "none"
+        tracker = self.tracker
+        passed, was_committed = tracker.junctions_passed, tracker.committed
+        projection, travelled = tracker.update(state.x_m, state.y_m)
+        if tracker.junctions_passed != passed and tracker.previous_edge is not None:
+            self._entered(tracker.previous_edge)
+            if tracker.committed:
+                self._plan()
+        elif not was_committed and tracker.committed:  # the branch taken is known now
+            self.planned_edge = None
+            self._plan()
+        if tracker.committed and tracker.junctions_passed != self._logged_junctions:
+            self.edges_driven.append(tracker.edge)  # the edge after each junction, once known
+            self._logged_junctions = tracker.junctions_passed
+        self._progress_m += travelled
+        self._steps += 1
+        self._trail.append((state.x_m, state.y_m))
+        observation = self._observe_network(self._observe())
+        track_vel = travelled / self.dt_s
+        info = self._info(projection.cte_m, hit, track_vel)
+        terminated = abs(projection.cte_m) > self.config.max_cte_m or hit != "none"
+        truncated = self._steps >= self.config.max_steps or tracker.at_dead_end
+        reward = self._reward.fn(
+            projection.cte_m,
+            self.config.max_cte_m,
+            info[self._reward.speed],
+            hit,
+            terminated,
+        )
+        return observation, float(reward), terminated, truncated, info
+
+    def _network_info(self) -> dict[str, Any]:
+        tracker = self.tracker
+        return {
+            "edge": tracker.edge,
+            "edge_s": float(tracker.s_m),
+            "command": self.command(),
+            "next_edge": self.next_edge,
+            "dead_end": tracker.at_dead_end,
+            "edges_driven": list(getattr(self, "edges_driven", [tracker.edge])),
+        }
+
+
+class RoadNetworkEnv(_NetworkTask, RoomLoopEnv):
+    """:class:`RoomLoopEnv` on a taped road network, with a command for the next junction.
+
+    ## Observation Space
+    ``Dict(hash=<the room env's observation>, command=Discrete(4))``: the camera's hash (never
+    its frame) and the index into :data:`~privnav.sim.network.COMMANDS` of the command.
+
+    ## Starting State
+    A random edge (by length) and point of it, with the room env's start noise;
+    ``reset(options={"edge": name, "s_m": metres})`` starts exactly there, and ``route`` (a list
+    of edges, the first the start edge) fixes the way taken at each junction (afterwards random).
+
+    ## Episode End
+    As the room env (the lane criterion on the edge the car is on, collisions, the time limit);
+    truncated also at a dead end (``info["dead_end"]``: the dock reached).
+
+    ## Info
+    As the room env, plus ``edge``, ``edge_s`` (m along it), ``command`` (its name),
+    ``next_edge`` (the route's next), ``dead_end`` and ``edges_driven``; ``progress`` counts
+    metres along the network in loop lengths, ``s`` the arc length along the room's loop.
+
+    ## Arguments
+    As :class:`RoomLoopEnv`; the network is the room's ``scene.track.network``
+    (``{"scene": {"track": {"network": "chord"}}}``).
+    """
+
+    def __init__(
+        self,
+        hash: str | Mapping[str, Any] | ImageHash | None = None,
+        render_mode: str | None = None,
+        debug_view: bool = False,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(hash=hash, render_mode=render_mode, debug_view=debug_view, **kwargs)
+        self._setup_network()
+
+    def _info(self, cte: float, hit: str, track_vel: float) -> dict[str, Any]:
+        return {**super()._info(cte, hit, track_vel), **self._network_info()}
+
+
+class RandomNetworksEnv(_NetworkTask, RandomRoomsEnv):
+    """:class:`RoadNetworkEnv` in a room of one split drawn per episode, each room with its own
+    network (``distribution={"networks": [...]}``, :class:`~privnav.sim.rooms.RoomDistribution`;
+    by default a chord, a dock or a figure-of-eight).
+
+    ## Arguments
+    As :class:`~privnav.envs.random_rooms.RandomRoomsEnv`.
+    """
+
+    def __init__(
+        self,
+        hash: str | Mapping[str, Any] | ImageHash | None = None,
+        rooms: Any = "train",
+        n_rooms: int = 64,
+        distribution: Mapping[str, Any] | None = None,
+        cache_size: int = 64,
+        render_mode: str | None = None,
+        debug_view: bool = False,
+        **kwargs: Any,
+    ) -> None:
+        distribution = {"networks": ["chord", "dock", "eight"], **dict(distribution or {})}
+        super().__init__(
+            hash=hash,
+            rooms=rooms,
+            n_rooms=n_rooms,
+            distribution=distribution,
+            cache_size=cache_size,
+            render_mode=render_mode,
+            debug_view=debug_view,
+            **kwargs,
+        )
+        self._setup_network()
+
+    def _info(self, cte: float, hit: str, track_vel: float) -> dict[str, Any]:
+        return {**super()._info(cte, hit, track_vel), **self._network_info()}
+
+
+__all__ = ["RandomNetworksEnv", "RoadNetworkEnv"]

@@ -1,0 +1,95 @@
+"""The road-network task: commands, the route expert, the branch taken, what leaves the env."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import privnav.envs  # noqa: F401  (registers the envs)
+from privnav.sim.network import COMMANDS
+
+SMALL = {"camera": {"height_px": 48, "width_px": 64}}
+
+
+def make(network: str, **kwargs: object) -> gym.Env:
+    scene = {**SMALL, "track": {"network": network}}
+    return gym.make("privnav/RoadNetwork-v0", hash="hline", scene=scene, **kwargs)
+
+
+def drive(env: gym.Env, options: dict, steps: int, command: str | None = None):
+    """The route expert drives; ``command`` instead steers by that command at every junction
+    (the env re-plans to obey it), as a policy would."""
+    obs, info = env.reset(seed=0, options=options)
+    expert = env.unwrapped.route_expert()
+    seen = []
+    for _ in range(steps):
+        obs, _, terminated, truncated, info = env.step(expert.act(info["pos"], info["yaw"]))
+        seen.append((info["command"], int(obs["command"])))
+        if terminated or truncated:
+            break
+    return obs, info, seen, terminated
+
+
+def test_the_expert_completes_a_route_and_is_told_each_junction() -> None:
+    env = make("chord", max_steps=800)
+    route = ["loop-a", "chord", "loop-a", "loop-b"]
+    obs, info, seen, terminated = drive(env, {"route": route, "s_m": 0.5}, 800)
+    assert not terminated
+    assert info["edges_driven"][:4] == route
+    commands = [c for i, (c, _) in enumerate(seen) if i == 0 or seen[i - 1][0] != c]
+    assert commands[:4] == ["follow", "left", "follow", "straight"]
+    assert all(COMMANDS[index] == name for name, index in seen)  # obs and info agree
+    assert set(obs) == {"hash", "command"} and obs["hash"].dtype == np.uint8
+    env.close()
+
+
+def test_the_other_branch_is_taken_when_the_route_says_so() -> None:
+    env = make("chord", max_steps=400)
+    end = env.unwrapped.network.edges["loop-a"].length_m
+    _, chord, _, _ = drive(env, {"route": ["loop-a", "chord"], "s_m": end - 2.5}, 120)
+    _, straight, _, _ = drive(env, {"route": ["loop-a", "loop-b"], "s_m": end - 2.5}, 120)
+    assert chord["edges_driven"] == ["loop-a", "chord"]
+    assert straight["edges_driven"] == ["loop-a", "loop-b"]
+    env.close()
+
+
+def test_the_dock_ends_the_episode_as_a_truncation() -> None:
+    env = make("dock", max_steps=1000)
+    end = env.unwrapped.network.edges["loop"].length_m
+    _, info, _, terminated = drive(env, {"route": ["loop", "dock"], "s_m": end - 1.0}, 400)
+    assert info["dead_end"] and not terminated and info["edge"] == "dock"
+    env.close()
+
+
+def test_no_raw_pixels_in_observations_or_info() -> None:
+    env = make("eight", max_steps=50)
+    _obs, info = env.reset(seed=1)
+    assert env.observation_space["hash"].shape == (1, 64, 64)  # the hash, not a 48x64 frame
+    for value in info.values():
+        assert not (isinstance(value, np.ndarray) and value.size > 16)
+    with pytest.raises(PermissionError):
+        env.unwrapped.debug_camera_frame()
+    env.close()
+
+
+def test_bad_reset_options_name_what_was_wrong() -> None:
+    env = make("chord")
+    with pytest.raises(ValueError, match="unknown edge 'sofa'"):
+        env.reset(options={"edge": "sofa"})
+    with pytest.raises(ValueError, match="no way from 'loop-b' onto 'chord'"):
+        env.reset(options={"route": ["loop-b", "chord"]})
+    with pytest.raises(ValueError, match="s_m"):
+        env.reset(options={"edge": "chord", "s_m": 99.0})
+    env.close()
+
+
+def test_random_network_rooms_of_a_split() -> None:
+    env = gym.make("privnav/RandomNetworks-v0", hash="hline", rooms="test", n_rooms=3, scene=SMALL)
+    kinds = set()
+    for room in (2_000_000, 2_000_001, 2_000_002):
+        _obs, info = env.reset(options={"room": room})
+        kinds.add(env.unwrapped.network.name)
+        assert info["room"] == room and info["edge"] in env.unwrapped.network.edges
+    assert kinds <= {"chord", "dock", "eight"}
+    env.close()

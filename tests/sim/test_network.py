@@ -1,0 +1,128 @@
+"""Road networks: geometry, junction commands, the edge tracker, rooms that draw them."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from privnav.sim.network import COMMANDS, EdgeTracker, RoadNetwork
+from privnav.sim.rooms import RoomDistribution, random_scene, room_ids
+from privnav.sim.track import Track, TrackConfig
+
+
+def network(name: str, **track: object) -> RoadNetwork:
+    return Track(TrackConfig(network=name, **track)).network  # type: ignore[arg-type]
+
+
+def test_the_loop_network_is_the_loop() -> None:
+    track = Track(TrackConfig())
+    net = track.network
+    assert list(net.edges) == ["loop"]
+    assert net.edges["loop"].length_m == pytest.approx(track.length_m, rel=1e-3)
+    assert net.junctions["loop"].commands == {"loop": "follow"}
+
+
+@pytest.mark.parametrize("clockwise", [False, True])
+def test_edges_join_where_their_successors_begin(clockwise: bool) -> None:
+    for name in ("chord", "dock", "eight"):
+        net = network(name, clockwise=clockwise)
+        for edge in net.edges.values():
+            for successor in edge.successors:
+                gap = np.linalg.norm(edge.points[-1] - net.edges[successor].points[0])
+                assert gap < 0.02, (name, edge.name, successor, gap)
+                turn = math.remainder(
+                    net.edges[successor].headings[0] - edge.headings[-1], 2 * math.pi
+                )
+                assert abs(turn) < math.radians(10), (name, edge.name, successor)  # no kink
+
+
+@pytest.mark.parametrize("clockwise", [False, True])
+def test_branches_are_drivable_and_fit_the_room(clockwise: bool) -> None:
+    for name in ("chord", "dock"):
+        net = network(name, clockwise=clockwise)
+        if not clockwise:  # (the mirrored default chord runs too near the loop: rooms redraw)
+            assert net.check(8.4, 6.6, 0.4) is None
+        for edge in net.edges.values():
+            heading = np.unwrap(edge.headings[:-1])
+            curvature = np.abs(np.diff(heading)) / np.diff(edge.s_m)[:-1]
+            assert np.max(curvature) < 1 / 0.6, (name, edge.name)  # the car turns ~0.55 m
+
+
+def test_junction_commands_name_the_branch_by_its_turn() -> None:
+    chord = network("chord")  # anticlockwise: the interior, and the chord, lie to the left
+    assert chord.junctions["loop-a"].commands == {"loop-b": "straight", "chord": "left"}
+    assert chord.junctions["chord"].commands == {"loop-a": "follow"}  # a merge
+    mirrored = network("chord", clockwise=True)
+    assert mirrored.junctions["loop-a"].commands["chord"] == "right"
+    dock = network("dock")
+    assert dock.dead_ends == ["dock"]
+    assert dock.junctions["loop"].commands["dock"] == "left"
+    eight = network("eight")
+    assert eight.junctions["lobe-1"].commands == {"lobe-2": "straight"}  # the crossing
+    assert set(COMMANDS) == {"follow", "left", "right", "straight"}
+
+
+def test_tape_stays_off_the_junction_mouth() -> None:
+    net = network("chord")
+    edges, _ = net.tape_curves()
+    tape = np.vstack(edges)
+    # where the chord leaves the loop, its first metre lies inside the loop's lane: no tape there
+    mouth = net.edges["chord"].pose_at(0.3)[:2]
+    assert np.min(np.linalg.norm(tape - mouth, axis=1)) > net.half_width_m - 0.1
+    # and every edge's outer tape away from junctions is there
+    far = net.edges["loop-b"].offset_curve(net.half_width_m)[len(net.edges["loop-b"].points) // 2]
+    assert np.min(np.linalg.norm(tape - far, axis=1)) < 0.01
+
+
+def drive(net: RoadNetwork, tracker: EdgeTracker, path: list[tuple[str, float, float]]) -> None:
+    for edge, s_from, s_to in path:
+        for s in np.arange(s_from, s_to, 0.04):
+            tracker.update(*net.edges[edge].pose_at(float(s))[:2])
+
+
+def test_the_tracker_follows_the_branch_the_car_takes() -> None:
+    net = network("chord")
+    end = net.edges["loop-a"].length_m
+    for branch in ("chord", "loop-b"):
+        tracker = EdgeTracker(net, "loop-a", end - 2.0)
+        drive(net, tracker, [("loop-a", end - 2.0, end), (branch, 0.0, 3.0)])
+        assert tracker.edge == branch and tracker.committed
+        assert tracker.previous_edge == "loop-a" and tracker.junctions_passed == 1
+
+
+def test_the_tracker_keeps_its_lobe_over_the_crossing() -> None:
+    net = network("eight")
+    tracker = EdgeTracker(net, "lobe-1", 0.5)
+    lobe = net.edges["lobe-1"].length_m
+    drive(net, tracker, [("lobe-1", 0.5, lobe), ("lobe-2", 0.0, 1.0)])
+    assert tracker.edge == "lobe-2"
+    assert tracker.s_m == pytest.approx(1.0, abs=0.1)  # not 0 or the far end of lobe-1
+
+
+def test_a_dead_end_is_reported() -> None:
+    net = network("dock")
+    tracker = EdgeTracker(net, "dock", 0.0)
+    dock = net.edges["dock"]
+    drive(net, tracker, [("dock", 0.0, dock.length_m + 0.1)])
+    assert tracker.at_dead_end
+
+
+def test_shortest_path_and_its_errors() -> None:
+    net = network("chord")
+    assert net.shortest_path("loop-a", "loop-a") == ["loop-a"]
+    assert net.shortest_path("loop-b", "chord") == ["loop-b", "loop-a", "chord"]
+    with pytest.raises(ValueError, match="unknown edge 'sofa'"):
+        net.shortest_path("loop-a", "sofa")
+    with pytest.raises(ValueError, match="network must be one of"):
+        TrackConfig(network="maze")
+
+
+def test_network_rooms_draw_every_kind_and_leave_loop_rooms_unchanged() -> None:
+    dist = RoomDistribution(networks=("chord", "dock", "eight"))
+    kinds = {random_scene(room, dist=dist).track.network for room in room_ids("train", 12)}
+    assert kinds == {"chord", "dock", "eight"}
+    plain = random_scene(5)
+    assert plain.track.network == "loop"
+    assert plain == random_scene(5, dist=RoomDistribution())
