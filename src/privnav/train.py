@@ -94,9 +94,11 @@ def policy_kwargs_for(config: TrainConfig) -> dict[str, Any]:
     if config.task == "network":
         from privnav.policies import CommandCNN
 
-        return {
+        return {  # CommandCNN ends in two layers of its own: no tanh MLP after it (SB3's
+            # default for dict observations, which saturates on its ReLU features)
             "features_extractor_class": CommandCNN,
             "features_extractor_kwargs": {"cnn": config.features},
+            "net_arch": [],
         }
     return kwargs
 

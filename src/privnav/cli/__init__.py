@@ -13,9 +13,19 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from privnav.cli import design, evaluate, experiment, export, privacy, show, train, waypoints
+from privnav.cli import (
+    design,
+    evaluate,
+    experiment,
+    export,
+    navigate,
+    privacy,
+    show,
+    train,
+    waypoints,
+)
 
-GROUPS = (show, train, evaluate, experiment, design, privacy, waypoints, export)
+GROUPS = (show, train, evaluate, experiment, design, privacy, waypoints, navigate, export)
 """The command modules, in the order ``privnav --help`` lists their commands."""
 
 

@@ -35,13 +35,15 @@ class _RouteAdapter:
 
     def __init__(self, env: _NetworkTask, lookahead_m: float, throttle: float) -> None:
         self.env = env
-        car = env.scene_config.car
-        self.expert = RouteExpert(
-            env.network, car.wheelbase_m, car.max_steer_deg, lookahead_m, throttle
-        )
+        self.lookahead_m = lookahead_m
+        self.throttle = throttle
 
     def act(self, pos: Any, yaw_rad: float) -> NDArray[np.float32]:
         env = self.env
+        car = env.scene_config.car  # the room's now: a random-rooms env changes room on reset
+        expert = RouteExpert(
+            env.network, car.wheelbase_m, car.max_steer_deg, self.lookahead_m, self.throttle
+        )
         tracker = env.tracker
         edge, s = tracker.edge, tracker.s_m
         next_edge = env.next_edge
@@ -49,7 +51,7 @@ class _RouteAdapter:
             edge = env.planned_edge or edge
             s = tracker.candidates.get(edge, s)
             next_edge = None
-        return self.expert.act((float(pos[0]), float(pos[1])), yaw_rad, edge, s, next_edge)
+        return expert.act((float(pos[0]), float(pos[1])), yaw_rad, edge, s, next_edge)
 
 
 if TYPE_CHECKING:

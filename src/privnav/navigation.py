@@ -1,0 +1,649 @@
+"""Navigation from hashes: a topological map of a road network, localisation, a planner, and the
+commands it gives a command-conditioned policy on the way to a named place.
+
+Savinov et al.'s semi-parametric topological memory (ICLR 2018) on privnav's taped networks:
+
+* :func:`build_network_map` drives every edge once with the privileged expert and keeps, per
+  frame, the camera's **hash** (never a frame), the edge and the metres along it; the graph
+  (edges, lengths, successors, the command of each branch) and the named places (the dock, and
+  every piece of furniture the tape passes) go with it. A map holds the room it was made in and
+  refuses another (:meth:`NetworkMap.check_room`).
+* :class:`Navigator` localises each new hash against the map (cosine similarity of standardised
+  hashes, :class:`privnav.waypoints.matchers.Features`) within a window that moves along the
+  edge it believes the car is on and onto that edge's successors, plans the shortest way to the
+  goal over the graph (networkx), and issues the command of the next junction from
+  :data:`~privnav.sim.network.ANNOUNCE_M` before it, as the env's own route does in training.
+* :func:`navigate` drives a trained run's policy in the simulator with the navigator's
+  commands in place of the env's until the navigator announces arrival.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from privnav.sim.network import ANNOUNCE_M, COMMANDS, HOLD_M
+
+MAP_FORMAT = "privnav-network-map-1"
+NEAR_M = 0.6
+"""Furniture names a place where its footprint comes this close to an edge's centreline [m]."""
+GOAL_M = 0.5
+"""A route succeeds when the car stops within this of the goal [m]."""
+SHARPNESS = 15.0
+"""How much a better hash match counts: likelihood ``exp(SHARPNESS * cosine similarity)``."""
+FLOOR = 1e-3
+"""Belief spread evenly over the map each frame (a lost navigator can find itself again)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Place:
+    name: str
+    edge: str
+    s_m: float
+
+
+@dataclasses.dataclass(frozen=True)
+class NetworkMap:
+    """A road network remembered as hashes: one expert drive of every edge."""
+
+    hash: str
+    hashes: NDArray[np.uint8]
+    edge_index: NDArray[np.int64]
+    """Index into ``edges`` of each map frame."""
+    s_m: NDArray[np.float64]
+    """Metres along its edge of each map frame."""
+    edges: dict[str, dict[str, Any]]
+    """Edge name → ``length_m``, ``successors``, ``commands`` (successor → command)."""
+    places: tuple[Place, ...]
+    room: Mapping[str, Any]
+    """The env fields (and room id) of the room it was made in."""
+    network: str = ""
+    """The kind of network (chord, dock, eight)."""
+
+    @property
+    def edge_names(self) -> list[str]:
+        return list(self.edges)
+
+    def place(self, name: str) -> Place:
+        for place in self.places:
+            if place.name == name:
+                return place
+        raise ValueError(
+            f"no place {name!r} on this map; places: {', '.join(p.name for p in self.places)}"
+        )
+
+    def check_room(self, room: Mapping[str, Any]) -> None:
+        """Refuse a room other than the map's (a map of another room localises nothing)."""
+        if dict(room) != dict(self.room):
+            raise ValueError(
+                f"this map was made in another room ({_describe(self.room)}); the car is in "
+                f"{_describe(room)}: make a map of this room first (privnav navmap)"
+            )
+
+    def path(self, from_edge: str, to_edge: str) -> list[str]:
+        """The fewest-metres edges from the end of ``from_edge`` onto ``to_edge`` (both
+        included; ``from_edge`` again at the end when the goal lies behind the car on it)."""
+        import networkx as nx
+
+        graph = nx.DiGraph()
+        for name, edge in self.edges.items():
+            for successor in edge["successors"]:
+                graph.add_edge(name, successor, weight=self.edges[successor]["length_m"])
+        best: list[str] | None = None
+        best_m = math.inf
+        for successor in self.edges[from_edge]["successors"]:
+            try:
+                tail = nx.shortest_path(graph, successor, to_edge, weight="weight")
+            except nx.NetworkXNoPath:
+                continue
+            metres = sum(self.edges[e]["length_m"] for e in tail)
+            if metres < best_m:
+                best, best_m = [from_edge, *tail], metres
+        if best is None:
+            raise ValueError(f"no way from {from_edge!r} to {to_edge!r} on this map")
+        return best
+
+
+def _describe(room: Mapping[str, Any]) -> str:
+    if "room" in room:
+        return f"room {room['room']}"
+    track = (room.get("scene") or {}).get("track", {})
+    return f"preset {room.get('preset', 'default')!r}, network {track.get('network', 'loop')!r}"
+
+
+def save_network_map(network_map: NetworkMap, path: str | Path) -> Path:
+    """Write ``path`` (``.npz`` with a JSON header); never overwrites."""
+    from privnav.hashes import make_hash
+
+    path = Path(path)
+    if path.exists():
+        raise FileExistsError(f"{path} exists; maps are never overwritten, choose another path")
+    header = {
+        "format": MAP_FORMAT,
+        "hash": network_map.hash,
+        "edges": network_map.edges,
+        "places": [dataclasses.asdict(p) for p in network_map.places],
+        "room": dict(network_map.room),
+        "network": network_map.network,
+        "contains_raw_frames": not make_hash(network_map.hash).is_private,
+    }
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("xb") as f:
+        np.savez_compressed(
+            f,
+            allow_pickle=False,
+            hashes=network_map.hashes,
+            edge_index=network_map.edge_index,
+            s_m=network_map.s_m,
+            header=np.array(json.dumps(header)),
+        )
+    return path
+
+
+def load_network_map(path: str | Path) -> NetworkMap:
+    """Read a map written by :func:`save_network_map`."""
+    with np.load(path, allow_pickle=False) as data:
+        header = json.loads(str(data["header"])) if "header" in data else {}
+        if header.get("format") != MAP_FORMAT:
+            raise ValueError(
+                f"{path}: expected a privnav network map ({MAP_FORMAT!r}); got "
+                f"{header.get('format')!r}"
+            )
+        return NetworkMap(
+            hash=header["hash"],
+            hashes=data["hashes"],
+            edge_index=data["edge_index"],
+            s_m=data["s_m"],
+            edges=header["edges"],
+            places=tuple(Place(**p) for p in header["places"]),
+            room=header["room"],
+            network=header.get("network", ""),
+        )
+
+
+# -- the map ---------------------------------------------------------------------------------
+def make_network_env(hash: str | None, room: Mapping[str, Any], **kwargs: Any) -> Any:
+    """The road-network env of ``room`` (env fields, and ``room``: a room id of a split)."""
+    import gymnasium as gym
+
+    import privnav.envs  # noqa: F401  (registers the envs)
+    from privnav.sim.rooms import split_of
+
+    fields = {k: v for k, v in room.items() if k != "room"}
+    if "room" in room:
+        room_id = int(room["room"])
+        split = split_of(room_id)
+        first = {"train": 0, "val": 1_000_000, "test": 2_000_000}[split]
+        env = gym.make(
+            "privnav/RandomNetworks-v0",
+            hash=hash,
+            rooms=split,
+            n_rooms=room_id - first + 1,
+            cache_size=2,
+            **fields,
+            **kwargs,
+        )
+        env.reset(options={"room": room_id})  # its network is this room's from here on
+        return env
+    return gym.make("privnav/RoadNetwork-v0", hash=hash, **fields, **kwargs)
+
+
+def reset_options(room: Mapping[str, Any], **options: Any) -> dict[str, Any]:
+    return {**options, **({"room": int(room["room"])} if "room" in room else {})}
+
+
+def named_places(env: Any) -> tuple[Place, ...]:
+    """The dock (the end of every dead end) and each piece of furniture within
+    :data:`NEAR_M` of an edge, at the edge point nearest to it (ground truth: the map's owner
+    names the places once, as a user would)."""
+    from privnav.sim.layout import place_obstacles
+
+    room = env.unwrapped
+    network = room.network
+    places = [Place("dock", name, network.edges[name].length_m - 0.3) for name in network.dead_ends]
+    best: dict[str, tuple[float, Place]] = {}
+    for obstacle in place_obstacles(room.scene_config, room.track):
+        footprint = obstacle.footprint()
+        for edge in network.edges.values():
+            gaps = np.min(np.linalg.norm(edge.points[:, None] - footprint[None], axis=2), axis=1)
+            i = int(np.argmin(gaps))
+            margin = 1.0 if edge.successors else 0.0  # not on a junction
+            s = float(edge.s_m[i])
+            if gaps[i] < NEAR_M + network.half_width_m and margin < s < edge.length_m - margin:
+                if obstacle.name not in best or gaps[i] < best[obstacle.name][0]:
+                    best[obstacle.name] = (float(gaps[i]), Place(obstacle.name, edge.name, s))
+    return tuple(places + [place for _, place in sorted(best.values(), key=lambda p: p[1].name)])
+
+
+def build_network_map(
+    hash: str | None, room: Mapping[str, Any], lookahead_m: float = 0.35, throttle: float = 0.6
+) -> NetworkMap:
+    """Drive every edge of ``room``'s network once with the expert, keeping hashes only."""
+    from privnav.hashes import make_hash
+
+    env = make_network_env(hash, room, max_steps=5000)
+    try:
+        network = env.unwrapped.network
+        names = list(network.edges)
+        hashes, edge_index, s_m = [], [], []
+        for k, name in enumerate(names):
+            edge = network.edges[name]
+            route = [name, edge.successors[0]] if edge.successors else [name]
+            obs, info = env.reset(seed=k, options=reset_options(room, route=route, s_m=0.0))
+            expert = env.unwrapped.route_expert(lookahead_m, throttle)
+            while True:
+                hashes.append(obs["hash"])
+                edge_index.append(k)
+                s_m.append(info["edge_s"])
+                obs, _, terminated, truncated, info = env.step(expert.act(info["pos"], info["yaw"]))
+                if terminated or truncated or env.unwrapped.tracker.junctions_passed:
+                    break
+        edges = {
+            name: {
+                "length_m": round(network.edges[name].length_m, 4),
+                "successors": list(network.edges[name].successors),
+                "commands": dict(network.junctions[name].commands)
+                if name in network.junctions
+                else {},
+            }
+            for name in names
+        }
+        return NetworkMap(
+            hash=make_hash(hash).spec,
+            hashes=np.stack(hashes),
+            edge_index=np.asarray(edge_index, np.int64),
+            s_m=np.asarray(s_m, np.float64),
+            edges=edges,
+            places=named_places(env),
+            room=dict(room),
+            network=network.name,
+        )
+    finally:
+        env.close()
+
+
+# -- the navigator ---------------------------------------------------------------------------
+@dataclasses.dataclass(frozen=True)
+class Decision:
+    command: str
+    edge: str
+    """Where the navigator believes the car is: the edge and the metres along it."""
+    s_m: float
+    arrived: bool
+    announcement: str | None
+    """What it says when its plan changes ("left at the junction ahead", "arrived at sofa")."""
+
+
+class Navigator:
+    """Localise from hashes, plan to ``goal``, command the policy (see the module docstring).
+
+    Args:
+        network_map: the map of this room.
+        goal: the name of a place on it.
+    """
+
+    def __init__(self, network_map: NetworkMap, goal: str) -> None:
+        from privnav.waypoints.matchers import Features
+
+        self.map = network_map
+        self.goal = network_map.place(goal)
+        self.features = Features(network_map.hashes)
+        self.names = network_map.edge_names
+        self._edge_of = np.asarray(network_map.edge_index)
+        self.edge: str | None = None
+        self.s_m = 0.0
+        self._next, self._ends = self._links()
+        self._belief: NDArray[np.float64] | None = None
+        self._command = "follow"
+        self._entered_s = 0.0
+        self.moved_on = False
+        """Whether the last frame's estimate moved onto an edge (from its predecessor, or
+        relocalised)."""
+        self._held: str = "follow"
+        self._last_said: str | None = None
+
+    def _scores(self, hash: NDArray[np.uint8]) -> NDArray[np.float32]:
+        scores: NDArray[np.float32] = self.features.map @ self.features(hash[None])[0]
+        return scores
+
+    def _links(self) -> tuple[NDArray[np.int64], list[tuple[int, list[int]]]]:
+        """Each map frame's next frame on its edge, and each edge's last frame with the first
+        frames of its successors."""
+        n = len(self._edge_of)
+        nxt = np.arange(1, n + 1)
+        ends = []
+        for k, name in enumerate(self.names):
+            frames = np.flatnonzero(self._edge_of == k)
+            last = int(frames[np.argmax(self.map.s_m[frames])])
+            firsts = []
+            for successor in self.map.edges[name]["successors"]:
+                on = np.flatnonzero(self._edge_of == self.names.index(successor))
+                firsts.append(int(on[np.argmin(self.map.s_m[on])]))
+            nxt[last] = last  # the end of an edge moves on only through its successors
+            ends.append((last, firsts))
+        return nxt, ends
+
+    def _shift(self, belief: NDArray[np.float64], command: str) -> NDArray[np.float64]:
+        """Belief one map frame on: along each edge, and at an edge's end onto its successors
+        (at a decision, mostly onto the branch the last command chose)."""
+        moved = np.zeros_like(belief)
+        np.add.at(moved, self._next, belief)
+        for last, firsts in self._ends:
+            mass = belief[last]
+            moved[last] -= mass  # np.add.at put it back on itself
+            if not firsts:
+                moved[last] += mass  # a dead end: stay
+                continue
+            commands = self.map.edges[self.names[int(self._edge_of[last])]]["commands"]
+            weights = np.array(
+                [
+                    1.0
+                    if len(firsts) == 1
+                    else (
+                        0.8 if commands.get(self.names[int(self._edge_of[f])]) == command else 0.2
+                    )
+                    for f in firsts
+                ]
+            )
+            for first, weight in zip(firsts, weights / weights.sum(), strict=True):
+                moved[first] += mass * weight
+        return moved
+
+    def localise(self, hash: NDArray[np.uint8], advance: float = 1.0) -> tuple[str, float]:
+        """Where the car is: a discrete Bayes filter over the map's frames. Motion: about
+        ``advance`` map frames per frame (the map was driven at the expert's speed), spread
+        over 0-4 frames; observation: ``exp(SHARPNESS * cosine similarity)``; a small floor
+        lets a lost navigator find itself again anywhere."""
+        likelihood = np.exp(SHARPNESS * (self._scores(hash).astype(np.float64) - 1.0))
+        if self._belief is None:
+            belief = likelihood
+        else:
+            kernel = np.exp(-0.5 * ((np.arange(5) - advance) / 0.8) ** 2)
+            kernel /= kernel.sum()
+            predicted = kernel[0] * self._belief
+            shifted = self._belief
+            for weight in kernel[1:]:
+                shifted = self._shift(shifted, self._command)
+                predicted = predicted + weight * shifted
+            belief = (predicted + FLOOR / len(predicted)) * likelihood
+        self._belief = belief / belief.sum()
+        best = int(np.argmax(self._belief))
+        edge = self.names[int(self._edge_of[best])]
+        s = float(self.map.s_m[best])
+        self.moved_on = edge != self.edge or s < self.s_m - 1.0  # a new edge, or round a loop
+        self.edge, self.s_m = edge, s
+        return edge, s
+
+    def step(self, hash: NDArray[np.uint8], advance: float = 1.0) -> Decision:
+        """The decision for this frame's hash (``advance``: map frames the car is expected to
+        have moved since the last one: its throttle over the mapping drive's)."""
+        previous_edge = self.edge
+        edge, s = self.localise(hash, advance)
+        goal = self.goal
+        if self.moved_on:  # onto another edge, or round a loop onto its own start
+            self._entered_s = s  # where it came onto this edge (past the goal: go round)
+            onward = (
+                previous_edge is not None and edge in self.map.edges[previous_edge]["successors"]
+            )
+            # through the junction, keep saying what was decided before it: the branches look
+            # alike there, and re-deciding from the branch it seems to be on would fulfil itself
+            self._held = self._command if onward else "follow"
+        if edge == goal.edge and self._entered_s < goal.s_m <= s + 0.05:
+            return self._decide("follow", True, f"arrived at {goal.name}")
+        if edge == goal.edge and self._entered_s < goal.s_m:
+            return self._decide("follow", False, f"{goal.name} ahead on this edge")
+        try:
+            route = self.map.path(edge, goal.edge)
+        except ValueError:  # it believes the car is in a dead end: nothing to choose
+            return self._decide("follow", False, f"no way to {goal.name} from {edge}")
+        command = "follow"
+        length = self.map.edges[edge]["length_m"]
+        if length - s <= ANNOUNCE_M:
+            command = self.map.edges[edge]["commands"].get(route[1], "follow")
+        elif s < HOLD_M and self._held != "follow":
+            command = self._held
+        said = f"{command} at the junction ahead, then {' -> '.join(route[1:])}"
+        return self._decide(command, False, said if command != "follow" else None)
+
+    def _decide(self, command: str, arrived: bool, said: str | None) -> Decision:
+        assert self.edge is not None
+        self._command = command  # the next prediction leans toward the branch it chose
+        announcement = said if said != self._last_said else None
+        if said is not None:
+            self._last_said = said
+        return Decision(command, self.edge, self.s_m, arrived, announcement)
+
+
+# -- driving to a place ----------------------------------------------------------------------
+def navigate(
+    run_dir: str | Path,
+    network_map: NetworkMap,
+    goal: str,
+    start: tuple[str, float] | None = None,
+    seed: int = 0,
+    max_steps: int = 3000,
+    on_decision: Any = None,
+    scene_overrides: Mapping[str, Any] | None = None,
+    room: Mapping[str, Any] | None = None,
+    distribution: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Drive ``run_dir``'s policy to ``goal`` from ``start`` (edge, metres; else a seeded random
+    point), the navigator commanding it, in the map's room (``room``: the env fields and room id
+    the car is in, refused when they are not the map's). Stops when the navigator announces
+    arrival, on a collision or leaving the lane, or after ``max_steps``.
+
+    Returns the outcome: ``success`` (stopped within :data:`GOAL_M` of the goal, by the
+    intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
+    driven edges, junction decisions, localisation errors, steps and the trail.
+    """
+    import torch
+
+    from privnav.runs import load_model, load_run_config
+
+    config = load_run_config(run_dir)
+    if config.task != "network":
+        raise ValueError(
+            f"{run_dir} was trained on task {config.task!r}; navigation needs a run trained "
+            "with task: network (a command-conditioned policy)"
+        )
+    if config.hash != network_map.hash:
+        raise ValueError(
+            f"the map holds {network_map.hash!r} hashes; {run_dir} sees {config.hash!r}"
+        )
+    model = load_model(run_dir)
+    room = dict(room if room is not None else network_map.room)
+    network_map.check_room(room)
+    if scene_overrides:  # the same room with people in it, say
+        room["scene"] = _merge(room.get("scene") or {}, scene_overrides)
+    if distribution:  # a split room drawn with other light (the same room otherwise)
+        room["distribution"] = dict(distribution)
+    env = make_network_env(config.hash, room, max_steps=max_steps)
+    torch.set_num_threads(1)
+
+    def act(obs: dict[str, Any], info: dict[str, Any]) -> NDArray[np.float32]:
+        action, _ = model.predict(obs, deterministic=True)
+        return np.asarray(action, np.float32)
+
+    try:
+        return drive_to(env, room, network_map, goal, act, start, seed, max_steps, on_decision)
+    finally:
+        env.close()
+
+
+def drive_to(
+    env: Any,
+    room: Mapping[str, Any],
+    network_map: NetworkMap,
+    goal: str,
+    act: Any,
+    start: tuple[str, float] | None = None,
+    seed: int = 0,
+    max_steps: int = 3000,
+    on_decision: Any = None,
+) -> dict[str, Any]:
+    """:func:`navigate`'s drive with any driver ``act(obs, info) -> action`` (``obs`` carries
+    the navigator's command) in a road-network ``env`` of ``room``."""
+    env.reset(options=reset_options(room))  # into the map's room (a split env may be elsewhere)
+    network = env.unwrapped.network
+    goal_place = network_map.place(goal)
+    rng = np.random.default_rng(seed)
+    if start is None:
+        names = [n for n in network.edges if network.edges[n].successors]
+        edge = names[int(rng.integers(len(names)))]
+        start = (edge, float(rng.uniform(0.0, network.edges[edge].length_m - 0.5)))
+    intended = _intended_route(network_map, start, goal_place)
+    obs, info = env.reset(seed=seed, options=reset_options(room, edge=start[0], s_m=start[1]))
+    navigator = Navigator(network_map, goal)
+    goal_xy = np.array(network.edges[goal_place.edge].pose_at(goal_place.s_m)[:2])
+    trail, errors, near_junction, said = [info["pos"]], [], [], []
+    max_cte, hit, arrived, steps = 0.0, "none", False, 0
+    for steps in range(1, max_steps + 1):
+        decision = navigator.step(obs["hash"])
+        if decision.announcement:
+            said.append((steps, decision.announcement))
+            if on_decision is not None:
+                on_decision(steps, decision)
+        true_edge = network.edges[info["edge"]]
+        est = network.edges[decision.edge].pose_at(decision.s_m)[:2]
+        error = float(np.hypot(est[0] - info["pos"][0], est[1] - info["pos"][1]))
+        errors.append(error)
+        to_end = true_edge.length_m - info["edge_s"]
+        if (true_edge.successors and to_end < ANNOUNCE_M) or info["edge_s"] < HOLD_M:
+            near_junction.append(error)
+        if decision.arrived:
+            arrived = True
+            break
+        obs = {**obs, "command": COMMANDS.index(decision.command)}
+        obs, _, terminated, truncated, info = env.step(act(obs, info))
+        trail.append(info["pos"])
+        max_cte = max(max_cte, abs(info["cte"]))
+        if info["hit"] != "none":
+            hit = info["hit"]
+        if terminated or truncated:
+            break
+    driven = info["edges_driven"]
+    distance = float(np.hypot(*(np.asarray(info["pos"]) - goal_xy)))
+    success = (
+        arrived and distance <= GOAL_M and driven == intended and max_cte <= 0.2 and hit == "none"
+    )
+    return {
+        "goal": goal,
+        "start": [start[0], round(float(start[1]), 3)],
+        "success": bool(success),
+        "arrived": arrived,
+        "distance_to_goal_m": round(distance, 3),
+        "intended": intended,
+        "driven": driven,
+        "junctions": _junction_decisions(intended, driven),
+        "max_abs_cte_m": round(max_cte, 4),
+        "hit": hit,
+        "steps": steps,
+        "time_s": round(steps / 15.0, 2),
+        "localisation_within_0.5m": round(float(np.mean(np.asarray(errors) <= 0.5)), 4),
+        "localisation_near_junctions_within_0.5m": round(
+            float(np.mean(np.asarray(near_junction) <= 0.5)) if near_junction else 1.0, 4
+        ),
+        "announcements": said,
+        "trail": [[round(float(x), 3), round(float(y), 3)] for x, y in trail],
+    }
+
+
+def command_expert(env: Any) -> Any:
+    """A privileged driver that obeys the command in each observation (at a decision junction
+    it takes the branch the command names): the navigator's upper bound, with a policy that
+    never errs, and the test of a navigator on its own. ``act(obs, info) -> action``."""
+    room = env.unwrapped
+
+    def act(obs: Mapping[str, Any], info: Mapping[str, Any]) -> NDArray[np.float32]:
+        command = COMMANDS[int(obs["command"])]
+        tracker = room.tracker
+        junction = room.network.junctions.get(tracker.edge)
+        if tracker.committed and junction is not None and junction.is_decision:
+            for successor, name in junction.commands.items():
+                if name == command:
+                    room.next_edge = successor
+        action: NDArray[np.float32] = room.route_expert().act(info["pos"], info["yaw"])
+        return action
+
+    return act
+
+
+def _merge(a: Mapping[str, Any], b: Mapping[str, Any]) -> dict[str, Any]:
+    out = dict(a)
+    for key, value in b.items():
+        out[key] = _merge(out.get(key) or {}, value) if isinstance(value, Mapping) else value
+    return out
+
+
+def _intended_route(network_map: NetworkMap, start: tuple[str, float], goal: Place) -> list[str]:
+    if start[0] == goal.edge and start[1] < goal.s_m:
+        return [start[0]]
+    return network_map.path(start[0], goal.edge)
+
+
+def _junction_decisions(intended: list[str], driven: list[str]) -> list[dict[str, Any]]:
+    """Each decision junction of the intended route: the branch intended and the one taken."""
+    out = []
+    for i in range(len(intended) - 1):
+        taken = driven[i + 1] if i + 1 < len(driven) else None
+        out.append({"from": intended[i], "intended": intended[i + 1], "taken": taken})
+        if taken != intended[i + 1]:
+            break
+    return out
+
+
+def draw_route(network_map: NetworkMap, result: Mapping[str, Any], path: str | Path) -> Path:
+    """The room's top view with the route driven (magenta) and the goal, as a PNG."""
+    from PIL import Image, ImageDraw
+
+    env = make_network_env(network_map.hash, network_map.room)
+    try:
+        env.reset(
+            options=reset_options(network_map.room, edge=result["start"][0], s_m=result["start"][1])
+        )
+        sim = env.unwrapped.sim
+        image = sim.render_top(np.asarray(result["trail"], np.float64))
+        network = env.unwrapped.network
+        goal = network_map.place(result["goal"])
+        gx, gy, _ = network.edges[goal.edge].pose_at(goal.s_m)
+        rows, cols = sim.top_view_pixels(np.array([[gx, gy]]))
+        picture = Image.fromarray(image)
+        draw = ImageDraw.Draw(picture)
+        r, c = int(rows[0]), int(cols[0])
+        draw.ellipse([c - 7, r - 7, c + 7, r + 7], outline=(0, 230, 255), width=3)
+        draw.text((c + 9, r - 6), goal.name, fill=(0, 230, 255))
+        verdict = "success" if result["success"] else "failed"
+        draw.text(
+            (8, 8),
+            f"to {goal.name}: {verdict}, {result['time_s']} s, via {' > '.join(result['driven'])}",
+            fill=(255, 255, 255),
+        )
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        picture.save(path)
+        return path
+    finally:
+        env.close()
+
+
+__all__ = [
+    "GOAL_M",
+    "Decision",
+    "Navigator",
+    "NetworkMap",
+    "Place",
+    "build_network_map",
+    "command_expert",
+    "draw_route",
+    "drive_to",
+    "load_network_map",
+    "navigate",
+    "save_network_map",
+]

@@ -1,0 +1,96 @@
+"""The navigator: a map of hashes, localisation, planning, commands; a route driven to a place."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from privnav.navigation import (
+    Navigator,
+    build_network_map,
+    command_expert,
+    drive_to,
+    load_network_map,
+    make_network_env,
+    save_network_map,
+)
+
+SMALL = {"camera": {"height_px": 48, "width_px": 64}}
+CHORD = {"scene": {**SMALL, "track": {"network": "chord"}}}
+
+
+@pytest.fixture(scope="module")
+def chord_map():
+    return build_network_map("hline", CHORD)
+
+
+def test_the_map_holds_hashes_of_every_edge_and_the_places(chord_map, tmp_path) -> None:
+    assert set(chord_map.edge_names) == {"loop-a", "loop-b", "chord"}
+    for k, name in enumerate(chord_map.edge_names):
+        s = chord_map.s_m[chord_map.edge_index == k]
+        assert s.min() < 0.1 and s.max() > chord_map.edges[name]["length_m"] - 0.2
+    assert chord_map.hashes.shape[1:] == (1, 64, 64)  # hashes, never 48x64 frames
+    assert chord_map.places  # furniture beside the tape
+    path = save_network_map(chord_map, tmp_path / "chord.npz")
+    loaded = load_network_map(path)
+    assert loaded.edges == chord_map.edges and loaded.places == chord_map.places
+    np.testing.assert_array_equal(loaded.hashes, chord_map.hashes)
+    with pytest.raises(FileExistsError):
+        save_network_map(chord_map, path)
+
+
+def test_the_expert_completes_the_route_the_navigator_plans(chord_map) -> None:
+    env = make_network_env("hline", CHORD, max_steps=1500)
+    edges = env.unwrapped.network.edges
+    end = edges["loop-a"].length_m
+    place = next(p for p in chord_map.places if p.edge in ("chord", "loop-b"))
+    for start in [("loop-a", end - 3.0), ("chord", 0.5)]:
+        result = drive_to(env, CHORD, chord_map, place.name, command_expert(env), start=start)
+        assert result["success"], result
+        assert result["driven"] == result["intended"]
+        assert result["localisation_within_0.5m"] > 0.9
+    env.close()
+
+
+def test_a_wrong_command_takes_the_other_branch(chord_map) -> None:
+    env = make_network_env("hline", CHORD, max_steps=300)
+    end = env.unwrapped.network.edges["loop-a"].length_m
+    taken = {}
+    for command in ("left", "straight"):
+        obs, info = env.reset(options={"edge": "loop-a", "s_m": end - 2.5})
+        act = command_expert(env)
+        for _ in range(150):
+            obs = {**obs, "command": ["follow", "left", "right", "straight"].index(command)}
+            obs, _, terminated, truncated, info = env.step(act(obs, info))
+            if terminated or truncated:
+                break
+        taken[command] = info["edges_driven"]
+    assert taken["left"] == ["loop-a", "chord"]
+    assert taken["straight"] == ["loop-a", "loop-b"]
+    env.close()
+
+
+def test_a_map_of_another_room_is_refused(chord_map) -> None:
+    with pytest.raises(ValueError, match="made in another room"):
+        chord_map.check_room({"scene": {**SMALL, "track": {"network": "dock"}}})
+    with pytest.raises(ValueError, match="no place 'moon'"):
+        Navigator(chord_map, "moon")
+
+
+def test_the_navigator_announces_the_turn_before_the_junction(chord_map) -> None:
+    env = make_network_env("hline", CHORD, max_steps=600)
+    end = env.unwrapped.network.edges["loop-a"].length_m
+    chord_place = next(p for p in chord_map.places if p.edge == "chord")
+    said = []
+    drive_to(
+        env,
+        CHORD,
+        chord_map,
+        chord_place.name,
+        command_expert(env),
+        start=("loop-a", end - 4.0),
+        on_decision=lambda step, decision: said.append(decision.announcement),
+    )
+    assert said[0].startswith("left at the junction ahead")
+    assert said[-1] == f"arrived at {chord_place.name}"
+    env.close()
