@@ -189,3 +189,40 @@ def test_the_pilot_drives_a_real_donkeycar_vehicle_loop_without_torch_or_mujoco(
     expected = [pilot.run(frame) for frame in frames]
     assert len(out["actions"]) == len(frames)
     assert np.allclose(out["actions"], expected, atol=1e-5)
+
+
+def test_a_road_network_policy_exports_with_its_command_and_the_pilot_takes_one(tmp_path: Path):
+    import onnxruntime as ort
+
+    network = {"scene": {**SMALL["scene"], "track": {"network": "chord"}}}
+    run = small_run(tmp_path / "run", task="network", algo="dagger", env=network)
+    path = export_onnx(run, tmp_path / "policy.onnx")
+    assert read_metadata(path)["commands"] == ["follow", "left", "right", "straight"]
+    session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+    model = load_model(run)
+    env = gym.make("privnav/RoadNetwork-v0", hash=model_hash(run), debug_view=True, **network)
+    obs, _ = env.reset(seed=0)
+    pilot = HashPilot(path)
+    frame = env.unwrapped.sim.render_camera().copy()
+    actions = {}
+    for command in range(4):
+        query = {**obs, "command": command}
+        expected, _ = model.predict(query, deterministic=True)
+        inputs = {"observation": obs["hash"][None], "command": np.array([command], np.int64)}
+        onnx_action = session.run(["action"], inputs)[0][0]
+        assert np.max(np.abs(onnx_action - expected)) <= 1e-5
+        actions[command] = expected
+        pilot._history = type(pilot._history)(1)  # a fresh part for every command
+        assert np.allclose(
+            pilot.run(frame, ["follow", "left", "right", "straight"][command]), expected, atol=1e-5
+        )
+    assert len({tuple(np.round(a, 6)) for a in actions.values()}) > 1  # the command matters
+    with pytest.raises(ValueError, match="command must be one of"):
+        pilot.run(frame, "backwards")
+    env.close()
+
+
+def model_hash(run: Path) -> str:
+    from privnav.runs import load_run_config
+
+    return load_run_config(run).hash

@@ -30,9 +30,12 @@ def _policy_module(model: Any) -> Any:
     :class:`~privnav.policies.SymmetricActionPolicy`'s clipped to [-1, 1] and mapped to them; a
     SAC actor's mean through tanh and mapped."""
     import torch
+    from gymnasium import spaces
     from torch import nn
 
     policy = model.policy
+    commanded = isinstance(model.observation_space, spaces.Dict)
+    n_commands = int(model.observation_space["command"].n) if commanded else 0
     low = torch.as_tensor(model.action_space.low, dtype=torch.float32)
     high = torch.as_tensor(model.action_space.high, dtype=torch.float32)
     sac = hasattr(policy, "actor")
@@ -55,8 +58,16 @@ def _policy_module(model: Any) -> Any:
             self.register_buffer("low", low)
             self.register_buffer("high", high)
 
-        def forward(self, observation: torch.Tensor) -> torch.Tensor:
-            x = observation.float() / 255.0  # SB3 normalises image observations so
+        def forward(
+            self, observation: torch.Tensor, command: torch.Tensor | None = None
+        ) -> torch.Tensor:
+            x: Any = observation.float() / 255.0  # SB3 normalises image observations so
+            if commanded:  # a road-network policy: the command one-hot, as SB3 feeds it
+                assert command is not None
+                x = {
+                    "hash": x,
+                    "command": nn.functional.one_hot(command.long(), n_commands).float(),
+                }
             mean = self.action(self.latent(self.features(x)))
             if sac:
                 mean = torch.tanh(mean)
@@ -78,8 +89,10 @@ def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | N
 
     Returns:
         The written path. The model takes ``observation`` uint8 ``(1, C, H, W)`` (the hash's
-        ``encode`` of a frame of the camera size in the metadata) and returns ``action`` float32
-        ``(1, 2)``: steering in [-1, 1], throttle in [0, 1].
+        ``encode`` of a frame of the camera size in the metadata) and, for a road-network run
+        (``task: network``), ``command`` int64 ``(1,)`` (an index into the metadata's
+        ``commands``), and returns ``action`` float32 ``(1, 2)``: steering in [-1, 1], throttle
+        in [0, 1].
 
     Raises:
         FileExistsError: ``out`` exists.
@@ -90,6 +103,7 @@ def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | N
     import privnav
     from privnav.run_env import observation_shape
     from privnav.runs import load_model, load_run_config
+    from privnav.sim.network import COMMANDS
 
     onnx = _require("onnx")
     out = Path(out)
@@ -98,15 +112,13 @@ def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | N
     config = load_run_config(run_dir)
     model = load_model(run_dir, Path(checkpoint) if checkpoint else None)
     actor = _policy_module(model)
-    example = torch.zeros((1, *observation_shape(config)), dtype=torch.uint8)
+    example: tuple[Any, ...] = (torch.zeros((1, *observation_shape(config)), dtype=torch.uint8),)
+    names = ["observation"]
+    if config.task == "network":
+        example, names = (*example, torch.zeros((1,), dtype=torch.int64)), [*names, "command"]
     out.parent.mkdir(parents=True, exist_ok=True)
     torch.onnx.export(
-        actor,
-        (example,),
-        str(out),
-        input_names=["observation"],
-        output_names=["action"],
-        dynamo=False,
+        actor, example, str(out), input_names=names, output_names=["action"], dynamo=False
     )
     camera = config.env.scene_config().camera
     metadata = {
@@ -117,6 +129,7 @@ def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | N
         "frame_stack": config.env.frame_stack if config.is_room_loop else 1,
         "action": ["steering (-1 left .. +1 right)", "throttle (0 .. 1)"],
         "control_hz": camera.fps,
+        **({"commands": list(COMMANDS)} if config.task == "network" else {}),
         "privnav_version": privnav.__version__,
         "run": Path(run_dir).name,
     }
@@ -155,6 +168,11 @@ class HashPilot:
     Only the hash ever reaches the policy or any attribute of the part: nothing image-sized is
     kept between calls (a policy trained with ``frame_stack`` > 1 keeps that many hashes; the
     first frame fills them).
+
+    A road-network policy (``task: network``) takes the navigator's command as a second input
+    (a name of the metadata's ``commands`` or its index; ``follow`` when none is given)::
+
+        V.add(HashPilot("policy.onnx"), inputs=["cam/image_array", "nav/command"], ...)
     """
 
     def __init__(self, path: str | Path, threads: int = 1) -> None:
@@ -170,13 +188,17 @@ class HashPilot:
         options.inter_op_num_threads = 1
         self._session = ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
 
-    def run(self, image_array: NDArray[np.uint8] | None) -> tuple[float, float]:
-        """One control step: ``cam/image_array`` (H, W, 3) uint8 RGB → (angle, throttle).
+    def run(
+        self, image_array: NDArray[np.uint8] | None, command: str | int | None = None
+    ) -> tuple[float, float]:
+        """One control step: ``cam/image_array`` (H, W, 3) uint8 RGB (and a road-network
+        policy's command) → (angle, throttle).
 
         ``None`` (the camera has no frame yet) gives (0.0, 0.0): stand still.
 
         Raises:
-            ValueError: a frame of another size than the policy was trained on.
+            ValueError: a frame of another size than the policy was trained on, or an unknown
+                command.
         """
         from privnav.hashes import to_grey
 
@@ -188,8 +210,20 @@ class HashPilot:
                 f"frames; got {np.shape(image_array)}"
             )
         hashed = self.hash.encode(to_grey(np.asarray(image_array), "HashPilot"))
-        observation = self._history.push(hashed)[None]
-        (action,) = self._session.run(["action"], {"observation": observation})
+        inputs: dict[str, Any] = {"observation": self._history.push(hashed)[None]}
+        commands = self.metadata.get("commands")
+        if commands is not None:
+            index = commands.index("follow") if command is None else command
+            if isinstance(index, str):
+                if index not in commands:
+                    raise ValueError(f"HashPilot: command must be one of {commands}; got {index!r}")
+                index = commands.index(index)
+            if not 0 <= int(index) < len(commands):
+                raise ValueError(
+                    f"HashPilot: command index must be in 0..{len(commands) - 1}; got {index!r}"
+                )
+            inputs["command"] = np.array([int(index)], np.int64)
+        (action,) = self._session.run(["action"], inputs)
         return float(action[0, 0]), float(action[0, 1])
 
     def shutdown(self) -> None:
