@@ -101,6 +101,8 @@ def test_every_command_module_adds_its_commands_and_each_has_help():
     assert set(choices) == {
         "show-hash",
         "show-track",
+        "navmap",
+        "navigate",
         "train",
         "evaluate",
         "report",
@@ -112,7 +114,7 @@ def test_every_command_module_adds_its_commands_and_each_has_help():
         "waypoints",
         "export",
     }
-    assert len(GROUPS) == 8
+    assert len(GROUPS) == 9
     for name, sub in choices.items():
         assert sub.format_help().startswith("usage: privnav " + name), name
 

@@ -7,18 +7,18 @@ import math
 import numpy as np
 import pytest
 
-from privnav.sim.network import COMMANDS, EdgeTracker, RoadNetwork
+from privnav.sim.network import COMMANDS, EdgeTracker, RoadNetwork, network_of
 from privnav.sim.rooms import RoomDistribution, random_scene, room_ids
 from privnav.sim.track import Track, TrackConfig
 
 
 def network(name: str, **track: object) -> RoadNetwork:
-    return Track(TrackConfig(network=name, **track)).network  # type: ignore[arg-type]
+    return network_of(Track(TrackConfig(network=name, **track)))  # type: ignore[arg-type]
 
 
 def test_the_loop_network_is_the_loop() -> None:
     track = Track(TrackConfig())
-    net = track.network
+    net = network_of(track)
     assert list(net.edges) == ["loop"]
     assert net.edges["loop"].length_m == pytest.approx(track.length_m, rel=1e-3)
     assert net.junctions["loop"].commands == {"loop": "follow"}

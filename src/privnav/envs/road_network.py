@@ -24,7 +24,14 @@ from numpy.typing import NDArray
 from privnav.envs.random_rooms import RandomRoomsEnv
 from privnav.envs.room_loop import RoomLoopEnv
 from privnav.hashes import ImageHash
-from privnav.sim.network import ANNOUNCE_M, COMMANDS, HOLD_M, EdgeTracker, RouteExpert
+from privnav.sim.network import (
+    ANNOUNCE_M,
+    COMMANDS,
+    HOLD_M,
+    EdgeTracker,
+    RouteExpert,
+    network_of,
+)
 
 END_MARGIN_M = 1.2
 """Random starts keep this far from a dead end [m]."""
@@ -78,7 +85,7 @@ class _NetworkTask(_Room):
 
     @property
     def network(self) -> Any:
-        return self.sim.track.network
+        return network_of(self.sim.track)
 
     def route_expert(self, lookahead_m: float = 0.35, throttle: float = 0.6) -> _RouteAdapter:
         """The privileged driver of the env's route, ``act(pos, yaw)`` as the loop's expert."""

@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from privnav.sim.furniture import FURNITURE, ObstacleKind
+from privnav.sim.network import network_of
 from privnav.sim.scene import SceneConfig
 from privnav.sim.track import Track
 
@@ -63,7 +64,7 @@ def place_obstacles(scene: SceneConfig, track: Track) -> list[Obstacle]:
     rng = np.random.default_rng([scene.seed, 1])
     clear_m = track.half_width_m + scene.obstacle_clearance_m
     tape_points = (  # every taped edge of a road network, the loop alone as it always was
-        track.points[::4] if track.config.network == "loop" else track.network.all_points()[::4]
+        track.points[::4] if track.config.network == "loop" else network_of(track).all_points()[::4]
     )
     order = rng.permutation(len(FURNITURE))[: scene.n_obstacles]
     placed: list[Obstacle] = []
@@ -149,7 +150,7 @@ def walker_paths(scene: SceneConfig, track: Track) -> list[WalkerPath]:
 
 
 def _clear_of_network(path: WalkerPath, track: Track) -> bool:
-    points = track.network.all_points()[::3]
+    points = network_of(track).all_points()[::3]
     for s in np.linspace(-WALKER_SPAN_M / 2, WALKER_SPAN_M / 2, 9):
         x, y, _ = track.pose_at(path.s0_m + s, path.offset_m)
         if np.min(np.hypot(points[:, 0] - x, points[:, 1] - y)) < track.half_width_m + 0.15:

@@ -135,6 +135,7 @@ class Junction:
 class RoadNetwork:
     """The taped edges of a room and their junctions.
 
+    >>> from privnav.sim.track import TrackConfig
     >>> net = RoadNetwork.from_track(Track(TrackConfig(network="chord")))
     >>> sorted(net.edges), net.junctions["loop-a"].commands["chord"]
     (['chord', 'loop-a', 'loop-b'], 'left')
@@ -289,6 +290,16 @@ class RoadNetwork:
         return None
 
 
+def network_of(track: Track) -> RoadNetwork:
+    """The taped road network of a room's ``track`` (its ``config.network``), built once per
+    track and kept on it."""
+    cached: RoadNetwork | None = getattr(track, "_road_network", None)
+    if cached is None:
+        cached = RoadNetwork.from_track(track)
+        track._road_network = cached  # type: ignore[attr-defined]
+    return cached
+
+
 def _closed(points: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.vstack([points, points[:1]])
 
@@ -389,6 +400,7 @@ __all__ = [
     "Junction",
     "NetworkName",
     "RoadNetwork",
+    "network_of",
 ]
 
 
@@ -406,7 +418,8 @@ class EdgeTracker:
     candidates, the nearer one is the edge the car is on, and the choice is final once the
     branches lie a lane apart (:attr:`Junction.split_m`).
 
-    >>> net = RoadNetwork.from_track(Track(TrackConfig(network="dock")))
+    >>> from privnav.sim.track import TrackConfig
+    >>> net = network_of(Track(TrackConfig(network="dock")))
     >>> tracker = EdgeTracker(net, "loop", net.edges["loop"].length_m - 0.2)
     >>> for s in np.arange(0.0, 1.55, 0.05):  # the car drives onto the spur
     ...     _ = tracker.update(*net.edges["dock"].pose_at(s)[:2])

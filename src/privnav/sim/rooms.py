@@ -17,6 +17,7 @@ from typing import Literal
 import numpy as np
 
 from privnav.config import replace_checked
+from privnav.sim.network import network_of
 from privnav.sim.scene import SceneConfig
 from privnav.sim.track import Track, TrackConfig
 
@@ -111,7 +112,9 @@ def _track(rng: np.random.Generator, base: SceneConfig, dist: RoomDistribution) 
         track = Track(config)
         if config.network != "loop":
             try:
-                misfit = track.network.check(base.room_x_m, base.room_y_m, dist.wall_margin_m - 0.2)
+                misfit = network_of(track).check(
+                    base.room_x_m, base.room_y_m, dist.wall_margin_m - 0.2
+                )
             except ValueError as error:
                 misfit = str(error)
             if misfit is not None:

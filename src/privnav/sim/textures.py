@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from privnav.sim.network import network_of
 from privnav.sim.track import Track
 
 RGB = NDArray[np.uint8]
@@ -70,7 +71,7 @@ def floor_texture(
     half = track.half_width_m
     tape_px = track.config.tape_width_m * px_per_m / 2
     if track.config.network != "loop":  # every edge taped, open where it meets another
-        edges, centres = track.network.tape_curves()
+        edges, centres = network_of(track).tape_curves()
         for curve in edges:
             _paint_curve(image, curve, size_m, px_per_m, tape_px, tape_edge_rgb, closed=False)
         for curve in centres:

@@ -3,15 +3,11 @@
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
-from typing import TYPE_CHECKING, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
-
-if TYPE_CHECKING:
-    from privnav.sim.network import RoadNetwork
 
 
 @dataclasses.dataclass(frozen=True)
@@ -148,13 +144,6 @@ class Track:
     @property
     def half_width_m(self) -> float:
         return 0.5 * self.config.lane_width_m
-
-    @functools.cached_property
-    def network(self) -> RoadNetwork:
-        """The taped road network of this room (``config.network``) built on this loop."""
-        from privnav.sim.network import RoadNetwork
-
-        return RoadNetwork.from_track(self)
 
     def project(self, x: float, y: float) -> Projection:
         """Closest point of the centreline to ``(x, y)``, refined onto its two segments."""
