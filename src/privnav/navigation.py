@@ -176,7 +176,7 @@ def make_network_env(hash: str | None, room: Mapping[str, Any], **kwargs: Any) -
     import privnav.envs  # noqa: F401  (registers the envs)
     from privnav.sim.rooms import split_of
 
-    fields = {k: v for k, v in room.items() if k != "room"}
+    fields = {**{k: v for k, v in room.items() if k != "room"}, **kwargs}
     if "room" in room:
         room_id = int(room["room"])
         split = split_of(room_id)
@@ -188,11 +188,10 @@ def make_network_env(hash: str | None, room: Mapping[str, Any], **kwargs: Any) -
             n_rooms=room_id - first + 1,
             cache_size=2,
             **fields,
-            **kwargs,
         )
         env.reset(options={"room": room_id})  # its network is this room's from here on
         return env
-    return gym.make("privnav/RoadNetwork-v0", hash=hash, **fields, **kwargs)
+    return gym.make("privnav/RoadNetwork-v0", hash=hash, **fields)
 
 
 def reset_options(room: Mapping[str, Any], **options: Any) -> dict[str, Any]:
