@@ -119,6 +119,16 @@ class Dataset:
         self.add(obs if self._keys != [""] else obs[""], saved["actions"])
 
 
+def _draw_weights(data: Dataset, command_weight: float) -> NDArray[np.float64] | None:
+    """Minibatch probabilities with the states under a command other than ``follow`` (index
+    0) ``command_weight`` times as likely; None: uniform."""
+    obs = data.obs
+    if command_weight == 1.0 or not isinstance(obs, dict) or "command" not in obs:
+        return None
+    weights = np.where(obs["command"][: data.size] != 0, command_weight, 1.0)
+    return weights / weights.sum()
+
+
 def _dtype(key: str) -> type:
     return np.int64 if key == "command" else np.uint8
 
@@ -329,8 +339,12 @@ def train_dagger(
         losses = []
         update_start = time.time()
         policy.set_training_mode(True)
+        draw = _draw_weights(data, dagger.command_weight)
         for _ in range(math.ceil(dagger.epochs * (data.size - start) / dagger.batch_size)):
-            batch = rng.integers(data.size, size=dagger.batch_size)
+            if draw is None:
+                batch = rng.integers(data.size, size=dagger.batch_size)
+            else:
+                batch = rng.choice(data.size, size=dagger.batch_size, p=draw)
             target = torch.as_tensor(policy_targets(policy, data.actions[batch]))
             mean = _action_mean(policy, _tensor(data.rows(batch)))
             loss = torch.nn.functional.mse_loss(mean, target)

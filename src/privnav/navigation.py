@@ -38,6 +38,9 @@ GOAL_M = 0.5
 """A route succeeds when the car stops within this of the goal [m]."""
 SHARPNESS = 15.0
 """How much a better hash match counts: likelihood ``exp(SHARPNESS * cosine similarity)``."""
+WRAP_M = 1.5
+"""An edge that leads back onto itself (a loop) is driven round when the estimate goes from
+its last this-many metres to its first (a jump back elsewhere is a correction, not a lap)."""
 FLOOR = 1e-3
 """Belief spread evenly over the map each frame (a lost navigator can find itself again)."""
 
@@ -376,7 +379,9 @@ class Navigator:
         best = int(np.argmax(self._belief))
         edge = self.names[int(self._edge_of[best])]
         s = float(self.map.s_m[best])
-        self.moved_on = edge != self.edge or s < self.s_m - 1.0  # a new edge, or round a loop
+        length = self.map.edges[edge]["length_m"]
+        wrapped = edge == self.edge and self.s_m > length - WRAP_M and s < WRAP_M  # round a loop
+        self.moved_on = edge != self.edge or wrapped
         self.edge, self.s_m = edge, s
         return edge, s
 

@@ -114,6 +114,10 @@ class DaggerConfig:
     fine-tuning run (``init_from``) starts with."""
     expert_lookahead_m: float = 0.35
     expert_throttle: float = 0.6
+    command_weight: float = 1.0
+    """Road networks (``task: network``): how much more often a minibatch draws a state whose
+    command is not ``follow`` (the few states near a junction that decide the branch); 1:
+    uniformly, as on the loop."""
     probe_steps: int = 512
     """Memorisation, measured: this many expert-driven, expert-labelled steps in training rooms
     and as many in validation rooms (collected once, never trained on); every round logs the
@@ -137,6 +141,10 @@ class DaggerConfig:
             raise ValueError(
                 f"DaggerConfig: probe_steps must be >= 0 and probe_rooms >= 1; got "
                 f"probe_steps={self.probe_steps!r}, probe_rooms={self.probe_rooms!r}"
+            )
+        if not self.command_weight > 0:
+            raise ValueError(
+                f"DaggerConfig: command_weight must be > 0; got {self.command_weight!r}"
             )
         if not 0.0 <= self.expert_throttle <= 1.0:
             raise ValueError(

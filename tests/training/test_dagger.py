@@ -254,3 +254,16 @@ def test_dagger_and_room_settings_are_checked_by_name():
     with pytest.raises(ConfigError, match="env_id"):
         from_mapping(TrainConfig, {"algo": "dagger", "env_id": "CarRacing-v3"})
     assert RoomLoopConfig().max_steps == 1000
+
+
+def test_junction_commands_can_be_drawn_more_often():
+    from privnav.dagger import Dataset, _draw_weights
+
+    data = Dataset(8, {"hash": (1, 4, 4), "command": ()})
+    data.add(
+        {"hash": np.zeros((4, 1, 4, 4), np.uint8), "command": np.array([0, 0, 1, 3])},
+        np.zeros((4, 2), np.float32),
+    )
+    assert _draw_weights(data, 1.0) is None
+    weights = _draw_weights(data, 4.0)
+    np.testing.assert_allclose(weights, [0.1, 0.1, 0.4, 0.4])
