@@ -548,6 +548,11 @@ def drive_to(
         "junctions": _junction_decisions(intended, driven),
         "max_abs_cte_m": round(max_cte, 4),
         "hit": hit,
+        "ended_on": [info["edge"], round(float(info["edge_s"]), 2)],
+        "ended_near_junction": bool(
+            info["edge_s"] < HOLD_M + 0.5
+            or network.edges[info["edge"]].length_m - info["edge_s"] < ANNOUNCE_M
+        ),
         "steps": steps,
         "time_s": round(steps / 15.0, 2),
         "localisation_within_0.5m": round(float(np.mean(np.asarray(errors) <= 0.5)), 4),
