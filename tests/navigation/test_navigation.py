@@ -94,3 +94,63 @@ def test_the_navigator_announces_the_turn_before_the_junction(chord_map) -> None
     assert said[0].startswith("left at the junction ahead")
     assert said[-1] == f"arrived at {chord_place.name}"
     env.close()
+
+
+def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
+    import json
+
+    from privnav.cli import main
+    from privnav.train import train
+    from privnav.train_config import load_train_config
+
+    config = load_train_config(
+        None,
+        hash="hline",
+        task="network",
+        algo="dagger",
+        total_steps=256,
+        n_envs=1,
+        vec_env="dummy",
+        checkpoint_every=256,
+        env=CHORD,
+        dagger={"steps_per_round": 128},
+    )
+    run = train(config, tmp_path / "run")
+    assert main(["navmap", str(run), "--out", str(tmp_path / "map.npz")]) == 0
+    assert "places:" in capsys.readouterr().out
+    place = load_network_map(tmp_path / "map.npz").places[0].name
+    out = tmp_path / "nav"
+    assert (
+        main(
+            [
+                "navigate",
+                str(run),
+                "--map",
+                str(tmp_path / "map.npz"),
+                "--to",
+                place,
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    printed = capsys.readouterr().out
+    assert f"to {place}:" in printed
+    result = json.loads((out / f"to-{place}-seed0.json").read_text())
+    assert result["goal"] == place and result["intended"][0] == result["driven"][0]
+    assert (out / f"to-{place}-seed0.png").stat().st_size > 10_000
+    refused = main(
+        [
+            "navigate",
+            str(run),
+            "--map",
+            str(tmp_path / "map.npz"),
+            "--to",
+            place,
+            "--room",
+            "2000000",
+        ]
+    )
+    assert refused != 0
+    assert "this map was made in another room" in capsys.readouterr().err
