@@ -6,7 +6,8 @@
 Each RUN is a command-conditioned policy (``task: network``). For each room (the first rooms of
 the train split, which every run trained in, and of the test split, which none saw) a map is
 made once per hash (one expert drive of every edge, hashes only; cached under ``--maps``), and
-the same (start, goal) pairs, seeded by the room, are driven by every run: the navigator
+the same (start, goal) pairs, seeded by the room (no start within 1 m of its goal), are driven
+by every run: the navigator
 localises, plans and commands, the policy drives (:func:`privnav.navigation.navigate`). A route
 succeeds when the car stops within 0.5 m of the goal, by the intended route, within 0.2 m of the
 lane on every edge and without a collision. ``--expert`` adds the command-obeying expert driven
@@ -58,11 +59,13 @@ def _pairs(network_map: Any, room_id: int, n: int) -> list[tuple[tuple[str, floa
     edges = network_map.edges
     starts = [name for name, edge in edges.items() if edge["successors"]]
     pairs = []
-    for _ in range(n):
+    while len(pairs) < n:
         edge = starts[int(rng.integers(len(starts)))]
         start = (edge, round(float(rng.uniform(0.0, edges[edge]["length_m"] - 0.5)), 3))
-        goal = network_map.places[int(rng.integers(len(network_map.places)))].name
-        pairs.append((start, goal))
+        goal = network_map.places[int(rng.integers(len(network_map.places)))]
+        if goal.edge == edge and abs(goal.s_m - start[1]) < 1.0:
+            continue  # a start at the goal is no route
+        pairs.append((start, goal.name))
     return pairs
 
 

@@ -38,6 +38,9 @@ GOAL_M = 0.5
 """A route succeeds when the car stops within this of the goal [m]."""
 SHARPNESS = 15.0
 """How much a better hash match counts: likelihood ``exp(SHARPNESS * cosine similarity)``."""
+ARRIVE_CONFIDENCE = 0.6
+"""The navigator announces arrival only while this much of its belief lies within 0.5 m of its
+estimate (a first frame, or a car it has just lost, may match the goal's place by chance)."""
 WRAP_M = 1.5
 """An edge that leads back onto itself (a loop) is driven round when the estimate goes from
 its last this-many metres to its first (a jump back elsewhere is a correction, not a lap)."""
@@ -304,6 +307,8 @@ class Navigator:
         self._next, self._ends = self._links()
         self._belief: NDArray[np.float64] | None = None
         self._command = "follow"
+        self.confidence = 0.0
+        """Belief mass within 0.5 m of the estimate on its edge."""
         self._entered_s = 0.0
         self.moved_on = False
         """Whether the last frame's estimate moved onto an edge (from its predecessor, or
@@ -379,6 +384,8 @@ class Navigator:
         best = int(np.argmax(self._belief))
         edge = self.names[int(self._edge_of[best])]
         s = float(self.map.s_m[best])
+        near = (self._edge_of == self._edge_of[best]) & (np.abs(self.map.s_m - s) <= 0.5)
+        self.confidence = float(self._belief[near].sum())
         length = self.map.edges[edge]["length_m"]
         wrapped = edge == self.edge and self.s_m > length - WRAP_M and s < WRAP_M  # round a loop
         self.moved_on = edge != self.edge or wrapped
@@ -400,7 +407,9 @@ class Navigator:
             # alike there, and re-deciding from the branch it seems to be on would fulfil itself
             self._held = self._command if onward else "follow"
         if edge == goal.edge and self._entered_s < goal.s_m <= s + 0.05:
-            return self._decide("follow", True, f"arrived at {goal.name}")
+            if self.confidence >= ARRIVE_CONFIDENCE:
+                return self._decide("follow", True, f"arrived at {goal.name}")
+            return self._decide("follow", False, f"{goal.name} should be here; not sure yet")
         if edge == goal.edge and self._entered_s < goal.s_m:
             return self._decide("follow", False, f"{goal.name} ahead on this edge")
         try:
@@ -532,7 +541,10 @@ def drive_to(
             hit = info["hit"]
         if terminated or truncated:
             break
-    driven = info["edges_driven"]
+    driven = list(info["edges_driven"])
+    tracker = env.unwrapped.tracker
+    if not tracker.committed:  # just past a junction: the branch it is on so far
+        driven.append(tracker.edge)
     distance = float(np.hypot(*(np.asarray(info["pos"]) - goal_xy)))
     success = (
         arrived and distance <= GOAL_M and driven == intended and max_cte <= 0.2 and hit == "none"
