@@ -12,7 +12,9 @@ localises, plans and commands, the policy drives (:func:`privnav.navigation.navi
 succeeds when the car stops within 0.5 m of the goal, by the intended route, within 0.2 m of the
 lane on every edge and without a collision. ``--expert`` adds the command-obeying expert driven
 by the same navigator (the navigator's upper bound, per hash); ``--conditions`` repeats the
-test rooms for the first run under dim and bright light and with two people walking.
+test rooms for the first run under dim and bright light and with two people walking;
+``--junctions`` tells each run each branch at every decision junction of the test rooms, without
+the navigator (does the policy take the branch it is told?).
 
 Writes ``routes.jsonl`` (one line per route; the run resumes from it), ``navigation.json`` and
 ``navigation.md`` (success with a 95 % bootstrap CI clustered by room, junction decisions,
@@ -93,6 +95,47 @@ def _drive(
     )
 
 
+def _junction_trials(run: str, room: dict[str, Any], network_map: Any) -> list[dict[str, Any]]:
+    """The policy told each branch at each decision junction of the room: starts 3 and 4 m
+    before the junction, the env announcing the branch's command (no navigator), driven until
+    the branch taken is known (or the lane is lost)."""
+    from privnav.navigation import make_network_env, reset_options
+    from privnav.runs import load_model
+
+    model = load_model(run)
+    env = make_network_env(network_map.hash, room, max_steps=400)
+    trials = []
+    try:
+        for edge, spec in network_map.edges.items():
+            if len(spec["successors"]) < 2:
+                continue
+            for branch in spec["successors"]:
+                for before in (3.0, 4.0):
+                    s0 = max(0.0, spec["length_m"] - before)
+                    obs, info = env.reset(options=reset_options(room, route=[edge, branch], s_m=s0))
+                    taken = None
+                    for _ in range(400):
+                        action, _ = model.predict(obs, deterministic=True)
+                        obs, _, terminated, truncated, info = env.step(action)
+                        if len(info["edges_driven"]) > 1:
+                            taken = info["edges_driven"][1]
+                            break
+                        if terminated or truncated:
+                            break
+                    trials.append(
+                        {
+                            "edge": edge,
+                            "command": spec["commands"][branch],
+                            "intended": branch,
+                            "taken": taken,
+                            "before_m": before,
+                        }
+                    )
+    finally:
+        env.close()
+    return trials
+
+
 def _navigator_cost(network_map: Any, goal: str, frames: int = 300) -> float:
     """Median ms a frame of :meth:`Navigator.step` on the map's own hashes (one core)."""
     from privnav.navigation import Navigator
@@ -106,8 +149,23 @@ def _navigator_cost(network_map: Any, goal: str, frames: int = 300) -> float:
     return 1000 * float(np.median(times))
 
 
-def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
+def _decision_edges(rows: list[dict[str, Any]], maps: Path) -> dict[int, set[str]]:
+    """Per room, the edges that end at a decision (two ways on), from its cached maps."""
+    from privnav.navigation import load_network_map
+
+    out: dict[int, set[str]] = {}
+    for room in {r["room"] for r in rows}:
+        path = next(iter(sorted(maps.glob(f"*/{room}.npz"))), None)
+        if path is not None:
+            edges = load_network_map(path).edges
+            out[room] = {name for name, edge in edges.items() if len(edge["successors"]) > 1}
+    return out
+
+
+def summarise(rows: list[dict[str, Any]], maps: Path) -> dict[str, Any]:
     from privnav.stats import bootstrap_ci
+
+    decisions = _decision_edges(rows, maps)
 
     out: dict[str, Any] = {}
     grouped: dict[tuple[str, str, str], list[dict[str, Any]]] = defaultdict(list)
@@ -115,7 +173,13 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
         grouped[(row["label"], row["split"], row["condition"])].append(row)
     for (label, split, condition), group in sorted(grouped.items()):
         success = [float(r["success"]) for r in group]
-        junctions = [j for r in group for j in r["junctions"]]
+        junctions = [  # the decision junctions the car reached (a lane lost before one is not
+            # a decision made)
+            j
+            for r in group
+            for j in r["junctions"]
+            if j["taken"] is not None and j["from"] in decisions.get(r["room"], set())
+        ]
         correct = sum(j["taken"] == j["intended"] for j in junctions)
         times = [r["time_s"] for r in group if r["success"]]
         out[f"{label} | {split} | {condition}"] = {
@@ -142,7 +206,7 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
 
 def table(summary: dict[str, Any]) -> str:
     lines = [
-        "| driver | rooms | condition | routes (seeds x rooms) | success [95 % CI] | junctions correct "
+        "| driver | rooms | condition | routes (seeds x rooms) | success [95 % CI] | decisions correct "
         "| localised near junctions | lane kept | collisions | stopped elsewhere | time to goal (s) |",
         "|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|",
     ]
@@ -160,6 +224,10 @@ def table(summary: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _label(run: str, config: Any) -> str:
+    return f"{Path(run).name.rsplit('-s', 1)[0]} ({config.hash})"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("runs", nargs="+", help="runs trained with task: network")
@@ -170,6 +238,11 @@ def main() -> None:
     parser.add_argument("--routes", type=int, default=4, help="routes per room")
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument("--conditions", action="store_true", help="dim, bright, people (run 1)")
+    parser.add_argument(
+        "--junctions",
+        action="store_true",
+        help="also tell each run each branch at every decision junction of the test rooms",
+    )
     args = parser.parse_args()
 
     from privnav.config import to_mapping
@@ -188,7 +261,7 @@ def main() -> None:
     jobs: list[tuple[str, str, str, str, str]] = []  # driver, label, hash, split, condition
     configs = {run: load_run_config(run) for run in args.runs}
     for run, config in configs.items():
-        label = f"{Path(run).name.rsplit('-s', 1)[0]} ({config.hash})"
+        label = _label(run, config)
         for split in ("train", "test"):
             jobs.append((run, label, config.hash, split, "normal"))
     if args.expert:
@@ -199,7 +272,7 @@ def main() -> None:
                 )
     if args.conditions:
         first = args.runs[0]
-        label = f"{Path(first).name.rsplit('-s', 1)[0]} ({configs[first].hash})"
+        label = _label(first, configs[first])
         for condition in CONDITIONS:
             jobs.append((first, label, configs[first].hash, "test", condition))
     base = to_mapping(next(iter(configs.values())).env)
@@ -237,9 +310,57 @@ def main() -> None:
                         f"({time.time() - start_time:.0f} s)",
                         flush=True,
                     )
-    summary = summarise(rows)
+    summary = summarise(rows, Path(args.maps))
+    junction_file = out / "junctions.jsonl"
+    trials = (
+        [json.loads(line) for line in junction_file.read_text().splitlines()]
+        if junction_file.is_file()
+        else []
+    )
+    if args.junctions:
+        tried = {(t["driver"], t["room"]) for t in trials}
+        with junction_file.open("a") as log:
+            for run, config in configs.items():
+                for room_id in room_ids("test", args.test_rooms):
+                    if (run, room_id) in tried:
+                        continue
+                    room = {**base, "room": room_id}
+                    for trial in _junction_trials(
+                        run, room, _map(config.hash, room, Path(args.maps))
+                    ):
+                        row = {
+                            "driver": run,
+                            "label": _label(run, config),
+                            "room": room_id,
+                            **trial,
+                        }
+                        trials.append(row)
+                        log.write(json.dumps(row) + "\n")
+    junction_summary: dict[str, Any] = {}
+    for label in dict.fromkeys(t["label"] for t in trials):
+        mine = [t for t in trials if t["label"] == label]
+        obeyed = [t["taken"] == t["intended"] for t in mine if t["taken"] is not None]
+        junction_summary[label] = {
+            "trials": len(mine),
+            "branch_reached": len(obeyed),
+            "obeyed": int(sum(obeyed)),
+            "by_command": {
+                c: [
+                    int(
+                        sum(
+                            t["taken"] == t["intended"]
+                            for t in mine
+                            if t["command"] == c and t["taken"]
+                        )
+                    ),
+                    sum(1 for t in mine if t["command"] == c and t["taken"]),
+                ]
+                for c in sorted({t["command"] for t in mine})
+            },
+        }
     report = {
         "summary": summary,
+        "junction_trials": junction_summary,
         "navigator_ms_per_frame": [round(c, 3) for c in costs],
         "settings": vars(args),
     }
@@ -249,6 +370,18 @@ def main() -> None:
         f"\nNavigator (localisation + planning) per frame, one core, median over 300 frames of "
         f"three maps: {', '.join(f'{c:.2f}' for c in costs)} ms.\n"
     )
+    if junction_summary:
+        md += (
+            "\nThe policy told each branch at every decision junction of the test rooms (starts 3 "
+            "and 4 m before it, the env's command, no navigator): branch taken as told / "
+            "branch reached (by command)\n\n"
+        )
+        for label, row in junction_summary.items():
+            commands = ", ".join(f"{c} {a}/{b}" for c, (a, b) in row["by_command"].items())
+            md += (
+                f"- {label}: {row['obeyed']}/{row['branch_reached']} ({commands}); the lane lost "
+                f"before the branch in {row['trials'] - row['branch_reached']} of {row['trials']}\n"
+            )
     (out / "navigation.md").write_text(md)
     print(md)
 
