@@ -162,30 +162,49 @@ class CommandCNN(BaseFeaturesExtractor):
     """Features of a dict observation ``{"hash": (C, L, L), "command": Discrete(4)}``: the named
     CNN on the hash, its features and the command (one-hot, as SB3 preprocesses a ``Discrete``)
     through two fully connected layers, so the command can change how the lane is read rather
-    than only add a bias to the action (conditional imitation, Codevilla et al. 2018).
+    than only add a bias to the action (conditional imitation, Codevilla et al. 2018); with
+    ``branched``, their branched form instead: two layers per command on the CNN's features,
+    the command choosing whose output goes on.
 
     Args:
         observation_space: a ``Dict`` with ``hash`` (a channel-first ``Box``) and ``command``.
         cnn: the hash's feature extractor, a name of :data:`FEATURE_EXTRACTORS`.
         features_dim: width of the two layers.
+        branched: one pair of layers per command (else one pair, the command an input).
     """
 
     def __init__(
-        self, observation_space: spaces.Dict, cnn: str = "nature", features_dim: int = 256
+        self,
+        observation_space: spaces.Dict,
+        cnn: str = "nature",
+        features_dim: int = 256,
+        branched: bool = False,
     ) -> None:
         super().__init__(observation_space, features_dim)
         self.cnn = FEATURE_EXTRACTORS[cnn](observation_space["hash"])
         n_commands = int(observation_space["command"].n)  # type: ignore[attr-defined]
-        self.head = nn.Sequential(
-            nn.Linear(self.cnn.features_dim + n_commands, features_dim),
-            nn.ReLU(),
-            nn.Linear(features_dim, features_dim),
-            nn.ReLU(),
+        self.branched = branched
+        width = self.cnn.features_dim + (0 if branched else n_commands)
+        heads = n_commands if branched else 1
+        self.heads = nn.ModuleList(
+            nn.Sequential(
+                nn.Linear(width, features_dim),
+                nn.ReLU(),
+                nn.Linear(features_dim, features_dim),
+                nn.ReLU(),
+            )
+            for _ in range(heads)
         )
 
     def forward(self, observations: dict[str, torch.Tensor]) -> torch.Tensor:
         features = self.cnn(observations["hash"])
-        return self.head(torch.cat([features, observations["command"].float()], dim=1))
+        command = observations["command"].float()  # one-hot (B, n_commands)
+        if not self.branched:
+            out: torch.Tensor = self.heads[0](torch.cat([features, command], dim=1))
+            return out
+        # Codevilla et al.'s branches: one head per command, the command picks its output
+        outputs = torch.stack([head(features) for head in self.heads], dim=1)
+        return (outputs * command[:, :, None]).sum(dim=1)
 
 
 def env_actions(policy: Any, actions: NDArray[np.float32]) -> NDArray[np.float32]:

@@ -97,7 +97,10 @@ def policy_kwargs_for(config: TrainConfig) -> dict[str, Any]:
         return {  # CommandCNN ends in two layers of its own: no tanh MLP after it (SB3's
             # default for dict observations, which saturates on its ReLU features)
             "features_extractor_class": CommandCNN,
-            "features_extractor_kwargs": {"cnn": config.features},
+            "features_extractor_kwargs": {
+                "cnn": config.features,
+                "branched": config.command_head == "branched",
+            },
             "net_arch": [],
         }
     return kwargs

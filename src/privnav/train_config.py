@@ -242,6 +242,10 @@ class TrainConfig:
     """privnav's room task: "loop" (follow the loop) or "network" (drive a taped road network,
     told a command at each junction: ``privnav/RoadNetwork-v0``, with ``rooms`` > 0
     ``privnav/RandomNetworks-v0``; the policy reads a dict observation, hash and command)."""
+    command_head: str = "input"
+    """``task: network``: how the command reaches the policy (:class:`~privnav.policies.
+    CommandCNN`): "input" (concatenated to the hash's features) or "branched" (a head per
+    command, Codevilla et al.'s branched form)."""
     ppo: PPOConfig = dataclasses.field(default_factory=PPOConfig)
     algo: AlgoName = "ppo"
     """Trainer: "ppo" (Stable-Baselines3 PPO on the reward), "dagger" (imitation of the
@@ -283,6 +287,10 @@ class TrainConfig:
             raise ValueError(
                 f"TrainConfig: rooms, val_rooms and algo='dagger' need privnav's room "
                 f"(env_id={ROOM_LOOP_ID!r}); got env_id={self.env_id!r}"
+            )
+        if self.command_head not in ("input", "branched"):
+            raise ValueError(
+                f"TrainConfig: command_head must be 'input' or 'branched'; got {self.command_head!r}"
             )
         if self.task not in ("loop", "network"):
             raise ValueError(f"TrainConfig: task must be 'loop' or 'network'; got {self.task!r}")

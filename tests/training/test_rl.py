@@ -147,3 +147,25 @@ def test_sac_trains_saves_resumes_and_keeps_only_hashes_in_its_replay_buffer(
         tiny(algo="sac", init_from=str(run))
     with pytest.raises(ConfigError, match="ent_coef"):
         from_mapping(TrainConfig, {"algo": "sac", "sac": {"ent_coef": "always"}})
+
+
+def test_the_branched_command_head_routes_each_command_through_its_own_layers():
+    import torch
+    from gymnasium import spaces
+
+    from privnav.policies import CommandCNN
+
+    space = spaces.Dict(
+        {"hash": spaces.Box(0, 255, (1, 16, 16), np.uint8), "command": spaces.Discrete(4)}
+    )
+    net = CommandCNN(space, cnn="cifar", features_dim=8, branched=True)
+    obs = {"hash": torch.rand(2, 1, 16, 16), "command": torch.eye(4)[[1, 1]]}
+    out = net(obs)
+    out.sum().backward()
+    grads = [
+        sum(p.grad.abs().sum() for p in head.parameters() if p.grad is not None)
+        for head in net.heads
+    ]
+    assert grads[1] > 0 and grads[0] == grads[2] == grads[3] == 0  # only "left"'s branch learns
+    other = net({**obs, "command": torch.eye(4)[[3, 3]]})
+    assert not torch.allclose(out, other)
