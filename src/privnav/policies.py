@@ -184,23 +184,25 @@ class CommandCNN(BaseFeaturesExtractor):
         self.cnn = FEATURE_EXTRACTORS[cnn](observation_space["hash"])
         n_commands = int(observation_space["command"].n)  # type: ignore[attr-defined]
         self.branched = branched
-        width = self.cnn.features_dim + (0 if branched else n_commands)
-        heads = n_commands if branched else 1
-        self.heads = nn.ModuleList(
-            nn.Sequential(
+
+        def layers(width: int) -> nn.Sequential:
+            return nn.Sequential(
                 nn.Linear(width, features_dim),
                 nn.ReLU(),
                 nn.Linear(features_dim, features_dim),
                 nn.ReLU(),
             )
-            for _ in range(heads)
-        )
+
+        if branched:
+            self.heads = nn.ModuleList(layers(self.cnn.features_dim) for _ in range(n_commands))
+        else:  # (named "head" as in the runs trained before the branched form existed)
+            self.head = layers(self.cnn.features_dim + n_commands)
 
     def forward(self, observations: dict[str, torch.Tensor]) -> torch.Tensor:
         features = self.cnn(observations["hash"])
         command = observations["command"].float()  # one-hot (B, n_commands)
         if not self.branched:
-            out: torch.Tensor = self.heads[0](torch.cat([features, command], dim=1))
+            out: torch.Tensor = self.head(torch.cat([features, command], dim=1))
             return out
         # Codevilla et al.'s branches: one head per command, the command picks its output
         outputs = torch.stack([head(features) for head in self.heads], dim=1)
