@@ -630,7 +630,11 @@ def draw_route(network_map: NetworkMap, result: Mapping[str, Any], path: str | P
             options=reset_options(network_map.room, edge=result["start"][0], s_m=result["start"][1])
         )
         sim = env.unwrapped.sim
-        image = sim.render_top(np.asarray(result["trail"], np.float64))
+        trail = np.asarray(result["trail"], np.float64)
+        if len(trail) > 1:  # the car where it stopped
+            (x0, y0), (x1, y1) = trail[-2], trail[-1]
+            sim.set_car_pose(float(x1), float(y1), math.atan2(y1 - y0, x1 - x0))
+        image = sim.render_top(trail)
         network = env.unwrapped.network
         goal = network_map.place(result["goal"])
         gx, gy, _ = network.edges[goal.edge].pose_at(goal.s_m)
