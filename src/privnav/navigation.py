@@ -86,8 +86,10 @@ class NetworkMap:
         )
 
     def check_room(self, room: Mapping[str, Any]) -> None:
-        """Refuse a room other than the map's (a map of another room localises nothing)."""
-        if dict(room) != dict(self.room):
+        """Refuse a room other than the map's (a map of another room localises nothing): the
+        preset, the scene and the room id must be the map's (task settings such as the time
+        limit may differ)."""
+        if _where(room) != _where(self.room):
             raise ValueError(
                 f"this map was made in another room ({_describe(self.room)}); the car is in "
                 f"{_describe(room)}: make a map of this room first (privnav navmap)"
@@ -115,6 +117,14 @@ class NetworkMap:
         if best is None:
             raise ValueError(f"no way from {from_edge!r} to {to_edge!r} on this map")
         return best
+
+
+ROOM_KEYS = ("preset", "scene", "room")
+"""The fields of a room description that say which room it is."""
+
+
+def _where(room: Mapping[str, Any]) -> dict[str, Any]:
+    return {key: room.get(key) for key in ROOM_KEYS}
 
 
 def _describe(room: Mapping[str, Any]) -> str:

@@ -93,3 +93,14 @@ def test_random_network_rooms_of_a_split() -> None:
         assert info["room"] == room and info["edge"] in env.unwrapped.network.edges
     assert kinds <= {"chord", "dock", "eight"}
     env.close()
+
+
+def test_junction_starts_put_random_starts_before_a_decision() -> None:
+    env = make("chord", junction_starts=1.0)
+    end = env.unwrapped.network.edges["loop-a"].length_m
+    for seed in range(5):
+        _, info = env.reset(seed=seed)
+        assert info["edge"] == "loop-a" and end - 5.05 <= info["edge_s"] <= end - 1.45
+    env.close()
+    with pytest.raises(ValueError, match="junction_starts must be in"):
+        make("chord", junction_starts=2.0)

@@ -53,6 +53,10 @@ class RoomLoopConfig:
     """Hashes per observation: the last ``frame_stack`` of them, oldest first, stacked along the
     channel axis (:class:`~privnav.hashes.HashHistory`; the camera holds that many counter
     banks). 1: the current hash alone."""
+    junction_starts: float = 0.0
+    """Road networks: the share of random starts placed 1.5-5 m before a decision junction (a
+    lap passes one such junction in ~450 steps, so training sees few branch choices otherwise);
+    0: anywhere, by length."""
 
     def __post_init__(self) -> None:
         self.scene_config()  # unknown preset or scene keys fail here, naming the valid ones
@@ -75,6 +79,10 @@ class RoomLoopConfig:
         ):
             raise ValueError(
                 f"RoomLoopEnv: frame_stack must be an int >= 1; got {self.frame_stack!r}"
+            )
+        if not 0.0 <= self.junction_starts <= 1.0:
+            raise ValueError(
+                f"RoomLoopEnv: junction_starts must be in [0, 1]; got {self.junction_starts!r}"
             )
         if self.start_heading_noise_deg < 0 or self.start_lateral_noise_m < 0:
             raise ValueError(

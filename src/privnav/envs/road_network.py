@@ -162,7 +162,17 @@ class _NetworkTask(_Room):
             if b not in edges[a].successors:
                 raise ValueError(f"reset: route {route}: no way from {a!r} onto {b!r}")
         config = self.config
-        if edge_name is None:
+        decisions = [n for n, j in self.network.junctions.items() if j.is_decision]
+        near_junction = (
+            edge_name is None
+            and s_m is None
+            and decisions
+            and config.junction_starts > 0  # (no draw otherwise: earlier runs' starts unchanged)
+            and self.np_random.random() < config.junction_starts
+        )
+        if near_junction:
+            edge_name = decisions[int(self.np_random.integers(len(decisions)))]
+        elif edge_name is None:
             names = list(edges)
             lengths = np.array([edges[n].length_m for n in names])
             edge_name = names[int(self.np_random.choice(len(names), p=lengths / lengths.sum()))]
@@ -170,7 +180,10 @@ class _NetworkTask(_Room):
         usable = edge.length_m - (END_MARGIN_M if not edge.successors else 0.0)
         random_start = s_m is None
         if random_start:
-            s_m = float(self.np_random.uniform(0.0, max(usable, 0.1)))
+            if near_junction:
+                s_m = max(0.0, edge.length_m - float(self.np_random.uniform(1.5, 5.0)))
+            else:
+                s_m = float(self.np_random.uniform(0.0, max(usable, 0.1)))
             lateral_m = float(self.np_random.uniform(-1, 1)) * config.start_lateral_noise_m
             heading_deg = float(self.np_random.uniform(-1, 1)) * config.start_heading_noise_deg
         if not 0.0 <= float(s_m) <= edge.length_m:
