@@ -24,6 +24,7 @@ localisation near junctions, time to goal, and the navigator's cost per frame).
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import time
@@ -95,14 +96,21 @@ def _drive(
     )
 
 
+@functools.cache
+def _model(run: str) -> Any:
+    """A run's model, loaded once for all its rooms."""
+    from privnav.runs import load_model
+
+    return load_model(run)
+
+
 def _junction_trials(run: str, room: dict[str, Any], network_map: Any) -> list[dict[str, Any]]:
     """The policy told each branch at each decision junction of the room: starts 3 and 4 m
     before the junction, the env announcing the branch's command (no navigator), driven until
     the branch taken is known (or the lane is lost)."""
     from privnav.navigation import make_network_env, reset_options
-    from privnav.runs import load_model
 
-    model = load_model(run)
+    model = _model(run)
     env = make_network_env(network_map.hash, room, max_steps=400)
     trials = []
     try:

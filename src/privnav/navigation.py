@@ -20,7 +20,6 @@ Savinov et al.'s semi-parametric topological memory (ICLR 2018) on privnav's tap
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 from collections.abc import Mapping
 from pathlib import Path
@@ -136,11 +135,8 @@ def _describe(room: Mapping[str, Any]) -> str:
 
 def save_network_map(network_map: NetworkMap, path: str | Path) -> Path:
     """Write ``path`` (``.npz`` with a JSON header); never overwrites."""
-    from privnav.hashes import make_hash
+    from privnav.waypoints.mapping import write_map_file
 
-    path = Path(path)
-    if path.exists():
-        raise FileExistsError(f"{path} exists; maps are never overwritten, choose another path")
     header = {
         "format": MAP_FORMAT,
         "hash": network_map.hash,
@@ -148,40 +144,31 @@ def save_network_map(network_map: NetworkMap, path: str | Path) -> Path:
         "places": [dataclasses.asdict(p) for p in network_map.places],
         "room": dict(network_map.room),
         "network": network_map.network,
-        "contains_raw_frames": not make_hash(network_map.hash).is_private,
     }
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("xb") as f:
-        np.savez_compressed(
-            f,
-            allow_pickle=False,
-            hashes=network_map.hashes,
-            edge_index=network_map.edge_index,
-            s_m=network_map.s_m,
-            header=np.array(json.dumps(header)),
-        )
-    return path
+    return write_map_file(
+        path,
+        header,
+        hashes=network_map.hashes,
+        edge_index=network_map.edge_index,
+        s_m=network_map.s_m,
+    )
 
 
 def load_network_map(path: str | Path) -> NetworkMap:
     """Read a map written by :func:`save_network_map`."""
-    with np.load(path, allow_pickle=False) as data:
-        header = json.loads(str(data["header"])) if "header" in data else {}
-        if header.get("format") != MAP_FORMAT:
-            raise ValueError(
-                f"{path}: expected a privnav network map ({MAP_FORMAT!r}); got "
-                f"{header.get('format')!r}"
-            )
-        return NetworkMap(
-            hash=header["hash"],
-            hashes=data["hashes"],
-            edge_index=data["edge_index"],
-            s_m=data["s_m"],
-            edges=header["edges"],
-            places=tuple(Place(**p) for p in header["places"]),
-            room=header["room"],
-            network=header.get("network", ""),
-        )
+    from privnav.waypoints.mapping import read_map_file
+
+    header, arrays = read_map_file(path, MAP_FORMAT)
+    return NetworkMap(
+        hash=header["hash"],
+        hashes=arrays["hashes"],
+        edge_index=arrays["edge_index"],
+        s_m=arrays["s_m"],
+        edges=header["edges"],
+        places=tuple(Place(**p) for p in header["places"]),
+        room=header["room"],
+        network=header.get("network", ""),
+    )
 
 
 # -- the map ---------------------------------------------------------------------------------
@@ -190,13 +177,13 @@ def make_network_env(hash: str | None, room: Mapping[str, Any], **kwargs: Any) -
     import gymnasium as gym
 
     import privnav.envs  # noqa: F401  (registers the envs)
-    from privnav.sim.rooms import split_of
+    from privnav.sim.rooms import SPLIT_OFFSETS, split_of
 
     fields = {**{k: v for k, v in room.items() if k != "room"}, **kwargs}
     if "room" in room:
         room_id = int(room["room"])
         split = split_of(room_id)
-        first = {"train": 0, "val": 1_000_000, "test": 2_000_000}[split]
+        first = SPLIT_OFFSETS[split]
         env = gym.make(
             "privnav/RandomNetworks-v0",
             hash=hash,
@@ -436,12 +423,11 @@ class Navigator:
         return self._decide(command, False, said if command != "follow" else None)
 
     def _decide(self, command: str, arrived: bool, said: str | None) -> Decision:
-        assert self.edge is not None
         self._command = command  # the next prediction leans toward the branch it chose
         announcement = said if said != self._last_said else None
         if said is not None:
             self._last_said = said
-        return Decision(command, self.edge, self.s_m, arrived, announcement)
+        return Decision(command, str(self.edge), self.s_m, arrived, announcement)
 
 
 # -- driving to a place ----------------------------------------------------------------------
@@ -591,6 +577,7 @@ def command_expert(env: Any) -> Any:
     it takes the branch the command names): the navigator's upper bound, with a policy that
     never errs, and the test of a navigator on its own. ``act(obs, info) -> action``."""
     room = env.unwrapped
+    expert = room.route_expert()
 
     def act(obs: Mapping[str, Any], info: Mapping[str, Any]) -> NDArray[np.float32]:
         command = COMMANDS[int(obs["command"])]
@@ -600,7 +587,7 @@ def command_expert(env: Any) -> Any:
             for successor, name in junction.commands.items():
                 if name == command:
                     room.next_edge = successor
-        action: NDArray[np.float32] = room.route_expert().act(info["pos"], info["yaw"])
+        action: NDArray[np.float32] = expert.act(info["pos"], info["yaw"])
         return action
 
     return act

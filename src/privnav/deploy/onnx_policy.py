@@ -63,7 +63,8 @@ def _policy_module(model: Any) -> Any:
         ) -> torch.Tensor:
             x: Any = observation.float() / 255.0  # SB3 normalises image observations so
             if commanded:  # a road-network policy: the command one-hot, as SB3 feeds it
-                assert command is not None
+                if command is None:
+                    raise ValueError("a road-network policy needs its command as a second input")
                 x = {
                     "hash": x,
                     "command": nn.functional.one_hot(command.long(), n_commands).float(),

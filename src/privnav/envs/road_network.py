@@ -44,13 +44,16 @@ class _RouteAdapter:
         self.env = env
         self.lookahead_m = lookahead_m
         self.throttle = throttle
+        self._expert: RouteExpert | None = None
 
     def act(self, pos: Any, yaw_rad: float) -> NDArray[np.float32]:
         env = self.env
-        car = env.scene_config.car  # the room's now: a random-rooms env changes room on reset
-        expert = RouteExpert(
-            env.network, car.wheelbase_m, car.max_steer_deg, self.lookahead_m, self.throttle
-        )
+        expert = self._expert
+        if expert is None or expert.network is not env.network:  # a new room since the last
+            car = env.scene_config.car
+            expert = self._expert = RouteExpert(
+                env.network, car.wheelbase_m, car.max_steer_deg, self.lookahead_m, self.throttle
+            )
         tracker = env.tracker
         edge, s = tracker.edge, tracker.s_m
         next_edge = env.next_edge

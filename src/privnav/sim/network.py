@@ -450,17 +450,14 @@ class EdgeTracker:
         travelled along the network since the last update."""
         net = self.network
         if self.candidates:
-            best: tuple[float, str, Projection] | None = None
-            travelled = 0.0
-            for name, s in list(self.candidates.items()):
-                p = net.edges[name].project(x, y, near_s_m=s, window_m=0.6)
-                if name == self.edge:
-                    travelled = p.s_m - s
-                self.candidates[name] = p.s_m
-                if best is None or abs(p.cte_m) < best[0]:
-                    best = (abs(p.cte_m), name, p)
-            assert best is not None
-            _, self.edge, projection = best
+            projections = {
+                name: net.edges[name].project(x, y, near_s_m=s, window_m=0.6)
+                for name, s in self.candidates.items()
+            }
+            travelled = projections[self.edge].s_m - self.candidates[self.edge]
+            self.candidates = {name: p.s_m for name, p in projections.items()}
+            self.edge = min(projections, key=lambda name: abs(projections[name].cte_m))
+            projection = projections[self.edge]
             self.s_m = projection.s_m
             split = net.junctions[self.previous_edge].split_m if self.previous_edge else 0.0
             if self.s_m >= split:

@@ -132,45 +132,55 @@ class PlaceMap:
 
 def save_map(place_map: PlaceMap, path: str | Path) -> Path:
     """Write ``path`` (``.npz``: ``hashes``, ``s_m`` and a JSON ``header``); never overwrites."""
-    path = Path(path)
-    if path.exists():
-        raise FileExistsError(f"{path} exists; maps are never overwritten, choose another path")
     header = {
         "format": MAP_FORMAT,
         "hash": place_map.hash,
         "track_length_m": place_map.track_length_m,
         "room": dict(place_map.room),
         "waypoints": [dataclasses.asdict(w) for w in place_map.waypoints],
-        # a hash map holds no frame; the raw baseline's (``none:...``) holds thumbnails
-        "contains_raw_frames": not make_hash(place_map.hash).is_private,
     }
+    return write_map_file(path, header, hashes=place_map.hashes, s_m=place_map.s_m)
+
+
+def write_map_file(path: str | Path, header: dict[str, Any], **arrays: NDArray[Any]) -> Path:
+    """A map file: ``arrays`` and a JSON ``header`` (plus ``contains_raw_frames``, from its
+    ``hash``) in one compressed ``.npz``; never overwrites."""
+    path = Path(path)
+    if path.exists():
+        raise FileExistsError(f"{path} exists; maps are never overwritten, choose another path")
+    # a hash map holds no frame; the raw baseline's (``none:...``) holds thumbnails
+    header = {**header, "contains_raw_frames": not make_hash(header["hash"]).is_private}
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("xb") as f:
-        np.savez_compressed(
-            f,
-            allow_pickle=False,
-            hashes=place_map.hashes,
-            s_m=place_map.s_m,
-            header=np.array(json.dumps(header)),
-        )
+        np.savez_compressed(f, allow_pickle=False, header=np.array(json.dumps(header)), **arrays)
     return path
+
+
+def read_map_file(path: str | Path, expected_format: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The header and arrays of a map file written by :func:`write_map_file`.
+
+    Raises:
+        ValueError: no header, or another format than ``expected_format``.
+    """
+    with np.load(path, allow_pickle=False) as data:
+        if "header" not in data:
+            raise ValueError(f"{path} is not a privnav map (no header)")
+        header: dict[str, Any] = json.loads(str(data["header"]))
+        if header.get("format") != expected_format:
+            raise ValueError(
+                f"{path}: expected format {expected_format!r}; got {header.get('format')!r}"
+            )
+        return header, {key: data[key] for key in data.files if key != "header"}
 
 
 def load_map(path: str | Path) -> PlaceMap:
     """Read a map written by :func:`save_map`."""
-    with np.load(path, allow_pickle=False) as data:
-        if "header" not in data:
-            raise ValueError(f"{path} is not a privnav place map (no header)")
-        header = json.loads(str(data["header"]))
-        if header.get("format") != MAP_FORMAT:
-            raise ValueError(
-                f"{path}: expected format {MAP_FORMAT!r}; got {header.get('format')!r}"
-            )
-        return PlaceMap(
-            hash=header["hash"],
-            hashes=data["hashes"],
-            s_m=data["s_m"],
-            track_length_m=float(header["track_length_m"]),
-            waypoints=tuple(Waypoint(**w) for w in header["waypoints"]),
-            room=header["room"],
-        )
+    header, arrays = read_map_file(path, MAP_FORMAT)
+    return PlaceMap(
+        hash=header["hash"],
+        hashes=arrays["hashes"],
+        s_m=arrays["s_m"],
+        track_length_m=float(header["track_length_m"]),
+        waypoints=tuple(Waypoint(**w) for w in header["waypoints"]),
+        room=header["room"],
+    )
