@@ -213,22 +213,16 @@ class _NetworkTask(_Room):
         self._trail.append((x, y))
         self.sim.set_time(0.0)
         projection = edge.project(x, y, near_s_m=float(s_m))
-        hashed = self._observe(first=True)
-        return self._observe_network(hashed), self._info(projection.cte_m, "none", 0.0)
+        return self._observe(first=True), self._info(projection.cte_m, "none", 0.0)
 
-    def step(  # type: ignore[override]
-        self, action: NDArray[np.float32]
-    ) -> tuple[dict[str, Any], float, bool, bool, dict[str, Any]]:
-        steering, throttle = (float(a) for a in np.asarray(action, dtype=np.float64).reshape(2))
-        self._state = self.car.step(self._state, steering, throttle, self.dt_s)
-        state = self._state
-        self.sim.set_time((self._steps + 1) * self.dt_s)
-        self.sim.set_car_pose(state.x_m, state.y_m, state.yaw_rad)
-        touching = self.sim.touching()
-        hit = touching[0] if touching else "none"
+    def _observe(self, first: bool = False) -> dict[str, Any]:  # type: ignore[override]
+        """The camera's hash (as the room env observes it) and the command, a dict."""
+        return self._observe_network(super()._observe(first))
+
+    def _follow(self, x_m: float, y_m: float) -> tuple[float, float]:
         tracker = self.tracker
         passed, was_committed = tracker.junctions_passed, tracker.committed
-        projection, travelled = tracker.update(state.x_m, state.y_m)
+        projection, travelled = tracker.update(x_m, y_m)
         if tracker.junctions_passed != passed and tracker.previous_edge is not None:
             self._entered(tracker.previous_edge)
             if tracker.committed:
@@ -239,22 +233,10 @@ class _NetworkTask(_Room):
         if tracker.committed and tracker.junctions_passed != self._logged_junctions:
             self.edges_driven.append(tracker.edge)  # the edge after each junction, once known
             self._logged_junctions = tracker.junctions_passed
-        self._progress_m += travelled
-        self._steps += 1
-        self._trail.append((state.x_m, state.y_m))
-        observation = self._observe_network(self._observe())
-        track_vel = travelled / self.dt_s
-        info = self._info(projection.cte_m, hit, track_vel)
-        terminated = abs(projection.cte_m) > self.config.max_cte_m or hit != "none"
-        truncated = self._steps >= self.config.max_steps or tracker.at_dead_end
-        reward = self._reward.fn(
-            projection.cte_m,
-            self.config.max_cte_m,
-            info[self._reward.speed],
-            hit,
-            terminated,
-        )
-        return observation, float(reward), terminated, truncated, info
+        return projection.cte_m, travelled
+
+    def _at_end(self) -> bool:
+        return self.tracker.at_dead_end
 
     def _network_info(self) -> dict[str, Any]:
         tracker = self.tracker

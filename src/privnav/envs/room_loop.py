@@ -184,9 +184,7 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         self.sim.set_car_pose(state.x_m, state.y_m, state.yaw_rad)
         touching = self.sim.touching()
         hit = touching[0] if touching else "none"
-        projection = self.track.project(state.x_m, state.y_m)
-        delta_m = self.track.progress_delta(self._s_m, projection.s_m)
-        self._s_m = projection.s_m
+        cte_m, delta_m = self._follow(state.x_m, state.y_m)
         self._progress_m += delta_m
         self._steps += 1
         self._trail.append((state.x_m, state.y_m))
@@ -194,13 +192,25 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         observation = self._observe()
         # reward, terminated, truncated, info
         track_vel = delta_m / self.dt_s
-        info = self._info(projection.cte_m, hit, track_vel)
-        terminated = abs(projection.cte_m) > self.config.max_cte_m or hit != "none"
-        truncated = self._steps >= self.config.max_steps
+        info = self._info(cte_m, hit, track_vel)
+        terminated = abs(cte_m) > self.config.max_cte_m or hit != "none"
+        truncated = self._steps >= self.config.max_steps or self._at_end()
         reward = self._reward.fn(
-            projection.cte_m, self.config.max_cte_m, info[self._reward.speed], hit, terminated
+            cte_m, self.config.max_cte_m, info[self._reward.speed], hit, terminated
         )
         return observation, float(reward), terminated, truncated, info
+
+    def _follow(self, x_m: float, y_m: float) -> tuple[float, float]:
+        """Where the car now is on the lane: its cross-track error and the metres it moved along
+        it since the last step (the road-network task follows its edges instead)."""
+        projection = self.track.project(x_m, y_m)
+        delta_m = self.track.progress_delta(self._s_m, projection.s_m)
+        self._s_m = projection.s_m
+        return projection.cte_m, delta_m
+
+    def _at_end(self) -> bool:
+        """Whether the lane has ended (a loop never does; a road network's dead end does)."""
+        return False
 
     def _info(self, cte: float, hit: str, track_vel: float) -> dict[str, Any]:
         state = self._state
