@@ -13,8 +13,9 @@ succeeds when the car stops within 0.5 m of the goal, by the intended route, wit
 lane on every edge and without a collision. ``--expert`` adds the command-obeying expert driven
 by the same navigator (the navigator's upper bound, per hash); ``--conditions`` repeats the
 test rooms for the first run under dim and bright light and with two people walking;
-``--junctions`` tells each run each branch at every decision junction of the test rooms, without
-the navigator (does the policy take the branch it is told?).
+``--junctions`` tells each run each branch at every decision junction of the test rooms (or
+``--junction-split val`` rooms, to choose a recipe on), without the navigator (does the policy
+take the branch it is told?); ``--routes 0`` drives no routes.
 
 Writes ``routes.jsonl`` (one line per route; the run resumes from it), ``navigation.json`` and
 ``navigation.md`` (success with a 95 % bootstrap CI clustered by room, junction decisions,
@@ -249,7 +250,17 @@ def main() -> None:
     parser.add_argument(
         "--junctions",
         action="store_true",
-        help="also tell each run each branch at every decision junction of the test rooms",
+        help="also tell each run each branch at every decision junction (--junction-split rooms)",
+    )
+    parser.add_argument(
+        "--junction-split",
+        choices=("train", "val", "test"),
+        default="test",
+        help="the split whose rooms --junctions tries (val: to choose a recipe on; default: "
+        "%(default)s)",
+    )
+    parser.add_argument(
+        "--junction-rooms", type=int, default=None, help="rooms --junctions tries (--test-rooms)"
     )
     args = parser.parse_args()
 
@@ -270,7 +281,7 @@ def main() -> None:
     configs = {run: load_run_config(run) for run in args.runs}
     for run, config in configs.items():
         label = _label(run, config)
-        for split in ("train", "test"):
+        for split in ("train", "test") if args.routes else ():
             jobs.append((run, label, config.hash, split, "normal"))
     if args.expert:
         for hash in dict.fromkeys(c.hash for c in configs.values()):
@@ -327,9 +338,10 @@ def main() -> None:
     )
     if args.junctions:
         tried = {(t["driver"], t["room"]) for t in trials}
+        split, n_rooms = args.junction_split, args.junction_rooms or args.test_rooms
         with junction_file.open("a") as log:
             for run, config in configs.items():
-                for room_id in room_ids("test", args.test_rooms):
+                for room_id in room_ids(split, n_rooms):
                     if (run, room_id) in tried:
                         continue
                     room = {**base, "room": room_id}
@@ -339,14 +351,16 @@ def main() -> None:
                         row = {
                             "driver": run,
                             "label": _label(run, config),
+                            "split": split,
                             "room": room_id,
                             **trial,
                         }
                         trials.append(row)
                         log.write(json.dumps(row) + "\n")
     junction_summary: dict[str, Any] = {}
-    for label in dict.fromkeys(t["label"] for t in trials):
-        mine = [t for t in trials if t["label"] == label]
+    for key in dict.fromkeys((t["label"], t.get("split", "test")) for t in trials):
+        mine = [t for t in trials if (t["label"], t.get("split", "test")) == key]
+        label = f"{key[0]} | {key[1]}"
         obeyed = [t["taken"] == t["intended"] for t in mine if t["taken"] is not None]
         junction_summary[label] = {
             "trials": len(mine),
@@ -380,7 +394,7 @@ def main() -> None:
     )
     if junction_summary:
         md += (
-            "\nThe policy told each branch at every decision junction of the test rooms (starts 3 "
+            "\nThe policy told each branch at every decision junction (label | rooms; starts 3 "
             "and 4 m before it, the env's command, no navigator): branch taken as told / "
             "branch reached (by command)\n\n"
         )

@@ -129,6 +129,23 @@ def _draw_weights(data: Dataset, command_weight: float) -> NDArray[np.float64] |
     return weights / weights.sum()
 
 
+def _add_alternatives(
+    data: Dataset, experts: list[Any], observations: list[Any], infos: list[dict[str, Any]]
+) -> None:
+    """Add each env's observation under every command it could have been given instead, with
+    the expert's action for that command (``dagger.counterfactual``; road networks only)."""
+    rows, labels = [], []
+    for expert, obs, info in zip(experts, observations, infos, strict=True):
+        alternatives = getattr(expert, "alternatives", None)
+        if alternatives is None:
+            continue
+        for command, label in alternatives(info["pos"], info["yaw"]):
+            rows.append({**obs, "command": np.int64(command)})
+            labels.append(label)
+    if rows:
+        data.add(_stack(rows), np.stack(labels))
+
+
 def _dtype(key: str) -> type:
     return np.int64 if key == "command" else np.uint8
 
@@ -323,6 +340,8 @@ def train_dagger(
                 student = _student_actions(model, obs_batch)
                 actions = np.where((rng.random(n_envs) < beta)[:, None], labels, student)
             data.add(obs_batch, labels)
+            if dagger.counterfactual:
+                _add_alternatives(data, experts, observations, infos)
             dones, step_infos = [], []
             for i, env in enumerate(envs):
                 obs, _, terminated, truncated, info = env.step(actions[i])

@@ -118,6 +118,11 @@ class DaggerConfig:
     """Road networks (``task: network``): how much more often a minibatch draws a state whose
     command is not ``follow`` (the few states near a junction that decide the branch); 1:
     uniformly, as on the loop."""
+    counterfactual: bool = False
+    """Road networks: at a decision junction, while its command is announced and until the
+    branch taken is known, also learn the same observation under every other command, labelled
+    with what the expert does for that command (the env's route expert: ground truth only), so
+    that only the command tells the branches apart."""
     probe_steps: int = 512
     """Memorisation, measured: this many expert-driven, expert-labelled steps in training rooms
     and as many in validation rooms (collected once, never trained on); every round logs the

@@ -104,3 +104,26 @@ def test_junction_starts_put_random_starts_before_a_decision() -> None:
     env.close()
     with pytest.raises(ValueError, match="junction_starts must be in"):
         make("chord", junction_starts=2.0)
+
+
+def test_the_expert_says_what_every_other_command_would_do_at_a_decision() -> None:
+    env = make("chord", max_steps=400)
+    end = env.unwrapped.network.edges["loop-a"].length_m
+    _, info = env.reset(seed=0, options={"route": ["loop-a", "chord"], "s_m": end - 3.0})
+    expert = env.unwrapped.route_expert()
+    told = []  # (command given, its action, the alternatives) at each step
+    for _ in range(130):
+        action = expert.act(info["pos"], info["yaw"])
+        told.append((info["command"], action, expert.alternatives(info["pos"], info["yaw"])))
+        *_, info = env.step(action)
+    assert told[0][0] == "follow" and told[0][2] == []  # 3 m before: nothing to choose yet
+    deciding = [(command, action, alts) for command, action, alts in told if alts]
+    assert len(deciding) >= 10 and {command for command, _, _ in deciding} == {"left"}
+    # the one other way is straight on: one alternative, and it steers right of the chord's
+    straight = [COMMANDS.index("straight")]
+    assert all([index for index, _ in alts] == straight for *_, alts in deciding)
+    # (the two labels part only 0.3 m before the junction, where the lookahead reaches it)
+    gaps = [alts[0][1][0] - action[0] for _, action, alts in deciding]
+    assert max(gaps) > 0.5 and min(gaps) > -0.01
+    assert told[-1][2] == []  # past the split: the branch taken is known
+    env.close()

@@ -267,3 +267,22 @@ def test_junction_commands_can_be_drawn_more_often():
     assert _draw_weights(data, 1.0) is None
     weights = _draw_weights(data, 4.0)
     np.testing.assert_allclose(weights, [0.1, 0.1, 0.4, 0.4])
+
+
+def test_counterfactual_commands_add_the_other_branch_with_its_own_label():
+    from privnav.dagger import Dataset, _add_alternatives
+
+    class Expert:
+        def alternatives(self, pos, yaw):
+            return [(3, np.array([0.5, 0.6], np.float32))] if pos[0] > 0 else []
+
+    data = Dataset(4, {"hash": (1, 2, 2), "command": ()})
+    observations = [
+        {"hash": np.full((1, 2, 2), k, np.uint8), "command": np.int64(1)} for k in (7, 9)
+    ]
+    infos = [{"pos": (1.0, 0.0), "yaw": 0.0}, {"pos": (-1.0, 0.0), "yaw": 0.0}]
+    _add_alternatives(data, [Expert(), Expert()], observations, infos)
+    assert data.size == 1  # only the first env is at a decision
+    assert int(data.obs["command"][0]) == 3 and data.obs["hash"][0].max() == 7
+    np.testing.assert_allclose(data.actions[0], [0.5, 0.6])
+    assert int(observations[0]["command"]) == 1  # the env's own observation is untouched

@@ -46,7 +46,7 @@ class _RouteAdapter:
         self.throttle = throttle
         self._expert: RouteExpert | None = None
 
-    def act(self, pos: Any, yaw_rad: float) -> NDArray[np.float32]:
+    def _route_expert(self) -> RouteExpert:
         env = self.env
         expert = self._expert
         if expert is None or expert.network is not env.network:  # a new room since the last
@@ -54,6 +54,10 @@ class _RouteAdapter:
             expert = self._expert = RouteExpert(
                 env.network, car.wheelbase_m, car.max_steer_deg, self.lookahead_m, self.throttle
             )
+        return expert
+
+    def act(self, pos: Any, yaw_rad: float) -> NDArray[np.float32]:
+        env = self.env
         tracker = env.tracker
         edge, s = tracker.edge, tracker.s_m
         next_edge = env.next_edge
@@ -61,7 +65,44 @@ class _RouteAdapter:
             edge = env.planned_edge or edge
             s = tracker.candidates.get(edge, s)
             next_edge = None
-        return expert.act((float(pos[0]), float(pos[1])), yaw_rad, edge, s, next_edge)
+        return self._route_expert().act((float(pos[0]), float(pos[1])), yaw_rad, edge, s, next_edge)
+
+    def alternatives(self, pos: Any, yaw_rad: float) -> list[tuple[int, NDArray[np.float32]]]:
+        """What the expert would do here under each command the car could have been given
+        instead: ``(command index, action)`` for every other branch of a decision junction
+        while its command is announced and until the branch taken is known; empty elsewhere.
+
+        The counterfactual labels of ``dagger.counterfactual``: the same frame with another
+        command and the action that command asks for.
+        """
+        env = self.env
+        tracker, network = env.tracker, env.network
+        given = env.command()
+        xy = (float(pos[0]), float(pos[1]))
+        expert = self._route_expert()
+        out = []
+        if tracker.committed:
+            junction = network.junctions.get(tracker.edge)
+            if (
+                junction is None
+                or not junction.is_decision
+                or env.next_edge not in junction.commands
+                or junction.commands[env.next_edge] != given
+                or network.edges[tracker.edge].length_m - tracker.s_m > ANNOUNCE_M
+            ):
+                return []
+            for edge, command in junction.commands.items():
+                if command != given:
+                    label = expert.act(xy, yaw_rad, tracker.edge, tracker.s_m, edge)
+                    out.append((COMMANDS.index(command), label))
+            return out
+        if tracker.previous_edge is None:
+            return []
+        commands = network.junctions[tracker.previous_edge].commands
+        for edge, s in tracker.candidates.items():
+            if edge in commands and commands[edge] != given:
+                out.append((COMMANDS.index(commands[edge]), expert.act(xy, yaw_rad, edge, s, None)))
+        return out
 
 
 if TYPE_CHECKING:
