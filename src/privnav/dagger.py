@@ -300,7 +300,11 @@ def train_dagger(
         if isinstance(space, spaces.Dict)
         else tuple(space.shape or ())
     )
-    data = Dataset(config.total_steps + dagger.steps_per_round, shape)
+    # counterfactual rows come on top of the env steps (~16 % on road networks): room for half
+    # as many again, so that the dataset never grows by a copy (10 GB at 80k steps of a grid
+    # hash); untouched rows of np.zeros cost no memory
+    headroom = 1.5 if dagger.counterfactual else 1.0
+    data = Dataset(math.ceil(headroom * (config.total_steps + dagger.steps_per_round)), shape)
     round_index = 0
     for index, _, path in _saved_rounds(run_dir, done_before):
         with np.load(path) as saved:

@@ -126,3 +126,10 @@ def test_network_rooms_draw_every_kind_and_leave_loop_rooms_unchanged() -> None:
     plain = random_scene(5)
     assert plain.track.network == "loop"
     assert plain == random_scene(5, dist=RoomDistribution())
+
+
+def test_a_room_whose_spur_would_lie_inside_the_loops_lane_is_redrawn() -> None:
+    dist = RoomDistribution(networks=("chord", "dock", "eight"))
+    net = network_of(Track(random_scene(1_000_008, dist=dist).track))  # drew such a spur once
+    edge_tapes, centre_tapes = net.tape_curves()
+    assert len(centre_tapes) == len(net.edges) and min(map(len, edge_tapes + centre_tapes)) >= 2

@@ -287,6 +287,14 @@ class RoadNetwork:
                 crossing = self.name == "eight"
                 if gap < self.lane_width_m + 0.3 and not crossing:
                     return f"edge {edge.name!r} passes within {gap:.2f} m of {other.name!r}"
+        # a short spur can run inside the loop's lane from its junction to its end, all within
+        # the probe's margin: no tape of its own is left (validation room 1000008's dock)
+        edge_tapes, centre_tapes = self.tape_curves()
+        for name, left, right, centre in zip(
+            self.edges, edge_tapes[0::2], edge_tapes[1::2], centre_tapes, strict=True
+        ):
+            if min(len(left), len(right), len(centre)) < 2:
+                return f"edge {name!r} lies inside another edge's lane (no tape of its own)"
         return None
 
 
