@@ -53,7 +53,10 @@ def _map(hash: str, room: dict[str, Any], maps: Path) -> Any:
     if path.is_file():
         return load_network_map(path)
     network_map = build_network_map(hash, room)
-    save_network_map(network_map, path)
+    try:
+        save_network_map(network_map, path)
+    except FileExistsError:  # another benchmark made the same map meanwhile: the same drive
+        pass
     return network_map
 
 
@@ -138,6 +141,10 @@ def _junction_trials(run: str, room: dict[str, Any], network_map: Any) -> list[d
                             "intended": branch,
                             "taken": taken,
                             "before_m": before,
+                            # where it ended: the edge and metres along it, and the cte there
+                            "end_edge": info["edge"],
+                            "end_s_m": round(float(info["edge_s"]), 3),
+                            "end_cte_m": round(float(info["cte"]), 3),
                         }
                     )
     finally:
