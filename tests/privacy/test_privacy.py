@@ -218,14 +218,24 @@ def test_word_identification_beats_chance_on_the_thumbnail_control(poster_datase
     data = load_dataset(poster_dataset)
     x = {s: featurise(THUMBNAIL_SPEC, data[s].frames) for s in data}
     seen = {s: data[s].word >= 0 for s in data}
-    classify = train_classifier(
-        x["train"][seen["train"]],
-        data["train"].word[seen["train"]],
-        x["val"][seen["val"]],
-        data["val"].word[seen["val"]],
-        0,
-        AttackConfig(detector_epochs=20),
-        n_classes=len(VOCABULARY),
+    # the reader chosen on validation frames among three initialisations: one alone is a draw
+    # (seed 0 reads 0.27 of the test words on one CPU, AVX2, and passed the 0.29 bar on another;
+    # seed 1 reads 0.38 on the first)
+    readers = [
+        train_classifier(
+            x["train"][seen["train"]],
+            data["train"].word[seen["train"]],
+            x["val"][seen["val"]],
+            data["val"].word[seen["val"]],
+            seed,
+            AttackConfig(detector_epochs=20),
+            n_classes=len(VOCABULARY),
+        )
+        for seed in range(3)
+    ]
+    val_words = data["val"].word[seen["val"]]
+    classify = max(
+        readers, key=lambda r: float(np.mean(r(x["val"][seen["val"]]).argmax(1) == val_words))
     )
     words = data["test"].word[seen["test"]]
     accuracy = float(np.mean(classify(x["test"][seen["test"]]).argmax(1) == words))

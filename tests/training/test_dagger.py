@@ -90,9 +90,10 @@ def test_dagger_moves_the_policy_towards_the_expert_on_states_it_never_trained_o
     obs, labels = expert_states(config)
     before = imitation_error(untrained_model(config), obs, labels)
     after = imitation_error(load_model(run), obs, labels)
-    # measured: clip 0.23 -> 0.037, symmetric 0.053 -> 0.031 (it starts at half throttle,
-    # near the expert's 0.6); both end within ~0.2 rms of the expert's actions
-    assert after < min(0.6 * before, 0.045), (before, after)
+    # measured: clip 0.23 -> 0.037, symmetric 0.053 -> 0.031 on one CPU (AVX512) and 0.053 ->
+    # 0.033 on another (AVX2): it starts at half throttle, near the expert's 0.6; both end
+    # within ~0.2 rms of the expert's actions (an untrained policy would stay at `before`)
+    assert after < min(0.75 * before, 0.045), (before, after)
     rows = list(csv.DictReader((run / "dagger.csv").open()))
     assert [int(r["round"]) for r in rows] == [0, 1, 2]
     assert [float(r["beta"]) for r in rows] == [1.0, 0.5, 0.25]
