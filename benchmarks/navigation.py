@@ -365,8 +365,12 @@ def main() -> None:
                         trials.append(row)
                         log.write(json.dumps(row) + "\n")
     junction_summary: dict[str, Any] = {}
-    for key in dict.fromkeys((t["label"], t.get("split", "test")) for t in trials):
-        mine = [t for t in trials if (t["label"], t.get("split", "test")) == key]
+
+    def trial_key(t: dict[str, Any]) -> tuple[str, str]:
+        return t["label"], t.get("split", "test")  # (earlier trials were all in test rooms)
+
+    for key in dict.fromkeys(map(trial_key, trials)):
+        mine = [t for t in trials if trial_key(t) == key]
         label = f"{key[0]} | {key[1]}"
         obeyed = [t["taken"] == t["intended"] for t in mine if t["taken"] is not None]
         junction_summary[label] = {

@@ -133,13 +133,11 @@ def _add_alternatives(
     data: Dataset, experts: list[Any], observations: list[Any], infos: list[dict[str, Any]]
 ) -> None:
     """Add each env's observation under every command it could have been given instead, with
-    the expert's action for that command (``dagger.counterfactual``; road networks only)."""
+    the expert's action for that command (``dagger.counterfactual``; road networks only, whose
+    experts are the envs' route experts)."""
     rows, labels = [], []
     for expert, obs, info in zip(experts, observations, infos, strict=True):
-        alternatives = getattr(expert, "alternatives", None)
-        if alternatives is None:
-            continue
-        for command, label in alternatives(info["pos"], info["yaw"]):
+        for command, label in expert.alternatives(info["pos"], info["yaw"]):
             rows.append({**obs, "command": np.int64(command)})
             labels.append(label)
     if rows:

@@ -307,6 +307,11 @@ class TrainConfig:
                 f"lap validation (val_rooms=0); got env_id={self.env_id!r}, "
                 f"val_rooms={self.val_rooms!r}, algo={self.algo!r}"
             )
+        if self.dagger.counterfactual and self.task != "network":
+            raise ValueError(
+                "TrainConfig: dagger.counterfactual labels the other branches of a junction; it "
+                f"needs task='network'; got task={self.task!r}"
+            )
         if self.room_distribution:
             if not self.rooms:
                 raise ValueError(

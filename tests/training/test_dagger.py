@@ -254,6 +254,8 @@ def test_dagger_and_room_settings_are_checked_by_name():
         from_mapping(TrainConfig, {"dagger": {"probe_steps": -1}})
     with pytest.raises(ConfigError, match="env_id"):
         from_mapping(TrainConfig, {"algo": "dagger", "env_id": "CarRacing-v3"})
+    with pytest.raises(ConfigError, match=r"counterfactual.*task='network'"):
+        from_mapping(TrainConfig, {"algo": "dagger", "dagger": {"counterfactual": True}})
     assert RoomLoopConfig().max_steps == 1000
 
 

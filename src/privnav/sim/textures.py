@@ -72,11 +72,10 @@ def floor_texture(
     tape_px = track.config.tape_width_m * px_per_m / 2
     if track.config.network != "loop":  # every edge taped, open where it meets another
         edges, centres = network_of(track).tape_curves()
-        for curve in edges:
-            if len(curve) > 1:
-                _paint_curve(image, curve, size_m, px_per_m, tape_px, tape_edge_rgb, closed=False)
+        for curve in edges:  # (_paint_curve skips an empty one)
+            _paint_curve(image, curve, size_m, px_per_m, tape_px, tape_edge_rgb, closed=False)
         for curve in centres:
-            if len(curve) < 2:
+            if not len(curve):  # no arc lengths to dash
                 continue
             s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(curve, axis=0), axis=1))])
             dashes = (s % (2 * CENTRE_DASH_M)) < CENTRE_DASH_M
