@@ -113,9 +113,11 @@ def _junction_trials(run: str, room: dict[str, Any], network_map: Any) -> list[d
     before the junction, the env announcing the branch's command (no navigator), driven until
     the branch taken is known (or the lane is lost)."""
     from privnav.navigation import make_network_env, reset_options
+    from privnav.runs import load_run_config
 
     model = _model(run)
-    env = make_network_env(network_map.hash, room, max_steps=400)
+    announce_m = load_run_config(run).env.announce_m  # the command as far ahead as in training
+    env = make_network_env(network_map.hash, room, max_steps=400, announce_m=announce_m)
     trials = []
     try:
         for edge, spec in network_map.edges.items():

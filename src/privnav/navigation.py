@@ -12,7 +12,8 @@ Savinov et al.'s semi-parametric topological memory (ICLR 2018) on privnav's tap
   hashes, :class:`privnav.waypoints.matchers.Features`) within a window that moves along the
   edge it believes the car is on and onto that edge's successors, plans the shortest way to the
   goal over the graph (networkx), and issues the command of the next junction from
-  :data:`~privnav.sim.network.ANNOUNCE_M` before it, as the env's own route does in training.
+  ``announce_m`` before it (:data:`~privnav.sim.network.ANNOUNCE_M` unless the policy was
+  trained with another ``env.announce_m``), as the env's own route does in training.
 * :func:`navigate` drives a trained run's policy in the simulator with the navigator's
   commands in place of the env's until the navigator announces arrival.
 """
@@ -289,11 +290,16 @@ class Navigator:
     Args:
         network_map: the map of this room.
         goal: the name of a place on it.
+        announce_m: a junction's command is given from this far before it [m]: the distance
+            the policy was trained with (its env config's ``announce_m``).
     """
 
-    def __init__(self, network_map: NetworkMap, goal: str) -> None:
+    def __init__(self, network_map: NetworkMap, goal: str, announce_m: float = ANNOUNCE_M) -> None:
         from privnav.waypoints.matchers import Features
 
+        if not announce_m > 0:
+            raise ValueError(f"Navigator: announce_m must be > 0 m; got {announce_m!r}")
+        self.announce_m = announce_m
         self.map = network_map
         self.goal = network_map.place(goal)
         self.features = Features(network_map.hashes)
@@ -415,7 +421,7 @@ class Navigator:
             return self._decide("follow", False, f"no way to {goal.name} from {edge}")
         command = "follow"
         length = self.map.edges[edge]["length_m"]
-        if length - s <= ANNOUNCE_M:
+        if length - s <= self.announce_m:
             command = self.map.edges[edge]["commands"].get(route[1], "follow")
         elif s < HOLD_M and self._held != "follow":
             command = self._held
@@ -473,7 +479,7 @@ def navigate(
         room["scene"] = _merge(room.get("scene") or {}, scene_overrides)
     if distribution:  # a split room drawn with other light (the same room otherwise)
         room["distribution"] = dict(distribution)
-    env = make_network_env(config.hash, room, max_steps=max_steps)
+    env = make_network_env(config.hash, room, max_steps=max_steps, announce_m=config.env.announce_m)
     torch.set_num_threads(1)
 
     def act(obs: dict[str, Any], info: dict[str, Any]) -> NDArray[np.float32]:
@@ -509,7 +515,8 @@ def drive_to(
         start = (edge, float(rng.uniform(0.0, network.edges[edge].length_m - 0.5)))
     intended = _intended_route(network_map, start, goal_place)
     obs, info = env.reset(seed=seed, options=reset_options(room, edge=start[0], s_m=start[1]))
-    navigator = Navigator(network_map, goal)
+    # commands as far before a junction as the env gives them (the policy's training distance)
+    navigator = Navigator(network_map, goal, announce_m=env.unwrapped.config.announce_m)
     goal_xy = np.array(network.edges[goal_place.edge].pose_at(goal_place.s_m)[:2])
     trail, errors, near_junction, said = [info["pos"]], [], [], []
     max_cte, hit, arrived, steps = 0.0, "none", False, 0
@@ -524,6 +531,7 @@ def drive_to(
         error = float(np.hypot(est[0] - info["pos"][0], est[1] - info["pos"][1]))
         errors.append(error)
         to_end = true_edge.length_m - info["edge_s"]
+        # near a junction: a fixed 1.5 m before it (whatever the policy's announce_m) or HOLD_M past
         if (true_edge.successors and to_end < ANNOUNCE_M) or info["edge_s"] < HOLD_M:
             near_junction.append(error)
         if decision.arrived:

@@ -106,6 +106,30 @@ def test_junction_starts_put_random_starts_before_a_decision() -> None:
         make("chord", junction_starts=2.0)
 
 
+def test_the_command_is_given_announce_m_before_the_junction() -> None:
+    def first_told(announce_m: float) -> float:
+        """Metres before the junction at which the command is first given (and its
+        counterfactual labels first offered)."""
+        env = make("chord", max_steps=400, announce_m=announce_m)
+        end = env.unwrapped.network.edges["loop-a"].length_m
+        _, info = env.reset(seed=0, options={"route": ["loop-a", "chord"], "s_m": end - 3.0})
+        expert = env.unwrapped.route_expert()
+        for _ in range(100):
+            if info["command"] != "follow":
+                assert expert.alternatives(info["pos"], info["yaw"])  # offered from then on
+                break
+            assert expert.alternatives(info["pos"], info["yaw"]) == []
+            *_, info = env.step(expert.act(info["pos"], info["yaw"]))
+        env.close()
+        assert info["command"] == "left" and info["edge"] == "loop-a"
+        return end - info["edge_s"]
+
+    assert 1.4 <= first_told(1.5) <= 1.5  # the default (ANNOUNCE_M)
+    assert 0.4 <= first_told(0.5) <= 0.5
+    with pytest.raises(ValueError, match="announce_m must be in"):
+        make("chord", announce_m=0.0)
+
+
 def test_the_expert_says_what_every_other_command_would_do_at_a_decision() -> None:
     env = make("chord", max_steps=400)
     end = env.unwrapped.network.edges["loop-a"].length_m

@@ -96,6 +96,29 @@ def test_the_navigator_announces_the_turn_before_the_junction(chord_map) -> None
     env.close()
 
 
+def test_the_navigator_commands_as_far_ahead_as_the_policy_was_trained(chord_map) -> None:
+    """A policy trained with ``env.announce_m`` is commanded that far before a junction: the
+    navigator takes the distance from the env it drives in."""
+    chord_place = next(p for p in chord_map.places if p.edge == "chord")
+    told_at = {}  # metres before the junction at the navigator's first turn command
+    for announce_m in (1.5, 0.5):
+        env = make_network_env("hline", CHORD, max_steps=600, announce_m=announce_m)
+        end = env.unwrapped.network.edges["loop-a"].length_m
+        act = command_expert(env)
+
+        def watch(obs, info, act=act, end=end, announce_m=announce_m):
+            if obs["command"] != 0 and announce_m not in told_at and info["edge"] == "loop-a":
+                told_at[announce_m] = end - info["edge_s"]
+            return act(obs, info)
+
+        result = drive_to(env, CHORD, chord_map, chord_place.name, watch, start=("loop-a", end - 4))
+        assert result["success"], result
+        env.close()
+    assert told_at[1.5] > 1.0 and told_at[0.5] < 0.8  # (the estimate's error, not the true s)
+    with pytest.raises(ValueError, match="announce_m must be > 0"):
+        Navigator(chord_map, chord_place.name, announce_m=0.0)
+
+
 def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
     import json
 

@@ -11,6 +11,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from privnav.envs.rewards import REWARDS
+from privnav.sim.network import ANNOUNCE_M
 from privnav.sim.scene import SceneConfig, make_scene
 
 ROOM_LOOP_ID = "privnav/RoomLoop-v0"
@@ -57,6 +58,11 @@ class RoomLoopConfig:
     """Road networks: the share of random starts placed 1.5-5 m before a decision junction (a
     lap passes one such junction in ~450 steps, so training sees few branch choices otherwise);
     0: anywhere, by length."""
+    announce_m: float = ANNOUNCE_M
+    """Road networks: a junction's command is given from this far before it [m] (``follow``
+    before that), in training and by the navigator that drives the trained policy. The route
+    expert's labels for two branches are the same until ~0.3 m before a junction (its 0.35 m
+    lookahead), so a command given earlier than that asks for nothing the frame does not."""
 
     def __post_init__(self) -> None:
         self.scene_config()  # unknown preset or scene keys fail here, naming the valid ones
@@ -83,6 +89,10 @@ class RoomLoopConfig:
         if not 0.0 <= self.junction_starts <= 1.0:
             raise ValueError(
                 f"RoomLoopEnv: junction_starts must be in [0, 1]; got {self.junction_starts!r}"
+            )
+        if not 0.0 < self.announce_m <= 10.0:
+            raise ValueError(
+                f"RoomLoopEnv: announce_m must be in (0, 10] m; got {self.announce_m!r}"
             )
         if self.start_heading_noise_deg < 0 or self.start_lateral_noise_m < 0:
             raise ValueError(

@@ -3,7 +3,8 @@ with junctions, told at each junction which way to go.
 
 The task of Codevilla et al. (ICRA 2018) in privnav's room: the observation is the camera's
 hash and a high-level command (``follow``, ``left``, ``right``, ``straight``) for the next
-junction, given from :data:`~privnav.sim.network.ANNOUNCE_M` before it and held until the car
+junction, given ``announce_m`` before it (:data:`~privnav.sim.network.ANNOUNCE_M`, 1.5 m, unless
+the env config says otherwise) and held until the car
 is on the new edge. The env plans its own route (a ``route`` reset option, or a random way at
 every junction); the cross-track error, the lane criterion and the reward follow the edge the
 car is actually on (:class:`~privnav.sim.network.EdgeTracker`), so a car that takes the wrong
@@ -25,7 +26,6 @@ from privnav.envs.random_rooms import RandomRoomsEnv
 from privnav.envs.room_loop import RoomLoopEnv
 from privnav.hashes import ImageHash
 from privnav.sim.network import (
-    ANNOUNCE_M,
     COMMANDS,
     HOLD_M,
     EdgeTracker,
@@ -88,7 +88,7 @@ class _RouteAdapter:
                 or not junction.is_decision
                 or env.next_edge not in junction.commands
                 or junction.commands[env.next_edge] != given
-                or network.edges[tracker.edge].length_m - tracker.s_m > ANNOUNCE_M
+                or network.edges[tracker.edge].length_m - tracker.s_m > env.config.announce_m
             ):
                 return []
             for edge, command in junction.commands.items():
@@ -163,7 +163,8 @@ class _NetworkTask(_Room):
             return self._held
         edge = self.network.edges[tracker.edge]
         junction = self.network.junctions.get(edge.name)
-        if junction is None or self.next_edge is None or edge.length_m - tracker.s_m > ANNOUNCE_M:
+        announce_m = self.config.announce_m
+        if junction is None or self.next_edge is None or edge.length_m - tracker.s_m > announce_m:
             return "follow"
         return junction.commands[self.next_edge]
 
