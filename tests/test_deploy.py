@@ -195,9 +195,11 @@ def test_a_road_network_policy_exports_with_its_command_and_the_pilot_takes_one(
     import onnxruntime as ort
 
     network = {"scene": {**SMALL["scene"], "track": {"network": "chord"}}}
-    run = small_run(tmp_path / "run", task="network", algo="dagger", env=network)
+    env = {**network, "announce_m": 0.8}  # commands 0.8 m before a junction in training
+    run = small_run(tmp_path / "run", task="network", algo="dagger", env=env)
     path = export_onnx(run, tmp_path / "policy.onnx")
     assert read_metadata(path)["commands"] == ["follow", "left", "right", "straight"]
+    assert read_metadata(path)["announce_m"] == 0.8  # so must the car's navigator
     session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
     model = load_model(run)
     env = gym.make("privnav/RoadNetwork-v0", hash=model_hash(run), debug_view=True, **network)

@@ -130,7 +130,13 @@ def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | N
         "frame_stack": config.env.frame_stack if config.is_room_loop else 1,
         "action": ["steering (-1 left .. +1 right)", "throttle (0 .. 1)"],
         "control_hz": camera.fps,
-        **({"commands": list(COMMANDS)} if config.task == "network" else {}),
+        # a road-network policy: its command indices, and how far before a junction the
+        # navigator must give the command (the distance it was trained with)
+        **(
+            {"commands": list(COMMANDS), "announce_m": config.env.announce_m}
+            if config.task == "network"
+            else {}
+        ),
         "privnav_version": privnav.__version__,
         "run": Path(run_dir).name,
     }
