@@ -1,7 +1,7 @@
 """Navigation to named places in road networks: routes between random (start, goal) pairs.
 
     python benchmarks/navigation.py RUN [RUN ...] --out DIR [--train-rooms 4] [--test-rooms 6]
-        [--routes 4] [--expert] [--conditions]
+        [--routes 4] [--expert] [--conditions] [--junctions [--junction-split val] [--lane-control]]
 
 Each RUN is a command-conditioned policy (``task: network``). For each room (the first rooms of
 the train split, which every run trained in, and of the test split, which none saw) a map is
@@ -15,7 +15,9 @@ by the same navigator (the navigator's upper bound, per hash); ``--conditions`` 
 test rooms for the first run under dim and bright light and with two people walking;
 ``--junctions`` tells each run each branch at every decision junction of the test rooms (or
 ``--junction-split val`` rooms, to choose a recipe on), without the navigator (does the policy
-take the branch it is told?); ``--routes 0`` drives no routes.
+take the branch it is told?); ``--lane-control`` drives each run 4 m along the middle of
+every edge of the same rooms, away from junctions (the lane lost there, the control for the
+junction trials' lane losses); ``--routes 0`` drives no routes.
 
 Writes ``routes.jsonl`` (one line per route; the run resumes from it), ``navigation.json`` and
 ``navigation.md`` (success with a 95 % bootstrap CI clustered by room, junction decisions,
@@ -154,6 +156,55 @@ def _junction_trials(run: str, room: dict[str, Any], network_map: Any) -> list[d
     return trials
 
 
+LANE_TRIAL_M = 4.0
+"""A lane-control trial drives this far (as far as a junction trial's start is from its
+junction)."""
+
+
+def _lane_trials(run: str, room: dict[str, Any], network_map: Any) -> list[dict[str, Any]]:
+    """The control for the junction trials: the same policy driving ``LANE_TRIAL_M`` along the
+    middle of each edge long enough to hold that stretch away from any junction (1.5 m clear
+    of its end, where a command could be given, and of its start), starts on the centreline as
+    there; ``lost``: the lane was left (or the car hit something) before the stretch's end."""
+    from privnav.navigation import make_network_env, reset_options
+    from privnav.runs import load_run_config
+    from privnav.sim.network import ANNOUNCE_M, HOLD_M
+
+    model = _model(run)
+    announce_m = load_run_config(run).env.announce_m
+    env = make_network_env(network_map.hash, room, max_steps=400, announce_m=announce_m)
+    trials = []
+    try:
+        for edge, spec in network_map.edges.items():
+            room_m = spec["length_m"] - ANNOUNCE_M - HOLD_M - LANE_TRIAL_M
+            if room_m < 1.0:
+                continue
+            for share in (0.25, 0.75):
+                s0 = HOLD_M + share * room_m
+                obs, info = env.reset(options=reset_options(room, edge=edge, s_m=s0))
+                lost = True
+                for _ in range(400):
+                    action, _ = model.predict(obs, deterministic=True)
+                    obs, _, terminated, truncated, info = env.step(action)
+                    if info["edge"] == edge and info["edge_s"] - s0 >= LANE_TRIAL_M:
+                        lost = False
+                        break
+                    if terminated or truncated:
+                        break
+                trials.append(
+                    {
+                        "edge": edge,
+                        "start_s_m": round(s0, 3),
+                        "lost": lost,
+                        "driven_m": round(float(info["edge_s"]) - s0, 3),
+                        "end_cte_m": round(float(info["cte"]), 3),
+                    }
+                )
+    finally:
+        env.close()
+    return trials
+
+
 def _navigator_cost(network_map: Any, goal: str, frames: int = 300) -> float:
     """Median ms a frame of :meth:`Navigator.step` on the map's own hashes (one core)."""
     from privnav.navigation import Navigator
@@ -271,6 +322,12 @@ def main() -> None:
     parser.add_argument(
         "--junction-rooms", type=int, default=None, help="rooms --junctions tries (--test-rooms)"
     )
+    parser.add_argument(
+        "--lane-control",
+        action="store_true",
+        help="also drive each run 4 m along the middle of every edge of the --junction-split "
+        "rooms, away from junctions: the lane lost there, beside the junction trials' rate",
+    )
     args = parser.parse_args()
 
     from privnav.config import to_mapping
@@ -366,6 +423,33 @@ def main() -> None:
                         }
                         trials.append(row)
                         log.write(json.dumps(row) + "\n")
+    lane_file = out / "lane.jsonl"
+    lane_rows = (
+        [json.loads(line) for line in lane_file.read_text().splitlines()]
+        if lane_file.is_file()
+        else []
+    )
+    if args.lane_control:
+        tried = {(t["driver"], t["room"]) for t in lane_rows}
+        split, n_rooms = args.junction_split, args.junction_rooms or args.test_rooms
+        with lane_file.open("a") as log:
+            for run, config in configs.items():
+                for room_id in room_ids(split, n_rooms):
+                    if (run, room_id) in tried:
+                        continue
+                    room = {**base, "room": room_id}
+                    for trial in _lane_trials(run, room, _map(config.hash, room, Path(args.maps))):
+                        row = {"driver": run, "label": _label(run, config), "split": split}
+                        row = {**row, "room": room_id, **trial}
+                        lane_rows.append(row)
+                        log.write(json.dumps(row) + "\n")
+    lane_summary = {}
+    for label, split in dict.fromkeys((t["label"], t["split"]) for t in lane_rows):
+        mine = [t for t in lane_rows if t["label"] == label and t["split"] == split]
+        lane_summary[f"{label} | {split}"] = {
+            "trials": len(mine),
+            "lost": sum(t["lost"] for t in mine),
+        }
     junction_summary: dict[str, Any] = {}
 
     def trial_key(t: dict[str, Any]) -> tuple[str, str]:
@@ -396,6 +480,7 @@ def main() -> None:
     report = {
         "summary": summary,
         "junction_trials": junction_summary,
+        "lane_control": lane_summary,
         "navigator_ms_per_frame": [round(c, 3) for c in costs],
         "settings": vars(args),
     }
@@ -417,6 +502,13 @@ def main() -> None:
                 f"- {label}: {row['obeyed']}/{row['branch_reached']} ({commands}); the lane lost "
                 f"before the branch in {row['trials'] - row['branch_reached']} of {row['trials']}\n"
             )
+    if lane_summary:
+        md += (
+            f"\nThe control (label | rooms): the lane lost within {LANE_TRIAL_M:.0f} m of a start "
+            "on the centreline mid-edge, away from any junction\n\n"
+        )
+        for label, row in lane_summary.items():
+            md += f"- {label}: {row['lost']} of {row['trials']}\n"
     (out / "navigation.md").write_text(md)
     print(md)
 
