@@ -17,7 +17,9 @@ test rooms for the first run under dim and bright light and with two people walk
 ``--junction-split val`` rooms, to choose a recipe on), without the navigator (does the policy
 take the branch it is told?); ``--lane-control`` drives each run 4 m along the middle of
 every edge of the same rooms, away from junctions (the lane lost there, the control for the
-junction trials' lane losses); ``--routes 0`` drives no routes.
+junction trials' lane losses); ``--untape-other-branch`` repeats ``--junctions`` with
+the other branch's tape left off the floor (the masking ablation); ``--routes 0`` drives
+no routes.
 
 Writes ``routes.jsonl`` (one line per route; the run resumes from it), ``navigation.json`` and
 ``navigation.md`` (success with a 95 % bootstrap CI clustered by room, junction decisions,
@@ -110,22 +112,35 @@ def _model(run: str) -> Any:
     return load_model(run)
 
 
-def _junction_trials(run: str, room: dict[str, Any], network_map: Any) -> list[dict[str, Any]]:
+def _junction_trials(
+    run: str, room: dict[str, Any], network_map: Any, untape_other: bool = False
+) -> list[dict[str, Any]]:
     """The policy told each branch at each decision junction of the room: starts 3 and 4 m
     before the junction, the env announcing the branch's command (no navigator), driven until
-    the branch taken is known (or the lane is lost)."""
+    the branch taken is known (or the lane is lost). ``untape_other``: the masking ablation,
+    the same trials in the same room with the other branches' tape left off the floor
+    (``TrackConfig.untaped_edges``), so the junction looks like a road going on."""
+    from privnav.config import merge
     from privnav.navigation import make_network_env, reset_options
     from privnav.runs import load_run_config
 
     model = _model(run)
     announce_m = load_run_config(run).env.announce_m  # the command as far ahead as in training
-    env = make_network_env(network_map.hash, room, max_steps=400, announce_m=announce_m)
+
+    def env_for(untaped: list[str]) -> Any:
+        scene = merge(room.get("scene") or {}, {"track": {"untaped_edges": untaped}})
+        where = {**room, "scene": scene} if untaped else room
+        return make_network_env(network_map.hash, where, max_steps=400, announce_m=announce_m)
+
+    shared = None if untape_other else env_for([])
     trials = []
     try:
         for edge, spec in network_map.edges.items():
             if len(spec["successors"]) < 2:
                 continue
             for branch in spec["successors"]:
+                untaped = [b for b in spec["successors"] if b != branch] if untape_other else []
+                env = shared or env_for(untaped)  # (a masked room is a room of its own)
                 for before in (3.0, 4.0):
                     s0 = max(0.0, spec["length_m"] - before)
                     obs, info = env.reset(options=reset_options(room, route=[edge, branch], s_m=s0))
@@ -149,10 +164,14 @@ def _junction_trials(run: str, room: dict[str, Any], network_map: Any) -> list[d
                             "end_edge": info["edge"],
                             "end_s_m": round(float(info["edge_s"]), 3),
                             "end_cte_m": round(float(info["cte"]), 3),
+                            **({"untaped": untaped} if untape_other else {}),
                         }
                     )
+                if env is not shared:
+                    env.close()
     finally:
-        env.close()
+        if shared is not None:
+            shared.close()
     return trials
 
 
@@ -323,6 +342,12 @@ def main() -> None:
         "--junction-rooms", type=int, default=None, help="rooms --junctions tries (--test-rooms)"
     )
     parser.add_argument(
+        "--untape-other-branch",
+        action="store_true",
+        help="--junctions as the masking ablation: each trial's room drawn without the other "
+        "branch's tape (the same room otherwise), summarised apart",
+    )
+    parser.add_argument(
         "--lane-control",
         action="store_true",
         help="also drive each run 4 m along the middle of every edge of the --junction-split "
@@ -403,20 +428,21 @@ def main() -> None:
         else []
     )
     if args.junctions:
-        tried = {(t["driver"], t["room"]) for t in trials}
+        masked = args.untape_other_branch
+        tried = {(t["driver"], t["room"], "untaped" in t) for t in trials}
         split, n_rooms = args.junction_split, args.junction_rooms or args.test_rooms
         with junction_file.open("a") as log:
             for run, config in configs.items():
                 for room_id in room_ids(split, n_rooms):
-                    if (run, room_id) in tried:
+                    if (run, room_id, masked) in tried:
                         continue
                     room = {**base, "room": room_id}
                     for trial in _junction_trials(
-                        run, room, _map(config.hash, room, Path(args.maps))
+                        run, room, _map(config.hash, room, Path(args.maps)), masked
                     ):
                         row = {
                             "driver": run,
-                            "label": _label(run, config),
+                            "label": _label(run, config) + (" [other branch untaped]" * masked),
                             "split": split,
                             "room": room_id,
                             **trial,

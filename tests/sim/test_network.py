@@ -76,6 +76,24 @@ def test_tape_stays_off_the_junction_mouth() -> None:
     assert np.min(np.linalg.norm(tape - far, axis=1)) < 0.01
 
 
+def test_an_untaped_branch_leaves_the_road_it_joins_taped_through() -> None:
+    """The masking ablation: without the chord's tape, the loop's lines run on through the
+    junction's mouth (where the chord's lane cut loop-b's), and no tape lies on the chord."""
+    net = network("chord")
+    edges, centres = net.tape_curves(untaped=("chord",))
+    assert len(edges) == 2 * (len(net.edges) - 1) and len(centres) == len(net.edges) - 1
+    tape = np.vstack(edges)
+    chord_middle = net.edges["chord"].pose_at(0.5 * net.edges["chord"].length_m)[:2]
+    assert np.min(np.linalg.norm(tape - chord_middle, axis=1)) > net.half_width_m
+    # loop-b's tape (edges 2 and 3): longer than with the chord taped (the mouth is closed)
+    full_edges, _ = net.tape_curves()
+    assert sum(map(len, edges[2:4])) > sum(map(len, full_edges[2:4]))
+    # another network's edge changes nothing here (a split's rooms share one scene); a typo fails
+    assert len(net.tape_curves(untaped=("dock",))[0]) == len(full_edges)
+    with pytest.raises(ValueError, match="untaped edges \\['spur'\\] are no network's edges"):
+        net.tape_curves(untaped=("spur",))
+
+
 def drive(net: RoadNetwork, tracker: EdgeTracker, path: list[tuple[str, float, float]]) -> None:
     for edge, s_from, s_to in path:
         for s in np.arange(s_from, s_to, 0.04):

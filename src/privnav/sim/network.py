@@ -24,6 +24,8 @@ from privnav.sim.track import Projection, Track
 
 NetworkName = Literal["loop", "chord", "dock", "eight"]
 NETWORKS: tuple[str, ...] = ("loop", "chord", "dock", "eight")
+EDGE_NAMES: tuple[str, ...] = ("loop", "dock", "loop-a", "loop-b", "chord", "lobe-1", "lobe-2")
+"""Every edge name of every network (``TrackConfig.untaped_edges`` names some of them)."""
 
 Command = Literal["follow", "left", "right", "straight"]
 COMMANDS: tuple[str, ...] = ("follow", "left", "right", "straight")
@@ -191,15 +193,29 @@ class RoadNetwork:
         """Every centreline sample of every edge, ``(N, 2)`` [m]."""
         return np.vstack([edge.points for edge in self.edges.values()])
 
-    def tape_curves(self) -> tuple[list[NDArray[np.float64]], list[NDArray[np.float64]]]:
+    def tape_curves(
+        self, untaped: tuple[str, ...] = ()
+    ) -> tuple[list[NDArray[np.float64]], list[NDArray[np.float64]]]:
         """Where tape goes: the lane-edge lines and the centre lines of every edge, each
         ``(N, 2)``, cut where they enter another edge's lane (the mouth of a junction and a
-        crossing stay open, as when a road network is taped on a floor)."""
+        crossing stay open, as when a road network is taped on a floor).
+
+        ``untaped`` (an ablation, ``TrackConfig.untaped_edges``): edges left without tape, and
+        not cutting the others' (their curves are left out of both lists); a name of another
+        network's edge is ignored (an env's scene applies to each of its split's rooms), a name
+        of no network's refused."""
+        unknown = sorted(set(untaped) - set(EDGE_NAMES))
+        if unknown:
+            raise ValueError(
+                f"tape_curves: untaped edges {unknown} are no network's edges; edges: "
+                f"{', '.join(EDGE_NAMES)}"
+            )
         edges: list[NDArray[np.float64]] = []
         centres: list[NDArray[np.float64]] = []
         inside_m = self.half_width_m - 0.02
-        for edge in self.edges.values():
-            others = [o for o in self.edges.values() if o is not edge]
+        taped = [e for e in self.edges.values() if e.name not in untaped]
+        for edge in taped:
+            others = [o for o in taped if o is not edge]
             for offset in (-self.half_width_m, self.half_width_m, 0.0):
                 curve = edge.offset_curve(offset)
                 keep = np.ones(len(curve), bool)
@@ -402,6 +418,7 @@ def _split_distance(a: Edge, b: Edge, lane_width_m: float) -> float:
 
 __all__ = [
     "COMMANDS",
+    "EDGE_NAMES",
     "NETWORKS",
     "Command",
     "Edge",

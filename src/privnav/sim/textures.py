@@ -71,7 +71,7 @@ def floor_texture(
     half = track.half_width_m
     tape_px = track.config.tape_width_m * px_per_m / 2
     if track.config.network != "loop":  # every edge taped, open where it meets another
-        edges, centres = network_of(track).tape_curves()
+        edges, centres = network_of(track).tape_curves(track.config.untaped_edges)
         for curve in edges:  # (_paint_curve skips an empty one)
             _paint_curve(image, curve, size_m, px_per_m, tape_px, tape_edge_rgb, closed=False)
         for curve in centres:

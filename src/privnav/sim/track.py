@@ -46,6 +46,10 @@ class TrackConfig:
     """Radius of the chord's and the spur's bends [m] (the car turns no tighter than ~0.55 m)."""
     spur_length_m: float = 0.9
     """Straight part of the spur after its bend, up to the dead end [m]."""
+    untaped_edges: tuple[str, ...] = ()
+    """An ablation, not a layout: edges of the network drawn without tape (the others' tape
+    then runs on where it would have been cut for them), the same room and edges otherwise.
+    What a policy does at a junction whose other branch it cannot see."""
 
     def __post_init__(self) -> None:
         for key in ("scale_x_m", "scale_y_m", "lane_width_m", "tape_width_m", "spacing_m"):
@@ -64,6 +68,10 @@ class TrackConfig:
         for key in ("branch_radius_m", "spur_length_m"):
             if not getattr(self, key) > 0:
                 raise ValueError(f"TrackConfig: {key} must be > 0; got {getattr(self, key)!r}")
+        if not all(isinstance(name, str) for name in self.untaped_edges):
+            raise ValueError(
+                f"TrackConfig: untaped_edges must be edge names; got {self.untaped_edges!r}"
+            )
         if sum(abs(a) for _, a, _ in self.harmonics) >= 1.0:
             raise ValueError(
                 "TrackConfig: the harmonic amplitudes must sum to < 1 so the loop stays "
