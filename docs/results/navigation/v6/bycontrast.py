@@ -4,20 +4,49 @@ was read off validation rooms after the trials (contrast-val.txt), not chosen be
 
     MUJOCO_GL=egl python docs/results/navigation/v6/bycontrast.py JUNCTIONS.jsonl [...]
 """
-import json, sys, collections
+
+from __future__ import annotations
+
+import collections
+import json
+import sys
+from pathlib import Path
+
 from privnav.navigation import make_network_env
-luma = lambda c: 0.299*c[0] + 0.587*c[1] + 0.114*c[2]
-cache = {}
-def contrast(room):
-    if room not in cache:
-        env = make_network_env(None, {"room": room}); s = env.unwrapped.scene_config; env.close()
-        cache[room] = abs(luma(s.tape_edge_rgb) - luma(s.floor_rgb))
-    return cache[room]
-for f in sys.argv[1:]:
-    g = collections.defaultdict(lambda: [0, 0, 0])
-    for l in open(f):
-        t = json.loads(l)
-        if "untaped" in t: continue
-        key = (t["driver"].split("-s")[0].split("/")[-1], "faint (<45)" if contrast(t["room"]) < 45 else "visible (>=45)")
-        g[key][0] += 1; g[key][1] += t["taken"] is not None; g[key][2] += t["taken"] == t["intended"]
-    for k, (n, r, o) in sorted(g.items()): print(f, k, f"trials {n}, lost {n-r}, told taken/reached {o}/{r}")
+
+FAINT = 45.0
+contrasts: dict[int, float] = {}
+
+
+def luma(rgb) -> float:
+    return 0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2]
+
+
+def contrast(room: int) -> float:
+    if room not in contrasts:
+        env = make_network_env(None, {"room": room})
+        scene = env.unwrapped.scene_config
+        env.close()
+        contrasts[room] = abs(luma(scene.tape_edge_rgb) - luma(scene.floor_rgb))
+    return contrasts[room]
+
+
+for name in sys.argv[1:]:
+    cells: dict[tuple[str, str], list[int]] = collections.defaultdict(lambda: [0, 0, 0])
+    for line in Path(name).read_text().splitlines():
+        t = json.loads(line)
+        if "untaped" in t:
+            continue
+        version = t["driver"].split("/")[-1].rsplit("-s", 1)[0]
+        tape = (
+            f"faint (<{FAINT:.0f})" if contrast(t["room"]) < FAINT else f"visible (>={FAINT:.0f})"
+        )
+        cell = cells[(version, tape)]
+        cell[0] += 1
+        cell[1] += t["taken"] is not None
+        cell[2] += t["taken"] == t["intended"]
+    for (version, tape), (n, reached, told) in sorted(cells.items()):
+        print(
+            f"{name} {version} {tape}: {n} trials, lane lost before the branch {n - reached}, "
+            f"told branch taken / reached {told}/{reached}"
+        )

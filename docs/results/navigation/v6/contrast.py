@@ -46,4 +46,6 @@ for room in sorted(lost):
         f"{contrast:5.1f}; junction trials lost {j}/{nj}, lane control lost {m}/{nm}"
     )
 c, share = np.array(rows).T
-print(f"Spearman rank correlation, contrast against the share lost: {np.corrcoef(np.argsort(np.argsort(c)), np.argsort(np.argsort(share)))[0, 1]:+.2f} over {len(rows)} rooms")
+print(
+    f"Spearman rank correlation, contrast against the share lost: {np.corrcoef(np.argsort(np.argsort(c)), np.argsort(np.argsort(share)))[0, 1]:+.2f} over {len(rows)} rooms"
+)

@@ -31,6 +31,10 @@ for room in (1000005, 1000006):
         trail.append(info["pos"])
         if terminated or truncated:
             break
-    print(f"room {room}: left the lane on {info['edge']} at {info['edge_s']:.2f} m, cte {info['cte']:+.3f}")
-    Image.fromarray(env.unwrapped.sim.render_top(np.array(trail))).save(out / f"junction-loss-{room}.png")
+    print(
+        f"room {room}: left the lane on {info['edge']} at {info['edge_s']:.2f} m, cte {info['cte']:+.3f}"
+    )
+    Image.fromarray(env.unwrapped.sim.render_top(np.array(trail))).save(
+        out / f"junction-loss-{room}.png"
+    )
     env.close()
