@@ -104,6 +104,11 @@ def _drive(
     )
 
 
+def _jsonl(path: Path) -> list[dict[str, Any]]:
+    """The rows of a JSON-lines file written so far (none when it is not there yet)."""
+    return [json.loads(line) for line in path.read_text().splitlines()] if path.is_file() else []
+
+
 @functools.cache
 def _model(run: str) -> Any:
     """A run's model, loaded once for all its rooms."""
@@ -362,11 +367,7 @@ def main() -> None:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     done_file = out / "routes.jsonl"
-    rows = (
-        [json.loads(line) for line in done_file.read_text().splitlines()]
-        if done_file.is_file()
-        else []
-    )
+    rows = _jsonl(done_file)
     done = {(r["driver"], r["room"], r["pair"], r["condition"]) for r in rows}
     jobs: list[tuple[str, str, str, str, str]] = []  # driver, label, hash, split, condition
     configs = {run: load_run_config(run) for run in args.runs}
@@ -422,11 +423,7 @@ def main() -> None:
                     )
     summary = summarise(rows, Path(args.maps))
     junction_file = out / "junctions.jsonl"
-    trials = (
-        [json.loads(line) for line in junction_file.read_text().splitlines()]
-        if junction_file.is_file()
-        else []
-    )
+    trials = _jsonl(junction_file)
     if args.junctions:
         masked = args.untape_other_branch
         tried = {(t["driver"], t["room"], "untaped" in t) for t in trials}
@@ -450,11 +447,7 @@ def main() -> None:
                         trials.append(row)
                         log.write(json.dumps(row) + "\n")
     lane_file = out / "lane.jsonl"
-    lane_rows = (
-        [json.loads(line) for line in lane_file.read_text().splitlines()]
-        if lane_file.is_file()
-        else []
-    )
+    lane_rows = _jsonl(lane_file)
     if args.lane_control:
         tried = {(t["driver"], t["room"]) for t in lane_rows}
         split, n_rooms = args.junction_split, args.junction_rooms or args.test_rooms
