@@ -118,7 +118,7 @@ def _model(run: str) -> Any:
 
 
 def _junction_trials(
-    run: str, room: dict[str, Any], network_map: Any, untape_other: bool = False
+    run: str, room: dict[str, Any], network_map: Any, announce_m: float, untape_other: bool = False
 ) -> list[dict[str, Any]]:
     """The policy told each branch at each decision junction of the room: starts 3 and 4 m
     before the junction, the env announcing the branch's command (no navigator), driven until
@@ -127,10 +127,8 @@ def _junction_trials(
     (``TrackConfig.untaped_edges``), so the junction looks like a road going on."""
     from privnav.config import merge
     from privnav.navigation import make_network_env, reset_options
-    from privnav.runs import load_run_config
 
     model = _model(run)
-    announce_m = load_run_config(run).env.announce_m  # the command as far ahead as in training
 
     def env_for(untaped: list[str]) -> Any:
         scene = merge(room.get("scene") or {}, {"track": {"untaped_edges": untaped}})
@@ -185,17 +183,17 @@ LANE_TRIAL_M = 4.0
 junction)."""
 
 
-def _lane_trials(run: str, room: dict[str, Any], network_map: Any) -> list[dict[str, Any]]:
+def _lane_trials(
+    run: str, room: dict[str, Any], network_map: Any, announce_m: float
+) -> list[dict[str, Any]]:
     """The control for the junction trials: the same policy driving ``LANE_TRIAL_M`` along the
     middle of each edge long enough to hold that stretch away from any junction (1.5 m clear
     of its end, where a command could be given, and of its start), starts on the centreline as
     there; ``lost``: the lane was left (or the car hit something) before the stretch's end."""
     from privnav.navigation import make_network_env, reset_options
-    from privnav.runs import load_run_config
     from privnav.sim.network import ANNOUNCE_M, HOLD_M
 
     model = _model(run)
-    announce_m = load_run_config(run).env.announce_m
     env = make_network_env(network_map.hash, room, max_steps=400, announce_m=announce_m)
     trials = []
     try:
@@ -424,44 +422,45 @@ def main() -> None:
     summary = summarise(rows, Path(args.maps))
     junction_file = out / "junctions.jsonl"
     trials = _jsonl(junction_file)
+    split, n_rooms = args.junction_split, args.junction_rooms or args.test_rooms
+
+    def try_rooms(path: Path, rows: list[dict[str, Any]], done: Any, trials_of: Any, tag: str):
+        """Each run in each --junction-split room not ``done`` yet: ``trials_of(run, room, map,
+        announce_m)``'s rows, appended to ``rows`` and to ``path`` (so an interrupted run
+        resumes)."""
+        with path.open("a") as log:
+            for run, config in configs.items():
+                for room_id in room_ids(split, n_rooms):
+                    if done(run, room_id):
+                        continue
+                    room = {**base, "room": room_id}
+                    network_map = _map(config.hash, room, Path(args.maps))
+                    for trial in trials_of(run, room, network_map, config.env.announce_m):
+                        row = {"driver": run, "label": _label(run, config) + tag, "split": split}
+                        rows.append({**row, "room": room_id, **trial})
+                        log.write(json.dumps(rows[-1]) + "\n")
+
     if args.junctions:
         masked = args.untape_other_branch
         tried = {(t["driver"], t["room"], "untaped" in t) for t in trials}
-        split, n_rooms = args.junction_split, args.junction_rooms or args.test_rooms
-        with junction_file.open("a") as log:
-            for run, config in configs.items():
-                for room_id in room_ids(split, n_rooms):
-                    if (run, room_id, masked) in tried:
-                        continue
-                    room = {**base, "room": room_id}
-                    for trial in _junction_trials(
-                        run, room, _map(config.hash, room, Path(args.maps)), masked
-                    ):
-                        row = {
-                            "driver": run,
-                            "label": _label(run, config) + (" [other branch untaped]" * masked),
-                            "split": split,
-                            "room": room_id,
-                            **trial,
-                        }
-                        trials.append(row)
-                        log.write(json.dumps(row) + "\n")
+        try_rooms(
+            junction_file,
+            trials,
+            lambda run, room_id: (run, room_id, masked) in tried,
+            functools.partial(_junction_trials, untape_other=masked),
+            " [other branch untaped]" if masked else "",
+        )
     lane_file = out / "lane.jsonl"
     lane_rows = _jsonl(lane_file)
     if args.lane_control:
-        tried = {(t["driver"], t["room"]) for t in lane_rows}
-        split, n_rooms = args.junction_split, args.junction_rooms or args.test_rooms
-        with lane_file.open("a") as log:
-            for run, config in configs.items():
-                for room_id in room_ids(split, n_rooms):
-                    if (run, room_id) in tried:
-                        continue
-                    room = {**base, "room": room_id}
-                    for trial in _lane_trials(run, room, _map(config.hash, room, Path(args.maps))):
-                        row = {"driver": run, "label": _label(run, config), "split": split}
-                        row = {**row, "room": room_id, **trial}
-                        lane_rows.append(row)
-                        log.write(json.dumps(row) + "\n")
+        tried_lane = {(t["driver"], t["room"]) for t in lane_rows}
+        try_rooms(
+            lane_file,
+            lane_rows,
+            lambda run, room_id: (run, room_id) in tried_lane,
+            _lane_trials,
+            "",
+        )
     lane_summary = {}
     for label, split in dict.fromkeys((t["label"], t["split"]) for t in lane_rows):
         mine = [t for t in lane_rows if t["label"] == label and t["split"] == split]
