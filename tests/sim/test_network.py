@@ -7,7 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from privnav.sim.network import COMMANDS, EdgeTracker, RoadNetwork, network_of
+from privnav.sim.network import (
+    COMMANDS,
+    EDGE_NAMES,
+    NETWORKS,
+    EdgeTracker,
+    RoadNetwork,
+    network_of,
+)
 from privnav.sim.rooms import RoomDistribution, random_scene, room_ids
 from privnav.sim.track import Track, TrackConfig
 
@@ -92,6 +99,9 @@ def test_an_untaped_branch_leaves_the_road_it_joins_taped_through() -> None:
     assert len(net.tape_curves(untaped=("dock",))[0]) == len(full_edges)
     with pytest.raises(ValueError, match="untaped edges \\['spur'\\] are no network's edges"):
         net.tape_curves(untaped=("spur",))
+    # the names untaped_edges accepts are every network's edges, no more
+    names = {name for layout in NETWORKS for name in network(layout).edges}
+    assert names == set(EDGE_NAMES)
 
 
 def drive(net: RoadNetwork, tracker: EdgeTracker, path: list[tuple[str, float, float]]) -> None:
