@@ -19,12 +19,15 @@ SMALL = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
 PPO = {"n_steps": 128, "batch_size": 64, "n_epochs": 1}
 
 
-def small_run(out: Path, steps: int = 128, **changes) -> Path:
+HASH = "hvline:segment=8,regions=2"
+
+
+def small_run(out: Path, steps: int = 128, hash: str = HASH, **changes) -> Path:
     """A tiny trained run on the small camera (hvline on 2 regions: a (4, 64, 64) observation)."""
     fields = {"env": SMALL, "ppo": PPO, **changes}
     config = load_train_config(
         None,
-        hash="hvline:segment=8,regions=2",
+        hash=hash,
         total_steps=steps,
         n_envs=1,
         vec_env="dummy",
@@ -39,9 +42,11 @@ def run(tmp_path_factory) -> Path:
     return small_run(tmp_path_factory.mktemp("deploy") / "run", steps=256)
 
 
-def _recorded(n: int = 40, **env: object) -> tuple[list[np.ndarray], list[np.ndarray]]:
+def _recorded(
+    n: int = 40, hash: str = HASH, **env: object
+) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """Camera frames (debug view, for the pilot) and the env's observations of the same steps."""
-    env = gym.make(ROOM_LOOP_ID, hash="hvline:segment=8,regions=2", debug_view=True, **SMALL, **env)
+    env = gym.make(ROOM_LOOP_ID, hash=hash, debug_view=True, **SMALL, **env)
     obs, _ = env.reset(seed=0)
     frames, observations = [], []
     for i in range(n):
@@ -121,6 +126,18 @@ def test_a_pilot_of_a_stacked_policy_keeps_the_last_hashes_as_the_env_does(tmp_p
     assert read_metadata(path)["observation_shape"][0] == 3 * 2 * 2  # 3 hashes of 2 regions x h, v
     pilot, model = HashPilot(path), load_model(run)
     frames, observations = _recorded(8, frame_stack=3)
+    for frame, obs in zip(frames, observations, strict=True):
+        expected, _ = model.predict(obs, deterministic=True)
+        assert np.allclose(pilot.run(frame), expected, atol=1e-5)
+
+
+def test_a_colour_hash_policy_exports_and_its_pilot_hashes_the_rgb_frame(tmp_path: Path):
+    spec = "hvline:segment=8,regions=2,colour=1"
+    run = small_run(tmp_path / "run", hash=spec)
+    path = export_onnx(run, tmp_path / "policy.onnx")
+    assert read_metadata(path)["observation_shape"][0] == 3 * 4  # 3 planes x 2 regions x h, v
+    pilot, model = HashPilot(path), load_model(run)
+    frames, observations = _recorded(6, hash=spec)
     for frame, obs in zip(frames, observations, strict=True):
         expected, _ = model.predict(obs, deterministic=True)
         assert np.allclose(pilot.run(frame), expected, atol=1e-5)

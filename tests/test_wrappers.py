@@ -69,6 +69,22 @@ def test_hash_observation_rejects_non_image_spaces(space, error, words):
     assert all(word in str(excinfo.value) for word in words)
 
 
+@pytest.mark.parametrize("shape", [(32, 48, 3), (3, 32, 48)])
+def test_a_colour_hash_observation_reads_the_rgb_frame(shape):
+    env = HashObservation(StubImageEnv(shape), "hline:segment=8,colour=1")
+    assert env.observation_space.shape == (3, 64, 64)
+    obs, _ = env.reset(seed=0)
+    raw = env.unwrapped.last
+    rgb = raw if shape[2] == 3 else np.moveaxis(raw, 0, -1)
+    np.testing.assert_array_equal(obs, make_hash("hline:segment=8,colour=1").encode(rgb))
+
+
+@pytest.mark.parametrize("shape", [(32, 48), (32, 48, 1), (1, 32, 48)])
+def test_a_colour_hash_refuses_a_grey_env(shape):
+    with pytest.raises(ValueError, match=r"reads colour \(colour=1\).*RGB image"):
+        HashObservation(StubImageEnv(shape), "hline:segment=8,colour=1")
+
+
 def test_hash_observation_on_carracing_a_real_third_party_image_env():
     pytest.importorskip("Box2D", reason='CarRacing needs box2d: pip install "gymnasium[box2d]"')
     env = HashObservation(gym.make("CarRacing-v3"), "hvline:segment=16,regions=2")

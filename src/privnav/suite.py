@@ -288,7 +288,7 @@ def mirror_check(specs: list[str], n_frames: int = 32, preset: str = "default") 
     debug view of the simulated camera; nothing is written), mirrored left-right, and both
     encoded: 1.0 means the hash is blind to the turn direction on every frame.
     """
-    from privnav.hashes import mirror_identical_fraction, rgb_to_grey
+    from privnav.hashes import make_hash, mirror_identical_fraction, rgb_to_grey
     from privnav.sim import make_scene
     from privnav.sim.world import RoomSim
 
@@ -297,8 +297,12 @@ def mirror_check(specs: list[str], n_frames: int = 32, preset: str = "default") 
         frames = []
         for k in range(n_frames):
             sim.set_car_pose(*sim.track.pose_at(k / n_frames * sim.track.length_m))
-            frames.append(rgb_to_grey(sim.render_camera()))
+            frames.append(sim.render_camera())
     finally:
         sim.close()
-    greys = np.stack(frames)
-    return {spec: mirror_identical_fraction(spec, greys) for spec in specs}
+    rgb = np.stack(frames)
+    greys = rgb_to_grey(rgb)
+    return {
+        spec: mirror_identical_fraction(spec, rgb if make_hash(spec).reads_colour else greys)
+        for spec in specs
+    }

@@ -61,6 +61,12 @@ class HashObservation(
                 "HashObservation: the observation shape must be (H, W), (H, W, 1), (H, W, 3), "
                 f"(1, H, W) or (3, H, W); got {shape}"
             )
+        channels = 1 if self._channel_axis is None else shape[self._channel_axis]
+        if image_hash.reads_colour and channels != 3:
+            raise ValueError(
+                f"HashObservation: hash {image_hash.spec} reads colour (colour=1), so the "
+                f"observation must be an RGB image (H, W, 3) or (3, H, W); got {shape}"
+            )
         self.hash = image_hash
         self.frame_shape = (height, width)
         self.observation_space = self.hash.observation_space(height, width)  # type: ignore[assignment]
@@ -69,4 +75,6 @@ class HashObservation(
         frame = np.asarray(observation)
         if self._channel_axis == 0:
             frame = np.moveaxis(frame, 0, -1)
+        if self.hash.reads_colour:
+            return self.hash.encode(frame)
         return self.hash.encode(to_grey(frame, "HashObservation"))

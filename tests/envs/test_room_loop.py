@@ -66,6 +66,17 @@ def test_observations_share_no_memory():
     raw.close()
 
 
+def test_a_colour_hash_sees_the_camera_in_colour_and_its_luma_as_the_grey_hash():
+    spec = "hvline:segment=4,bin=8,grid_rows=3,grid_cols=7,band_top_pct=40,agc=1"
+    grey, _ = _rollout(gym.make("privnav/RoomLoop-v0", hash=spec), seed=3, n=5)
+    colour, _ = _rollout(gym.make("privnav/RoomLoop-v0", hash=f"{spec},colour=1"), seed=3, n=5)
+    rgb, _ = _rollout(gym.make("privnav/RoomLoop-v0", hash="none:colour=1"), seed=3, n=5)
+    assert colour[0].shape == (126, 32, 32) and rgb[0].shape == (3, 120, 160)
+    assert all(np.array_equal(g, c[:42]) for g, c in zip(grey, colour, strict=True))
+    assert any(np.any(c[42:84] != c[:42]) for c in colour)  # the opponent planes are not luma
+    assert not np.array_equal(rgb[0][0], rgb[0][1])  # red is not green in the default room
+
+
 def test_frame_stack_sends_the_last_hashes_oldest_first():
     spec = "hvline:segment=4,bin=8,grid_rows=2,grid_cols=3,band_top_pct=50"
     single = gym.make("privnav/RoomLoop-v0", hash=spec)
@@ -204,7 +215,7 @@ def _arrays_in(value):
             yield from _arrays_in(v)
 
 
-@pytest.mark.parametrize("spec", ["hline", "hvline:regions=4", "random-lines"])
+@pytest.mark.parametrize("spec", ["hline", "hvline:regions=4", "random-lines", "hline:colour=1"])
 def test_raw_frames_never_reach_obs_info_or_render(spec):
     env = gym.make("privnav/RoomLoop-v0", hash=spec, render_mode="rgb_array", debug_view=True)
     obs, info = env.reset(seed=0)

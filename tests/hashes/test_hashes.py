@@ -474,3 +474,121 @@ def test_the_challenge_form_is_each_circles_max_and_min_with_new_circles_every_f
         h.encode(np.zeros((20, 20), np.uint8))
     with pytest.raises(ValueError, match="radius_min <= radius_max"):
         make_hash("challenge-circles:radius_min=30,radius_max=20")
+
+
+# -- the colour camera (colour=1) ---------------------------------------------------------------
+COLOUR_SPECS = [
+    "hline:bin=8",
+    "patch:segment=4,bin=16",
+    "hvline:segment=4,bin=8,grid_rows=3,grid_cols=7,band_top_pct=40",
+    "random-lines:bin=8",
+]
+
+
+@pytest.mark.parametrize("name", COLOUR_SPECS)
+@settings(max_examples=10, deadline=None)
+@given(frames=arrays(np.uint8, (2, 36, 48, 3), elements=st.integers(0, 255)))
+def test_a_colour_hash_is_the_grey_hash_of_each_plane(name, frames):
+    from privnav.hashes import colour_planes
+
+    grey, colour = make_hash(name), make_hash(f"{name},colour=1")
+    planes = colour_planes(frames)
+    counts = colour.counts_batch(frames)
+    channels = grey.output_shape(36, 48)[0]
+    assert counts.shape == (2, 3 * channels, *grey.output_shape(36, 48)[1:])
+    for p in range(3):  # plane-major: luma first, equal to the grey camera's hash
+        assert np.array_equal(
+            counts[:, p * channels : (p + 1) * channels],
+            grey.counts_batch(np.ascontiguousarray(planes[:, p])),
+        )
+    assert np.array_equal(colour.counts(frames[1]), counts[1])
+    assert np.array_equal(colour.encode(frames[0]), colour.encode_batch(frames)[0])
+
+
+def test_colour_planes_are_luma_and_two_opponent_differences_in_range():
+    from privnav.hashes import colour_planes
+
+    every = np.stack(np.meshgrid(*[np.arange(0, 256, 15)] * 3, indexing="ij"), -1)
+    rgb = every.reshape(1, -1, 1, 3).astype(np.uint8)
+    planes = colour_planes(rgb).astype(int)[0, :, :, 0]
+    r, g, b = (rgb[0, :, 0, i].astype(int) for i in range(3))
+    assert np.array_equal(planes[0], rgb_to_grey(rgb)[0, :, 0])
+    assert np.array_equal(planes[1], (r - g + 256) // 2)
+    assert np.array_equal(planes[2], (2 * b - r - g + 512) // 4)
+    grey = r == g
+    assert np.all(planes[1][grey] == 128) and np.all(planes[2][grey & (g == b)] == 128)
+
+
+def test_a_tape_as_bright_as_the_floor_is_invisible_in_grey_and_seen_in_colour():
+    # green tape on an orange floor of the same luma (validation room 1000005 is close to this)
+    floor, tape = np.array([200, 110, 60]), np.array([60, 181, 60])
+    assert (
+        abs(rgb_to_grey(tape[None].astype(np.uint8)) - rgb_to_grey(floor[None].astype(np.uint8)))[0]
+        <= 1
+    )
+    plain = np.broadcast_to(floor, (1, 48, 64, 3)).astype(np.uint8).copy()
+    taped = plain.copy()
+    taped[:, 24:, 30:34] = tape
+    spec = "hvline:segment=4,bin=8,grid_rows=3,grid_cols=7,band_top_pct=40"
+    grey, colour = make_hash(spec), make_hash(f"{spec},colour=1")
+    assert np.array_equal(grey.encode_batch(plain), grey.encode_batch(taped))
+    differs = np.any(colour.encode_batch(plain) != colour.encode_batch(taped), axis=(0, 2, 3))
+    channels = grey.output_shape(48, 64)[0]
+    assert not differs[:channels].any() and differs[channels : 2 * channels].any()
+
+
+@pytest.mark.parametrize("scale", [0.3, 0.5])
+def test_colour_agc_sees_through_a_global_change_of_light_on_every_plane(scale):
+    # every channel times the same gain: the luma gain undoes it on all three planes
+    rng = np.random.default_rng(3)
+    frame = rng.integers(60, 200, (1, 48, 64, 3)).astype(np.uint8)
+    dim = np.rint(frame * scale).astype(np.uint8)
+    spec = "hvline:segment=4,bin=16,grid_rows=2,grid_cols=2,colour=1"
+    agc, plain = make_hash(f"{spec},agc=1"), make_hash(spec)
+
+    def overlaps(h):
+        a, b = h.counts_batch(frame)[0], h.counts_batch(dim)[0]
+        return [np.minimum(a[p], b[p]).sum() / a[p].sum() for p in (slice(0, 8), slice(8, 16))]
+
+    assert max(overlaps(plain)) < 0.4  # luma and red-green move with the light...
+    assert min(overlaps(agc)) > 0.85  # ...and stay put behind the gain
+
+
+def test_colour_agc_gains_the_opponent_planes_about_128():
+    from privnav.hashes.histogram import frame_gains, opponent_gain_tables
+
+    tables = opponent_gain_tables(np.array([2.0, 0.5], np.float32))
+    assert tables[:, 128].tolist() == [128, 128]
+    assert tables[0, [100, 140]].tolist() == [72, 152] and tables[1, [100, 140]].tolist() == [
+        114,
+        134,
+    ]
+    assert np.all(np.diff(tables.astype(int), axis=1) >= 0)  # non-decreasing: commutes with min/max
+    assert frame_gains(np.full((1, 4, 4), 64, np.uint8)).tolist() == [2.0]
+
+
+def test_a_colour_hash_refuses_grey_frames_and_bad_values():
+    with pytest.raises(ValueError, match=r"colour=1 reads RGB frames.*got shape \(1, 36, 48\)"):
+        make_hash("hline:colour=1").encode(np.zeros((36, 48), np.uint8))
+    with pytest.raises(ValueError, match=r"colour must be 0 \(grey\) or 1.*got colour=2"):
+        make_hash("hline:colour=2")
+    with pytest.raises(
+        ValueError, match=r"RawImage: colour must be 0 \(grey\) or 1 \(RGB\); got 2"
+    ):
+        make_hash("none:colour=2")
+    h = make_hash("hvline:bin=8,colour=1")
+    assert h.spec == "hvline:bin=8,regions=1,colour=1,segment=16" and make_hash(h.spec) == h
+    assert "colour" not in make_hash("hvline:bin=8").spec  # the grey default stays unsaid
+
+
+def test_the_colour_raw_image_is_each_rgb_channel_resized():
+    rng = np.random.default_rng(0)
+    frames = rng.integers(0, 256, (2, 48, 64, 3)).astype(np.uint8)
+    raw, grey = make_hash("none:height=24,width=32,colour=1"), make_hash("none:height=24,width=32")
+    out = raw.encode_batch(frames)
+    assert out.shape == (2, 3, 24, 32) == (2, *raw.output_shape(48, 64))
+    for c in range(3):
+        assert np.array_equal(
+            out[:, c], grey.encode_batch(np.ascontiguousarray(frames[..., c]))[:, 0]
+        )
+    assert np.array_equal(raw.encode(frames[1]), out[1])

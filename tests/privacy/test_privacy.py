@@ -55,6 +55,36 @@ def test_dataset_is_split_by_room_and_says_it_holds_raw_frames(dataset: Path):
     assert metadata["screen_pictures"] == list(SCREEN_PICTURES)
 
 
+def test_a_colour_dataset_keeps_rgb_frames_whose_luma_is_the_grey_and_feeds_colour_hashes(
+    tmp_path: Path, dataset: Path
+):
+    from privnav.hashes import make_hash, rgb_to_grey
+    from privnav.privacy.retrieval import reidentify
+
+    out = generate_dataset(
+        tmp_path / "colour",
+        DatasetConfig(rooms=(2, 1, 2), frames_per_room=6, seed=3, colour=True),
+        progress=False,
+    )
+    metadata = json.loads((out / "metadata.json").read_text())
+    assert "frames_rgb" in metadata["columns"]
+    data = load_dataset(out)
+    spec = "hvline:segment=4,bin=8,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1"
+    for split in data.values():
+        assert split.frames_rgb.shape == (*split.frames.shape, 3)
+        assert np.array_equal(rgb_to_grey(split.frames_rgb), split.frames)
+        assert np.array_equal(rgb_to_grey(split.hidden_rgb), split.hidden)
+        assert split.camera(spec) is split.frames_rgb and split.camera("hline") is split.frames
+        assert split.camera(spec, hidden=True) is split.hidden_rgb
+    x = {k: featurise(spec, data[k].camera(spec)) for k in ("train", "test")}
+    assert x["test"].shape[1:] == make_hash(spec).output_shape(120, 160)
+    assert 0.0 <= reidentify(x["test"], x["train"], data["test"])["room_top1"]["estimate"] <= 1.0
+    grey = load_dataset(dataset)["test"]  # a grey-only dataset cannot feed a colour hash
+    assert grey.frames_rgb is None
+    with pytest.raises(ValueError, match=r"reads colour \(colour=1\).*privacy dataset --colour"):
+        grey.camera(spec)
+
+
 def _mean_baseline(y: dict[str, np.ndarray]) -> tuple[float, float]:
     mean_image = np.rint(y["train"].mean(axis=0)).astype(np.uint8)
     return image_scores(np.repeat(mean_image[None], len(y["test"]), 0), y["test"])

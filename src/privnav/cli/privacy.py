@@ -17,6 +17,7 @@ def cmd_privacy_dataset(args: argparse.Namespace) -> None:
         width_px=args.width,
         camera_height_m=args.camera_height,
         camera_tilt_deg=args.camera_tilt,
+        colour=args.colour,
     )
     out = generate_dataset(args.out, config, progress=not args.no_progress)
     print(f"wrote {out}/{{train,val,test}}.npz and metadata.json (raw frames: for attacks only)")
@@ -98,6 +99,11 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         type=float,
         default=dataset["camera_tilt_deg"],
         help="downward pitch in degrees (default: %(default)s)",
+    )
+    p.add_argument(
+        "--colour",
+        action="store_true",
+        help="also keep the RGB frames, to attack colour hashes (colour=1); 4x the size",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_privacy_dataset)

@@ -216,7 +216,8 @@ class HashPilot:
                 f"HashPilot: the policy was trained on {self.frame_shape[0]}x{self.frame_shape[1]} "
                 f"frames; got {np.shape(image_array)}"
             )
-        hashed = self.hash.encode(to_grey(np.asarray(image_array), "HashPilot"))
+        frame = np.asarray(image_array)
+        hashed = self.hash.encode(frame if self.hash.reads_colour else to_grey(frame, "HashPilot"))
         inputs: dict[str, Any] = {"observation": self._history.push(hashed)[None]}
         commands = self.metadata.get("commands")
         if commands is not None:

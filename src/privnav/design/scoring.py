@@ -27,7 +27,7 @@ def privacy_scores(spec: str, data: dict[str, Any], epochs: int, seed: int) -> d
     from privnav.privacy.retrieval import reidentify
 
     train, val = data["train"], data["val"]
-    x = {"train": featurise(spec, train.frames), "val": featurise(spec, val.frames)}
+    x = {"train": featurise(spec, train.camera(spec)), "val": featurise(spec, val.camera(spec))}
     y = {"train": targets(train.frames), "val": targets(val.frames)}
     mean_image = np.rint(y["train"].astype(np.float64).mean(axis=0)).astype(np.uint8)
     _, mean_psnr = image_scores(np.repeat(mean_image[None], len(y["val"]), 0), y["val"])
@@ -51,7 +51,10 @@ def privacy_scores(spec: str, data: dict[str, Any], epochs: int, seed: int) -> d
             AttackConfig(detector_epochs=epochs),
         )
         pairs = np.flatnonzero(val.person)
-        with_person, without = detect(x["val"][pairs]), detect(featurise(spec, val.hidden[pairs]))
+        with_person, without = (
+            detect(x["val"][pairs]),
+            detect(featurise(spec, val.camera(spec, hidden=True)[pairs])),
+        )
         out["person_auc"] = round(paired_auc(with_person, without), 4)
     except AttackDidNotTrain as error:
         out["person_auc"], out["person_failed"] = 0.5, str(error)

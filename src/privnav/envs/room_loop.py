@@ -112,7 +112,7 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
     def _observe(self, first: bool = False) -> NDArray[np.uint8]:
         """The camera's output: the hash of this frame (with ``frame_stack`` > 1, behind the
         last hashes; ``first``: of a new episode, which fills the history)."""
-        hashed = self.hash.encode(rgb_to_grey(self.sim.render_camera()))
+        hashed = self.hash.encode(self.sim.render_camera())  # a grey hash takes its luma
         return self._history.start(hashed) if first else self._history.push(hashed)
 
     def debug_camera_frame(self) -> NDArray[np.uint8]:

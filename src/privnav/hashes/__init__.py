@@ -18,7 +18,16 @@ from collections.abc import Mapping
 from typing import Any
 
 from privnav.config import from_mapping
-from privnav.hashes.base import ImageHash, RawImage, rgb_to_grey, to_grey, to_grey_batch
+from privnav.hashes.base import (
+    COLOUR_PLANES,
+    ImageHash,
+    RawImage,
+    colour_planes,
+    rgb_to_grey,
+    to_grey,
+    to_grey_batch,
+    to_rgb_batch,
+)
 from privnav.hashes.challenge import ChallengeCirclesHash
 from privnav.hashes.histogram import HistogramHash, grid_slices, region_slices
 from privnav.hashes.history import HashHistory
@@ -27,6 +36,7 @@ from privnav.hashes.symmetry import mirror_identical_fraction
 from privnav.hashes.tiled import HLineHash, HVLineHash, PatchHash, TiledHash, VLineHash
 
 __all__ = [
+    "COLOUR_PLANES",
     "HASHES",
     "THESIS_HASHES",
     "ChallengeCirclesHash",
@@ -41,6 +51,7 @@ __all__ = [
     "RawImage",
     "TiledHash",
     "VLineHash",
+    "colour_planes",
     "grid_slices",
     "make_hash",
     "mirror_identical_fraction",
@@ -48,6 +59,7 @@ __all__ = [
     "rgb_to_grey",
     "to_grey",
     "to_grey_batch",
+    "to_rgb_batch",
 ]
 
 HASHES: dict[str, type[ImageHash]] = {

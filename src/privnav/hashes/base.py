@@ -71,6 +71,43 @@ def to_grey(image: Any, component: str = "ImageHash") -> NDArray[np.uint8]:
     )
 
 
+COLOUR_PLANES = ("luma", "red-green", "blue-yellow")
+"""What a colour camera (``colour=1``) measures, in channel order: the ITU-R 601 luma and two
+opponent-colour differences, each centred on 128 (:func:`colour_planes`)."""
+
+
+def colour_planes(rgb: NDArray[np.uint8]) -> NDArray[np.uint8]:
+    """Split uint8 RGB ``(B, H, W, 3)`` into the colour camera's planes ``(B, 3, H, W)``.
+
+    Luma (:func:`rgb_to_grey`), red-green ``(R - G + 256) // 2`` and blue-yellow
+    ``(2B - R - G + 512) // 4``: integer differences an analogue front end forms as a retina
+    does, exact in uint8 (each lies in 0..255, grey is 128 in both). A tape as bright as the
+    floor in luma but of another hue differs in one of them (green on orange in red-green, blue
+    on pink in blue-yellow).
+
+    >>> colour_planes(np.array([[[[255, 0, 0], [128, 128, 128]]]], np.uint8))[0, :, 0].tolist()
+    [[76, 128], [255, 128], [64, 128]]
+    """
+    rgb = rgb.astype(np.int16)
+    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+    planes = np.empty((rgb.shape[0], 3, *rgb.shape[1:3]), np.uint8)
+    planes[:, 0] = rgb_to_grey(rgb.astype(np.uint8))
+    planes[:, 1] = (r - g + 256) >> 1
+    planes[:, 2] = (2 * b - r - g + 512) >> 2
+    return planes
+
+
+def to_rgb_batch(images: Any, component: str = "ImageHash") -> NDArray[np.uint8]:
+    """Check a uint8 RGB batch ``(B, H, W, 3)``: what a hash with ``colour=1`` reads."""
+    images = _check_uint8(component, images)
+    if images.ndim == 4 and images.shape[3] == 3:
+        return images
+    raise ValueError(
+        f"{component}: colour=1 reads RGB frames, a batch of shape (B, H, W, 3); got "
+        f"{_describe(images)} (a grey frame has no colour to measure)"
+    )
+
+
 def to_grey_batch(images: Any, component: str = "ImageHash") -> NDArray[np.uint8]:
     """Return a uint8 grey batch ``(B, H, W)`` from ``(B, H, W)``, ``(B, H, W, 1)`` or ``(B, H, W, 3)``."""
     images = _check_uint8(component, images)
@@ -123,9 +160,24 @@ class ImageHash(ABC):
     def encode_batch(self, greys: NDArray[np.uint8]) -> NDArray[np.uint8]:
         """Encode a batch ``(B, H, W)`` (or RGB) to uint8 ``(B, C, H', W')``."""
 
-    def encode(self, grey: NDArray[np.uint8]) -> NDArray[np.uint8]:
-        """Encode one frame to the uint8 channel-first CNN observation ``(C, H', W')``."""
-        return self.encode_batch(to_grey(grey, type(self).__name__)[None])[0]
+    @property
+    def reads_colour(self) -> bool:
+        """True when the hash measures the camera's RGB frame (``colour=1``), not its grey."""
+        return bool(getattr(self, "colour", 0))
+
+    def camera_batch(self, images: Any) -> NDArray[np.uint8]:
+        """What this hash reads from a batch of camera frames: RGB ``(B, H, W, 3)`` for a colour
+        hash, else grey ``(B, H, W)`` (RGB converted with ITU-R 601)."""
+        if self.reads_colour:
+            return to_rgb_batch(images, type(self).__name__)
+        return to_grey_batch(images, type(self).__name__)
+
+    def encode(self, image: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        """Encode one frame (grey ``(H, W)`` or RGB ``(H, W, 3)``; a colour hash needs RGB) to
+        the uint8 channel-first CNN observation ``(C, H', W')``."""
+        if self.reads_colour:
+            return self.encode_batch(np.asarray(image)[None])[0]
+        return self.encode_batch(to_grey(image, type(self).__name__)[None])[0]
 
     def observation_space(self, height: int, width: int) -> spaces.Box:
         """The Gymnasium ``Box`` of :meth:`encode` for frames of ``height × width`` pixels."""
@@ -159,6 +211,8 @@ class RawImage(ImageHash):
     Args:
         height: output height in pixels; 0 keeps the frame's height.
         width: output width in pixels; 0 keeps the frame's width.
+        colour: 1 keeps the RGB frame (output ``(3, height, width)``, channels R, G, B), the
+            reference for the colour hashes; 0 (the default) the grey frame.
 
     >>> frame = np.kron([[10, 20], [30, 40]], np.ones((2, 2))).astype(np.uint8)
     >>> RawImage(height=2, width=2).encode(frame).tolist()
@@ -168,6 +222,7 @@ class RawImage(ImageHash):
     name: ClassVar[str] = "none"
     height: int = 0
     width: int = 0
+    colour: int = dataclasses.field(default=0, metadata={"spec_omit_default": True})
     _matrices: dict[tuple[int, int], tuple[NDArray[np.float32], NDArray[np.float32]]] = (
         dataclasses.field(default_factory=dict, init=False, repr=False, compare=False)
     )
@@ -179,18 +234,28 @@ class RawImage(ImageHash):
                 raise ValueError(
                     f"RawImage: {key} must be an int >= 0 (0 = unchanged); got {value!r}"
                 )
+        if self.colour not in (0, 1):
+            raise ValueError(f"RawImage: colour must be 0 (grey) or 1 (RGB); got {self.colour!r}")
 
     @property
     def is_private(self) -> bool:
         return False
 
     def output_shape(self, height: int, width: int) -> tuple[int, int, int]:
-        return (1, self.height or height, self.width or width)
+        return (3 if self.colour else 1, self.height or height, self.width or width)
 
     def encode_batch(self, greys: NDArray[np.uint8]) -> NDArray[np.uint8]:
-        greys = to_grey_batch(greys, "RawImage")
+        frames = self.camera_batch(greys)
+        if self.colour:  # each of R, G, B as a grey frame of its own
+            batch, height, width, _ = frames.shape
+            planes = np.moveaxis(frames, 3, 1).reshape(batch * 3, height, width)
+            return self._resize(planes).reshape(batch, 3, *self.output_shape(height, width)[1:])
+        return self._resize(frames)
+
+    def _resize(self, greys: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        """Area-resize a grey batch ``(B, H, W)`` to ``(B, 1, height, width)``."""
         _, height, width = greys.shape
-        _, out_h, out_w = self.output_shape(height, width)
+        out_h, out_w = self.height or height, self.width or width
         if (out_h, out_w) == (height, width):
             return greys[:, None].copy()
         if (height, width) not in self._matrices:

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from privnav.hashes.base import ImageHash, to_grey, to_grey_batch
+from privnav.hashes.base import COLOUR_PLANES, ImageHash, colour_planes, to_grey
 
 Extrema = tuple[NDArray[np.uint8], NDArray[np.uint8]]
 """Per-feature minimum and maximum, each ``(B, n_features)`` uint8."""
@@ -19,23 +19,43 @@ AGC_MEDIAN = 128
 """Median intensity the automatic gain control brings every frame to (``agc=1``)."""
 
 
-def gain_tables(greys: NDArray[np.uint8], target: float = AGC_MEDIAN) -> NDArray[np.uint8]:
-    """The automatic gain of each frame of ``(B, H, W)`` as a lookup table ``(B, 256)``: the
-    intensity ``v`` becomes ``min(255, round(v · target / median))``.
+def frame_gains(greys: NDArray[np.uint8], target: float = AGC_MEDIAN) -> NDArray[np.float32]:
+    """The automatic gain of each frame of ``(B, H, W)``: ``target / median`` (``(B,)``).
 
     One gain per frame, metered on the frame's median as a sensor's automatic exposure/gain
     control meters on its luminance histogram. A global change of light (every intensity times
     ``g``) then leaves the hash nearly unchanged; the median, unlike the mean, barely moves when
     a person walks into view or bright surfaces clip (measured on place recognition:
-    ``privnav.waypoints``). Each table is non-decreasing, so it commutes with min and max.
+    ``privnav.waypoints``).
     """
-    levels = np.arange(256, dtype=np.float32)
-    tables = np.empty((len(greys), 256), np.uint8)
+    gains = np.empty(len(greys), np.float32)
     for b, frame in enumerate(greys):  # a 256-level histogram: no float frame
         cumulative = np.cumsum(np.bincount(frame.ravel(), minlength=256))
         median = int(np.searchsorted(cumulative, cumulative[-1] / 2))
-        tables[b] = np.clip(np.rint(levels * (target / max(median, 1))), 0, 255)
-    return tables
+        gains[b] = target / max(median, 1)
+    return gains
+
+
+def gain_tables(greys: NDArray[np.uint8], target: float = AGC_MEDIAN) -> NDArray[np.uint8]:
+    """The automatic gain of each frame of ``(B, H, W)`` (:func:`frame_gains`) as a lookup
+    table ``(B, 256)``: the intensity ``v`` becomes ``min(255, round(v · gain))``.
+
+    Each table is non-decreasing, so it commutes with min and max.
+    """
+    levels = np.arange(256, dtype=np.float32)
+    gains = frame_gains(greys, target)[:, None]
+    return np.clip(np.rint(levels * gains), 0, 255).astype(np.uint8)
+
+
+def opponent_gain_tables(gains: NDArray[np.float32]) -> NDArray[np.uint8]:
+    """Frame gains (:func:`frame_gains` of the luma) applied to an opponent-colour plane, as
+    lookup tables ``(B, 256)``: ``v`` becomes ``clip(round(128 + (v - 128) · gain))``.
+
+    A gain multiplies R, G and B alike, so it multiplies their differences, the planes' distance
+    from 128; each table is non-decreasing, so, as for luma, it commutes with min and max.
+    """
+    levels = np.arange(256, dtype=np.float32) - 128.0
+    return np.clip(np.rint(128.0 + levels * gains[:, None]), 0, 255).astype(np.uint8)
 
 
 def automatic_gain(greys: NDArray[np.uint8], target: float = AGC_MEDIAN) -> NDArray[np.uint8]:
@@ -117,6 +137,11 @@ class HistogramHash(ImageHash):
         band_top_pct, band_bottom_pct: the band of image rows the features (and the grid) cover,
             in percent of the height from the top (``band_top_pct=50``: the lower half, the
             floor ahead of the car); rows outside it reach no counter.
+        colour: 1 reads the RGB frame and measures every feature on three planes, luma and two
+            opponent colours (:func:`~privnav.hashes.base.colour_planes`): three times the
+            channels, plane-major (all luma channels first, then red-green, then blue-yellow),
+            the luma ones equal to the grey hash's. With ``agc`` the luma gain scales the
+            opponent planes' distance from 128 too. 0 (the default): the grey camera.
     """
 
     bin: int = 4
@@ -126,6 +151,7 @@ class HistogramHash(ImageHash):
     grid_cols: int = dataclasses.field(default=0, metadata={"spec_omit_default": True})
     band_top_pct: int = dataclasses.field(default=0, metadata={"spec_omit_default": True})
     band_bottom_pct: int = dataclasses.field(default=100, metadata={"spec_omit_default": True})
+    colour: int = dataclasses.field(default=0, metadata={"spec_omit_default": True})
     _feature_counts: dict[tuple[int, int], list[int]] = dataclasses.field(
         default_factory=dict, init=False, repr=False, compare=False
     )
@@ -146,6 +172,11 @@ class HistogramHash(ImageHash):
             )
         if self.agc not in (0, 1):
             raise ValueError(f"{component}: agc must be 0 (off) or 1 (on); got agc={self.agc}")
+        if self.colour not in (0, 1):
+            raise ValueError(
+                f"{component}: colour must be 0 (grey) or 1 (luma and two opponent colours); "
+                f"got colour={self.colour}"
+            )
         if self.regions not in REGION_CHOICES:
             raise ValueError(
                 f"{component}: regions must be one of {REGION_CHOICES}; got regions={self.regions}"
@@ -186,6 +217,11 @@ class HistogramHash(ImageHash):
         return grid_slices(height, width, *self.grid, self.band_top_pct, self.band_bottom_pct)
 
     @property
+    def n_planes(self) -> int:
+        """Planes each feature is measured on: 3 with ``colour=1`` (:data:`COLOUR_PLANES`), else 1."""
+        return len(COLOUR_PLANES) if self.colour else 1
+
+    @property
     def levels(self) -> int:
         """Histogram side ``L = 256 // bin``."""
         return 256 // self.bin
@@ -199,7 +235,7 @@ class HistogramHash(ImageHash):
         """
         key = (height, width)
         if key not in self._feature_counts:
-            self._feature_counts[key] = self._count_features(height, width)
+            self._feature_counts[key] = self._count_features(height, width) * self.n_planes
         return list(self._feature_counts[key])
 
     @abstractmethod
@@ -219,20 +255,34 @@ class HistogramHash(ImageHash):
         """Histogram of one frame.
 
         Args:
-            grey: uint8 ``(H, W)``; ``(H, W, 1)`` and RGB ``(H, W, 3)`` are converted to grey.
+            grey: uint8 ``(H, W)``; ``(H, W, 1)`` and RGB ``(H, W, 3)`` are converted to grey
+                (a colour hash reads RGB ``(H, W, 3)`` only).
 
         Returns:
             int64 ``(C, L, L)``; ``counts[c, i, j]`` is the number of features of channel ``c``
             whose minimum falls in bin ``i`` and maximum in bin ``j`` (so ``i <= j``).
         """
+        if self.colour:
+            return self.counts_batch(np.asarray(grey)[None])[0]
         return self.counts_batch(to_grey(grey, type(self).__name__)[None])[0]
 
     def counts_batch(self, greys: NDArray[np.uint8]) -> NDArray[np.int64]:
-        """Histograms of a batch ``(B, H, W)`` (or ``(B, H, W, 3)``) → int64 ``(B, C, L, L)``."""
-        greys = to_grey_batch(greys, type(self).__name__)
-        batch, height, width = greys.shape
+        """Histograms of a batch ``(B, H, W)`` (or ``(B, H, W, 3)``) → int64 ``(B, C, L, L)``.
+
+        A colour hash's planes go through the same features as frames of a batch ``P`` times
+        as long, so its histogram is the grey machinery's, plane by plane.
+        """
+        frames = self.camera_batch(greys)
+        n_frames, height, width = frames.shape[:3]
         # validates the shape with a clear message before any work
-        channels, levels = len(self.channel_feature_counts(height, width)), self.levels
+        channels = len(self.channel_feature_counts(height, width)) // self.n_planes
+        levels = self.levels
+        if self.colour:  # (B, 3, H, W) -> 3B frames, each frame's planes side by side
+            planes = colour_planes(frames)
+            greys, luma = planes.reshape(-1, height, width), planes[:, 0]
+        else:
+            greys = luma = frames
+        batch = len(greys)
         (mn, mx), channel = self.feature_extrema(np.ascontiguousarray(greys))
         cells = levels * levels
         # every intensity's bin, per frame, as a table: (B, 256) intp. With agc the gain comes
@@ -241,7 +291,12 @@ class HistogramHash(ImageHash):
         # equal). Tables in intp also keep numpy < 2's value-based casting from doing
         # uint8 * levels in uint8, where it wraps (the donkeycar environment runs 1.26).
         shift = self.bin.bit_length() - 1  # bin is a power of two: value // bin == value >> shift
-        if self.agc:
+        if self.agc and self.colour:
+            gains = frame_gains(luma)
+            tables = np.repeat(opponent_gain_tables(gains)[:, None], self.n_planes, axis=1)
+            tables[:, 0] = gain_tables(luma)
+            bins = tables.reshape(batch, 256).astype(np.intp) >> shift
+        elif self.agc:
             bins = gain_tables(greys).astype(np.intp) >> shift
         else:
             bins = np.broadcast_to(np.arange(256, dtype=np.intp) >> shift, (batch, 256))
@@ -256,7 +311,7 @@ class HistogramHash(ImageHash):
         index += channel * cells
         index += (np.arange(batch, dtype=np.intp) * (channels * cells))[:, None]
         counts = np.bincount(index.ravel(), minlength=batch * channels * cells)
-        return counts.reshape(batch, channels, levels, levels)
+        return counts.reshape(n_frames, self.n_planes * channels, levels, levels)
 
     def encode_batch(self, greys: NDArray[np.uint8]) -> NDArray[np.uint8]:
         """uint8 CNN observation ``(B, C, L, L)``: ``round(255 · log(1 + n) / log(1 + N_c))``.
@@ -265,11 +320,11 @@ class HistogramHash(ImageHash):
         largest count a cell can reach), so the scaling is monotonic, maps 0 → 0 and a full cell
         → 255, and never wraps; the log keeps single features visible next to crowded cells.
         """
-        greys = to_grey_batch(greys, type(self).__name__)
-        counts = self.counts_batch(greys)
+        frames = self.camera_batch(greys)
+        counts = self.counts_batch(frames)
         # a cell holds at most N_c features, so the scaling is a table per channel, and it is
         # looked up only where a cell is not empty (1-10 % of them): no float histogram
-        table, stride = self._encode_table(*greys.shape[1:])
+        table, stride = self._encode_table(*frames.shape[1:3])
         channels, cells = counts.shape[1], counts.shape[2] * counts.shape[3]
         flat = counts.reshape(-1)
         full = np.flatnonzero(flat != 0)  # 6x faster than flatnonzero of the int64 counts

@@ -28,6 +28,8 @@ if TYPE_CHECKING:
 SPLITS = ("train", "val", "test")
 COLUMNS = tuple("frames hidden person room pose on_track target word screen heading_error".split())
 """The arrays of every split (described in ``metadata.json``)."""
+COLOUR_COLUMNS = ("frames_rgb", "hidden_rgb")
+"""The RGB frames a dataset made with ``colour`` adds, for the colour camera's hashes."""
 VISIBLE_PIXELS = 30
 """A person counts as "in view" when hiding it changes at least this many pixels."""
 WORD_VISIBLE_PIXELS = 300
@@ -67,6 +69,9 @@ class DatasetConfig:
     """Lens height [m]: 0.16 is the car's; about 1.3 is a robot's chest, where faces are in view."""
     camera_tilt_deg: float = 20.0
     """Downward pitch of the camera [deg] (use ~0 at chest height)."""
+    colour: bool = False
+    """Also keep the RGB frames (``frames_rgb``, ``hidden_rgb``), so that the hashes of a colour
+    camera (``colour=1``) can be attacked too; their grey is ``frames`` exactly."""
 
     def __post_init__(self) -> None:
         if len(self.rooms) != 3 or any(r < 1 for r in self.rooms):
@@ -219,7 +224,8 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
 
     Each ``.npz`` holds the columns listed in ``metadata.json`` (``frames`` uint8 ``(N, H, W)``,
     ``hidden``, ``person``, ``room``, ``pose``, ``on_track``, ``target``, ``word``, ``screen``,
-    ``heading_error``). Each frame's screen picture is drawn at random, from a stream of its own.
+    ``heading_error``; with ``config.colour`` also ``frames_rgb`` and ``hidden_rgb``). Each frame's
+    screen picture is drawn at random, from a stream of its own.
 
     Raises:
         FileExistsError: ``out`` already holds a dataset (datasets are never overwritten).
@@ -244,7 +250,8 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
     total = sum(config.rooms) * config.frames_per_room
     bar = _progress(total, progress)
     for split, n_rooms in zip(SPLITS, config.rooms, strict=True):
-        columns: dict[str, list[Any]] = {key: [] for key in COLUMNS}
+        keys = COLUMNS + (COLOUR_COLUMNS if config.colour else ())
+        columns: dict[str, list[Any]] = {key: [] for key in keys}
         for _ in range(n_rooms):
             room_seed = 1000 * config.seed + room_index
             room_index += 1
@@ -253,8 +260,11 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
             for pose in _poses(sim, rng, config.frames_per_room, config):
                 sim.set_car_pose(pose.x_m, pose.y_m, pose.yaw_rad)
                 sim.show_picture(int(pictures.integers(len(SCREEN_PICTURES))))
-                with_person = rgb_to_grey(sim.render_camera())
-                without = rgb_to_grey(sim.render_camera(hide_person=True))
+                rgb, rgb_without = sim.render_camera(), sim.render_camera(hide_person=True)
+                with_person, without = rgb_to_grey(rgb), rgb_to_grey(rgb_without)
+                if config.colour:
+                    columns["frames_rgb"].append(rgb)
+                    columns["hidden_rgb"].append(rgb_without)
                 seen = sim.visible_pixels("poster_")
                 name, pixels = max(seen.items(), key=lambda item: item[1])
                 word = (
@@ -315,7 +325,15 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
             "screen": "index into screen_pictures of the picture on the screen in view "
             f"(>= {SCREEN_VISIBLE_PIXELS} pixels), or -1",
             "heading_error": "yaw minus the track's heading at the closest point [rad]",
-        },
+        }
+        | (
+            {
+                "frames_rgb": "uint8 (N, H, W, 3) RGB camera frames (frames is their luma)",
+                "hidden_rgb": "hidden in RGB",
+            }
+            if config.colour
+            else {}
+        ),
         "splits": counts,
     }
     (out / "metadata.json").write_text(json.dumps(metadata, indent=2) + "\n")
@@ -342,6 +360,29 @@ class Split:
     word: NDArray[np.int64]
     screen: NDArray[np.int64]
     heading_error: NDArray[np.float64]
+    frames_rgb: NDArray[np.uint8] | None = None
+    """The RGB frames (a dataset made with ``colour``), else None."""
+    hidden_rgb: NDArray[np.uint8] | None = None
+
+    def camera(self, image_hash: Any, hidden: bool = False) -> NDArray[np.uint8]:
+        """The frames ``image_hash`` reads: RGB for a colour hash, else grey (``hidden``: the
+        frames without the person).
+
+        Raises:
+            ValueError: a colour hash and a dataset without RGB frames.
+        """
+        from privnav.hashes import make_hash
+        from privnav.privacy.protocol import PERMUTED_SPEC
+
+        if image_hash == PERMUTED_SPEC or not make_hash(image_hash).reads_colour:
+            return self.hidden if hidden else self.frames
+        rgb = self.hidden_rgb if hidden else self.frames_rgb
+        if rgb is None:
+            raise ValueError(
+                f"{image_hash} reads colour (colour=1), but this attack dataset holds grey "
+                "frames only; make one with `privnav privacy dataset --colour`"
+            )
+        return rgb
 
 
 def load_dataset(
@@ -388,6 +429,8 @@ def load_dataset(
                 word=data["word"],
                 screen=data["screen"],
                 heading_error=data["heading_error"],
+                frames_rgb=data["frames_rgb"] if "frames_rgb" in data else None,
+                hidden_rgb=data["hidden_rgb"] if "hidden_rgb" in data else None,
             )
         if len(splits[split].frames) == 0:
             raise ValueError(f"{path} holds no frames")

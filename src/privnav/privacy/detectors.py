@@ -125,7 +125,7 @@ def people_attack(
         lambda seed: train_classifier(
             x["train"], data["train"].person, x["val"], data["val"].person, seed, config
         ),
-        [x["test"], featurise(spec, test.hidden)],
+        [x["test"], featurise(spec, test.camera(spec, hidden=True))],
     )
     if isinstance(scores, str):
         return {"status": "failed", "reason": scores}

@@ -99,7 +99,7 @@ def attack_input(
     """Every attack on one input (a hash spec or a control); returns its results and the
     strongest inversion's test reconstructions."""
     start = time.time()
-    x = {split: featurise(spec, data[split].frames) for split in ("train", "val", "test")}
+    x = {split: featurise(spec, data[split].camera(spec)) for split in ("train", "val", "test")}
     images, recon = image_attacks(spec, x, y, data["test"].room, seeds, config)
     result: dict[str, Any] = {
         "spec": spec,
