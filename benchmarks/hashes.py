@@ -28,6 +28,9 @@ HASH_SPECS = [
     # grid and band hashes (issue 18): a grid of cells over the lower half, the floor ahead
     "hvline:segment=8,bin=8,grid_rows=2,grid_cols=6,band_top_pct=50",
     "hvline:segment=8,bin=8,grid_rows=2,grid_cols=6,band_top_pct=50,agc=1",
+    # the designed lane hash in grey and on the colour camera (issue 20: RGB frames in)
+    "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40",
+    "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1",
     # the Taras et al. reconstruction-challenge form: 2000 circles, redrawn every frame
     "challenge-circles",
 ]
@@ -80,10 +83,12 @@ def main() -> None:
         f"{'thesis µs':>10s} {'speed-up':>9s}"
     )
     for height, width in SIZES:
-        frames = rng.integers(0, 256, (args.batch, height, width), dtype=np.uint8)
+        greys = rng.integers(0, 256, (args.batch, height, width), dtype=np.uint8)
+        rgb = rng.integers(0, 256, (args.batch, height, width, 3), dtype=np.uint8)
         n_single = 200
         for spec in args.hash or HASH_SPECS:
             h = make_hash(spec)
+            frames = rgb if h.reads_colour else greys  # a colour hash reads the RGB frame
             # histogram hashes: the counts; the challenge form has no histogram: its encoding
             one = getattr(h, "counts", h.encode)
             many = getattr(h, "counts_batch", h.encode_batch)
@@ -94,6 +99,7 @@ def main() -> None:
                 h.name
                 if h.name in ("hline", "vline", "hvline", "patch")
                 and getattr(h, "n_regions", 1) == 1
+                and not h.reads_colour
                 and (getattr(h, "band_top_pct", 0), getattr(h, "band_bottom_pct", 100)) == (0, 100)
                 else None
             )

@@ -42,9 +42,14 @@ def gain_tables(greys: NDArray[np.uint8], target: float = AGC_MEDIAN) -> NDArray
 
     Each table is non-decreasing, so it commutes with min and max.
     """
+    return luma_gain_tables(frame_gains(greys, target))
+
+
+def luma_gain_tables(gains: NDArray[np.float32]) -> NDArray[np.uint8]:
+    """Frame gains (:func:`frame_gains`) as lookup tables ``(B, 256)``: ``v`` becomes
+    ``min(255, round(v · gain))``."""
     levels = np.arange(256, dtype=np.float32)
-    gains = frame_gains(greys, target)[:, None]
-    return np.clip(np.rint(levels * gains), 0, 255).astype(np.uint8)
+    return np.clip(np.rint(levels * gains[:, None]), 0, 255).astype(np.uint8)
 
 
 def opponent_gain_tables(gains: NDArray[np.float32]) -> NDArray[np.uint8]:
@@ -294,7 +299,7 @@ class HistogramHash(ImageHash):
         if self.agc and self.colour:
             gains = frame_gains(luma)
             tables = np.repeat(opponent_gain_tables(gains)[:, None], self.n_planes, axis=1)
-            tables[:, 0] = gain_tables(luma)
+            tables[:, 0] = luma_gain_tables(gains)
             bins = tables.reshape(batch, 256).astype(np.intp) >> shift
         elif self.agc:
             bins = gain_tables(greys).astype(np.intp) >> shift
