@@ -288,7 +288,7 @@ def mirror_check(specs: list[str], n_frames: int = 32, preset: str = "default") 
     debug view of the simulated camera; nothing is written), mirrored left-right, and both
     encoded: 1.0 means the hash is blind to the turn direction on every frame.
     """
-    from privnav.hashes import make_hash, mirror_identical_fraction, rgb_to_grey
+    from privnav.hashes import mirror_identical_fraction
     from privnav.sim import make_scene
     from privnav.sim.world import RoomSim
 
@@ -300,9 +300,5 @@ def mirror_check(specs: list[str], n_frames: int = 32, preset: str = "default") 
             frames.append(sim.render_camera())
     finally:
         sim.close()
-    rgb = np.stack(frames)
-    greys = rgb_to_grey(rgb)
-    return {
-        spec: mirror_identical_fraction(spec, rgb if make_hash(spec).reads_colour else greys)
-        for spec in specs
-    }
+    rgb = np.stack(frames)  # every hash takes the camera's RGB (a grey one its luma)
+    return {spec: mirror_identical_fraction(spec, rgb) for spec in specs}

@@ -88,10 +88,9 @@ def colour_planes(rgb: NDArray[np.uint8]) -> NDArray[np.uint8]:
     >>> colour_planes(np.array([[[[255, 0, 0], [128, 128, 128]]]], np.uint8))[0, :, 0].tolist()
     [[76, 128], [255, 128], [64, 128]]
     """
-    rgb = rgb.astype(np.int16)
-    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
     planes = np.empty((rgb.shape[0], 3, *rgb.shape[1:3]), np.uint8)
-    planes[:, 0] = rgb_to_grey(rgb.astype(np.uint8))
+    planes[:, 0] = rgb_to_grey(rgb)
+    r, g, b = (rgb[..., c].astype(np.int16) for c in range(3))
     planes[:, 1] = (r - g + 256) >> 1
     planes[:, 2] = (2 * b - r - g + 512) >> 2
     return planes

@@ -22,7 +22,8 @@ def mirror_identical_fraction(
 
     Args:
         image_hash: a hash or its spec.
-        greys: uint8 ``(B, H, W)`` frames.
+        greys: uint8 ``(B, H, W)`` frames, or RGB ``(B, H, W, 3)`` (a grey hash takes their
+            luma; a colour hash needs them).
 
     >>> import numpy as np
     >>> frames = np.random.default_rng(0).integers(0, 256, (4, 120, 160), dtype=np.uint8)
