@@ -17,7 +17,12 @@ Prints one row per variant, over its seeds:
   consecutive checkpoints once a seed has reached 0.5, over seeds;
 * std: the policy's std at the end (steering, throttle; env units, mean over seeds); stops: the
   fraction of steps at the 10k checkpoint whose deterministic throttle is 0;
-* KL and clip fraction of the last update, and the run's env steps/s.
+* KL and clip fraction of the last update, and the run's env steps/s;
+* with ``--at STEPS``: seeds whose checkpoint at STEPS meets the thesis criterion, from
+  ``eval_<STEPS>.json`` (``privnav evaluate RUN --checkpoint STEPS``), e.g. a 150k run's
+  checkpoint that holds the final model of a 75k run.
+
+The final models' max |cte| per seed is in the JSON (``max_abs_cte_m``).
 """
 
 from __future__ import annotations
@@ -52,7 +57,7 @@ def worst_drop(rows: list[dict[str, Any]]) -> float:
     return worst
 
 
-def variant_row(name: str, folders: list[Path]) -> dict[str, Any]:
+def variant_row(name: str, folders: list[Path], at: int | None = None) -> dict[str, Any]:
     evals = [read(f / "eval.json") for f in folders]
     diagnoses = [read(f / "ppo_diagnosis.json") for f in folders]
     trainings = [read(f / "training.json") for f in folders]
@@ -66,7 +71,15 @@ def variant_row(name: str, folders: list[Path]) -> dict[str, Any]:
         "seeds": len(folders),
         "success": sum(bool(e and e["success"]) for e in evals),
         "laps": bootstrap_ci(laps, seeds).to_json() if laps else None,
+        "max_abs_cte_m": [round(e["max_abs_cte_m"], 3) if e else None for e in evals],
     }
+    if at is not None:
+        earlier = [read(f / f"eval_{at}.json") for f in folders]
+        row["at_steps"] = at
+        row["success_at"] = sum(bool(e and e["success"]) for e in earlier)
+        row["evaluated_at"] = sum(e is not None for e in earlier)
+        row["max_abs_cte_m_at"] = [round(e["max_abs_cte_m"], 3) if e else None for e in earlier]
+        row["laps_at"] = [e["laps_completed"] if e else None for e in earlier]
     done = [d for d in diagnoses if d]
     if done:
         finals = [d[-1] for d in done]
@@ -88,17 +101,24 @@ def variant_row(name: str, folders: list[Path]) -> dict[str, Any]:
 
 
 def markdown(rows: list[dict[str, Any]]) -> str:
+    at = next((r["at_steps"] for r in rows if "at_steps" in r), None)
     lines = [
-        "| variant | seeds | success | final laps [95 % CI] | det - sampled (max) | worst drop "
-        "| std (steer, throttle) | stops at 10k | KL | clip | steps/s |",
-        "|---|---:|---:|---|---:|---:|---|---:|---:|---:|---:|",
+        "| variant | seeds | "
+        + (f"success at {at:,} | " if at is not None else "")
+        + "success | final laps [95 % CI] | det - sampled (max) | worst drop "
+        "| std (steer, throttle) | stops at 1st checkpoint | KL | clip | steps/s |",
+        "|---|---:|"
+        + ("---:|" if at is not None else "")
+        + "---:|---|---:|---:|---|---:|---:|---:|---:|",
     ]
     for r in rows:
         laps = r["laps"]
         ci = f"{laps['estimate']:.2f} [{laps['low']:.2f}, {laps['high']:.2f}]" if laps else "-"
         std = r.get("std")
         lines.append(
-            f"| {r['variant']} | {r['seeds']} | {r['success']}/{r['seeds']} | {ci} | "
+            f"| {r['variant']} | {r['seeds']} | "
+            + (f"{r['success_at']}/{r['evaluated_at']} | " if at is not None else "")
+            + f"{r['success']}/{r['seeds']} | {ci} | "
             f"{r.get('det_minus_sampled', '-')} | {r.get('worst_drop', '-')} | "
             f"{', '.join(f'{s:.2f}' for s in std) if std else '-'} | "
             f"{r.get('stops_at_first_checkpoint', '-')} | {r.get('approx_kl', '-')} | "
@@ -111,6 +131,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("experiments", nargs="+", type=Path, help="experiment folders")
     parser.add_argument("--out", type=Path, default=None, help="write the table here (.md, .json)")
+    parser.add_argument(
+        "--at",
+        type=int,
+        default=None,
+        metavar="STEPS",
+        help="add the success of each seed's checkpoint at STEPS (its eval_STEPS.json)",
+    )
     args = parser.parse_args()
     groups: dict[str, list[Path]] = defaultdict(list)
     for experiment in args.experiments:
@@ -122,7 +149,7 @@ def main() -> None:
             match = re.fullmatch(r"(.+)-s(\d+)", folder.name)
             if match and (folder / "eval.json").is_file():  # trained and evaluated
                 groups[match.group(1)].append(folder)
-    rows = [variant_row(name, folders) for name, folders in groups.items() if folders]
+    rows = [variant_row(name, folders, args.at) for name, folders in groups.items() if folders]
     table = markdown(rows)
     print(table)
     if args.out:

@@ -5,7 +5,7 @@ from typing import Literal
 
 import pytest
 
-from privnav.config import ConfigError, from_mapping, replace_checked
+from privnav.config import ConfigError, from_mapping, load_yaml, parse_override, replace_checked
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,3 +40,14 @@ def test_replace_checked_merges_nested_overrides_and_names_the_component_once():
     with pytest.raises(ConfigError) as excinfo:
         replace_checked(Outer(), {"inner": {"pair": [-1, 0.0]}})
     assert str(excinfo.value) == "Outer: inner.pair[0] must be >= 0; got -1"
+
+
+def test_numbers_in_exponent_form_are_numbers_in_overrides_and_files(tmp_path):
+    # PyYAML (YAML 1.1) reads 1e-4 as the string '1e-4'; privnav reads it as YAML 1.2 does.
+    assert parse_override("ppo.learning_rate=1e-4") == (["ppo", "learning_rate"], 0.0001)
+    assert parse_override("x=-2.5E3")[1] == -2500.0
+    assert parse_override("x=3")[1] == 3 and isinstance(parse_override("x=3")[1], int)
+    assert parse_override("x=1e4x")[1] == "1e4x"
+    path = tmp_path / "c.yaml"
+    path.write_text("ppo: {learning_rate: 1e-4, n_epochs: 4}\n")
+    assert load_yaml(path) == {"ppo": {"learning_rate": 0.0001, "n_epochs": 4}}

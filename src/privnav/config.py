@@ -10,6 +10,7 @@ This module is a leaf (standard library and PyYAML only), so ``hashes`` and ``si
 from __future__ import annotations
 
 import dataclasses
+import re
 import types
 import typing
 from collections.abc import Iterable, Mapping
@@ -23,6 +24,30 @@ T = TypeVar("T")
 
 class ConfigError(ValueError):
     """A config file or override that does not match its dataclass."""
+
+
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader with YAML 1.2's floats: ``1e-4`` is a number, not the string
+    ``'1e-4'`` (YAML 1.1 wants ``1.0e-4``), so ``--set ppo.learning_rate=1e-4`` means 0.0001."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
+
+
+def read_yaml(text: str) -> Any:
+    """Parse YAML text as every privnav config is parsed (:class:`_Loader`)."""
+    return yaml.load(text, Loader=_Loader)  # a SafeLoader subclass: no arbitrary objects
 
 
 def _name(annotation: Any) -> str:
@@ -193,7 +218,7 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
     if not path.is_file():
         raise ConfigError(f"config file not found: {path}")
     with path.open() as handle:
-        data = yaml.safe_load(handle) or {}
+        data = read_yaml(handle.read()) or {}
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: the top level must be a mapping; got {type(data).__name__}")
     return data
@@ -204,7 +229,7 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     key, sep, value = text.partition("=")
     if not sep or not key:
         raise ConfigError(f"override must look like key=value or section.key=value; got {text!r}")
-    return key.split("."), yaml.safe_load(value)
+    return key.split("."), read_yaml(value)
 
 
 def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any]:

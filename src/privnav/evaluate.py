@@ -328,36 +328,59 @@ def evaluate_returns(run_dir: Path, model: Any, config: Any, n_episodes: int) ->
 
 
 def evaluate_run(
-    run_dir: str | Path, n_starts: int = N_STARTS, max_steps: int = MAX_STEPS
+    run_dir: str | Path,
+    n_starts: int = N_STARTS,
+    max_steps: int = MAX_STEPS,
+    checkpoint: int | None = None,
 ) -> Evaluation:
     """Evaluate a trained run; writes ``eval.json`` and ``validation.png`` into its folder.
 
-    The sensor and the room are rebuilt from the run's ``config.yaml``.
+    The sensor and the room are rebuilt from the run's ``config.yaml``. With ``checkpoint``
+    (env steps) the checkpoint ``checkpoints/model_<steps>_steps.zip`` is evaluated instead of the
+    run's result model, into ``eval_<steps>.json``, ``eval_trajectories_<steps>.npz`` and
+    ``validation_<steps>.png`` (``eval.json`` stays the result model's).
     """
     from privnav.plots import map_figure
-    from privnav.runs import load_model, load_run_config
+    from privnav.runs import checkpoint_path, load_model, load_run_config
     from privnav.sim import map_geometry
 
     run_dir = Path(run_dir)
     config = load_run_config(run_dir)
-    model = load_model(run_dir)
+    suffix = ""
+    if checkpoint is None:
+        model = load_model(run_dir)
+    else:
+        path = checkpoint_path(run_dir, checkpoint)
+        if not path.is_file():
+            saved = sorted(p.name for p in (run_dir / "checkpoints").glob("model_*_steps.zip"))
+            raise FileNotFoundError(
+                f"evaluate_run: checkpoint={checkpoint} has no {path}; the run holds "
+                f"{', '.join(saved) or 'no checkpoints'}"
+            )
+        model = load_model(run_dir, path)
+        suffix = f"_{checkpoint}"
     if not config.is_room_loop:
         return evaluate_returns(run_dir, model, config, n_starts)  # type: ignore[return-value]
     evaluation = evaluate_policy(
         model_policy(model), config.hash, config.env, n_starts=n_starts, max_steps=max_steps
     )
     report = {"run": run_dir.name, "hash": config.hash, **evaluation.to_json()}
-    (run_dir / "eval.json").write_text(json.dumps(report, indent=2) + "\n")
+    if checkpoint is not None:
+        report["checkpoint_steps"] = checkpoint
+    (run_dir / f"eval{suffix}.json").write_text(json.dumps(report, indent=2) + "\n")
     trajectories = {f"start_{i}": t for i, t in enumerate(evaluation.trajectories)}
-    np.savez_compressed(run_dir / "eval_trajectories.npz", allow_pickle=False, **trajectories)
+    np.savez_compressed(
+        run_dir / f"eval_trajectories{suffix}.npz", allow_pickle=False, **trajectories
+    )
     fig = map_figure(
         map_geometry(config.env.scene_config()),
         evaluation.trajectories,
         labels=[f"start {r.start:.3f}: {r.end}, cov {r.coverage:.2f}" for r in evaluation.starts],
-        title=f"{run_dir.name}: validation ({'success' if evaluation.success else 'failure'}, "
+        title=f"{run_dir.name}{suffix.replace('_', ' at ')}: validation "
+        f"({'success' if evaluation.success else 'failure'}, "
         f"{evaluation.laps_completed}/{len(evaluation.starts)} laps)",
     )
-    fig.savefig(run_dir / "validation.png", dpi=110)
+    fig.savefig(run_dir / f"validation{suffix}.png", dpi=110)
     logger.info(
         "%s: %d/%d laps, success %s",
         run_dir,

@@ -91,6 +91,14 @@ def test_train_then_evaluate_writes_the_run_files_and_eval_schema(tmp_path: Path
     assert (run / "validation.png").stat().st_size > 10_000
     assert not evaluation.success  # 128 steps of PPO do not drive a lap
 
+    before = (run / "eval.json").read_text()
+    evaluate_run(run, n_starts=1, max_steps=20, checkpoint=64)
+    at_64 = json.loads((run / "eval_64.json").read_text())
+    assert at_64["checkpoint_steps"] == 64 and at_64["n_starts"] == 1
+    assert (run / "validation_64.png").is_file() and (run / "eval.json").read_text() == before
+    with pytest.raises(FileNotFoundError, match=r"checkpoint=100 .*model_64_steps.zip"):
+        evaluate_run(run, n_starts=1, checkpoint=100)
+
 
 def test_the_run_config_is_the_one_source_of_hash_and_env(tmp_path: Path):
     from privnav.runs import load_model

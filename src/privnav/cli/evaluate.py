@@ -28,7 +28,13 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
         )
         return
 
-    evaluation = evaluate_run(args.run, n_starts=args.starts, max_steps=args.max_steps)
+    if args.checkpoint is not None and (args.suite or args.waypoints):
+        raise SystemExit(
+            "privnav evaluate: --checkpoint drives the laps only, not --suite or --waypoints"
+        )
+    evaluation = evaluate_run(
+        args.run, n_starts=args.starts, max_steps=args.max_steps, checkpoint=args.checkpoint
+    )
     if isinstance(evaluation, dict):  # another env than privnav's room: episode returns
         print(
             f"mean return {evaluation['mean_return']:.1f} over {evaluation['n_episodes']} episodes"
@@ -61,7 +67,8 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     print(
         f"{verdict}: {evaluation.laps_completed}/{len(evaluation.starts)} laps, mean coverage {evaluation.mean_coverage:.2f}"
     )
-    print(f"wrote {args.run}/eval.json and {args.run}/validation.png")
+    suffix = "" if args.checkpoint is None else f"_{args.checkpoint}"
+    print(f"wrote {args.run}/eval{suffix}.json and {args.run}/validation{suffix}.png")
 
 
 def cmd_report(args: argparse.Namespace) -> None:
@@ -117,6 +124,14 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         choices=list(SUITES),
         help="run an evaluation suite instead (held-out rooms, plain, mirrored, light, people): "
         "suite_<name>.json and .png",
+    )
+    p.add_argument(
+        "--checkpoint",
+        type=int,
+        default=None,
+        metavar="STEPS",
+        help="drive the checkpoint checkpoints/model_STEPS_steps.zip instead of the run's model: "
+        "eval_STEPS.json and validation_STEPS.png (eval.json is left as it is)",
     )
     p.add_argument(
         "--waypoints",
