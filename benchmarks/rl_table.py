@@ -16,7 +16,8 @@ Prints one row per variant, over its seeds:
 * worst drop: the largest fall of deterministic laps (as a fraction of the starts) between
   consecutive checkpoints once a seed has reached 0.5, over seeds;
 * std: the policy's std at the end (steering, throttle; env units, mean over seeds); stops: the
-  fraction of steps at the 10k checkpoint whose deterministic throttle is 0;
+  fraction of steps at the first checkpoint (10k in the ablation) whose deterministic throttle
+  is 0;
 * KL and clip fraction of the last update, and the run's env steps/s;
 * with ``--at STEPS``: seeds whose checkpoint at STEPS meets the thesis criterion, from
   ``eval_<STEPS>.json`` (``privnav evaluate RUN --checkpoint STEPS``), e.g. a 150k run's
