@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import glob
 import json
-import re
 from pathlib import Path
 from typing import Any
 
@@ -118,15 +117,12 @@ def main() -> None:
         "--no-sampled", action="store_true", help="drive only the deterministic policy"
     )
     args = parser.parse_args()
-    from privnav.runs import load_model, load_run_config
+    from privnav.runs import checkpoints, load_model, load_run_config
 
     torch.set_num_threads(1)
     config = load_run_config(args.run)
     scalars = tensorboard_scalars(args.run)
-    models = sorted(
-        (int(re.findall(r"\d+", p.name)[0]), p)
-        for p in (args.run / "checkpoints").glob("model_*_steps.zip")
-    )
+    models = checkpoints(args.run)
     if (args.run / "model.zip").is_file():
         models.append(
             (

@@ -292,9 +292,11 @@ def expert_policy(env_config: RoomLoopConfig, **kwargs: Any) -> Policy:
     return ExpertPolicy(env_config, **kwargs)
 
 
-def evaluate_returns(run_dir: Path, model: Any, config: Any, n_episodes: int) -> dict[str, Any]:
+def evaluate_returns(
+    run_dir: Path, model: Any, config: Any, n_episodes: int, name: str = "eval.json"
+) -> dict[str, Any]:
     """A third-party env (laps are a RoomLoop notion): mean episode return of the deterministic
-    policy over ``n_episodes`` seeded episodes; writes ``eval.json``."""
+    policy over ``n_episodes`` seeded episodes; writes ``name`` (``eval.json``)."""
     from privnav.run_env import make_env
 
     env = make_env(config)
@@ -322,7 +324,7 @@ def evaluate_returns(run_dir: Path, model: Any, config: Any, n_episodes: int) ->
         "returns": returns,
         "lengths": lengths,
     }
-    (run_dir / "eval.json").write_text(json.dumps(report, indent=2) + "\n")
+    (run_dir / name).write_text(json.dumps(report, indent=2) + "\n")
     logger.info("%s: mean return %.1f over %d episodes", run_dir, report["mean_return"], n_episodes)
     return report
 
@@ -338,29 +340,31 @@ def evaluate_run(
     The sensor and the room are rebuilt from the run's ``config.yaml``. With ``checkpoint``
     (env steps) the checkpoint ``checkpoints/model_<steps>_steps.zip`` is evaluated instead of the
     run's result model, into ``eval_<steps>.json``, ``eval_trajectories_<steps>.npz`` and
-    ``validation_<steps>.png`` (``eval.json`` stays the result model's).
+    ``validation_<steps>.png`` (``eval.json`` stays the result model's; a third-party env's
+    returns go to ``eval_<steps>.json`` likewise).
     """
     from privnav.plots import map_figure
-    from privnav.runs import checkpoint_path, load_model, load_run_config
+    from privnav.runs import checkpoint_path, checkpoints, load_model, load_run_config
     from privnav.sim import map_geometry
 
     run_dir = Path(run_dir)
     config = load_run_config(run_dir)
-    suffix = ""
+    suffix, title = "", run_dir.name
     if checkpoint is None:
         model = load_model(run_dir)
     else:
         path = checkpoint_path(run_dir, checkpoint)
         if not path.is_file():
-            saved = sorted(p.name for p in (run_dir / "checkpoints").glob("model_*_steps.zip"))
+            saved = ", ".join(p.name for _, p in checkpoints(run_dir)) or "no checkpoints"
             raise FileNotFoundError(
-                f"evaluate_run: checkpoint={checkpoint} has no {path}; the run holds "
-                f"{', '.join(saved) or 'no checkpoints'}"
+                f"evaluate_run: checkpoint={checkpoint} has no {path}; the run holds {saved}"
             )
         model = load_model(run_dir, path)
-        suffix = f"_{checkpoint}"
+        suffix, title = f"_{checkpoint}", f"{run_dir.name} at {checkpoint:,} steps"
     if not config.is_room_loop:
-        return evaluate_returns(run_dir, model, config, n_starts)  # type: ignore[return-value]
+        return evaluate_returns(  # type: ignore[return-value]
+            run_dir, model, config, n_starts, name=f"eval{suffix}.json"
+        )
     evaluation = evaluate_policy(
         model_policy(model), config.hash, config.env, n_starts=n_starts, max_steps=max_steps
     )
@@ -376,7 +380,7 @@ def evaluate_run(
         map_geometry(config.env.scene_config()),
         evaluation.trajectories,
         labels=[f"start {r.start:.3f}: {r.end}, cov {r.coverage:.2f}" for r in evaluation.starts],
-        title=f"{run_dir.name}{suffix.replace('_', ' at ')}: validation "
+        title=f"{title}: validation "
         f"({'success' if evaluation.success else 'failure'}, "
         f"{evaluation.laps_completed}/{len(evaluation.starts)} laps)",
     )

@@ -176,16 +176,23 @@ def save_replay_buffer(model: Any, run_dir: Path, step: int) -> None:
             old.unlink()
 
 
-def latest_checkpoint(run_dir: str | Path) -> tuple[Path, int] | None:
-    """The newest complete checkpoint ``checkpoints/model_<steps>_steps.zip`` and its step."""
+def checkpoints(run_dir: str | Path) -> list[tuple[int, Path]]:
+    """Every complete checkpoint ``checkpoints/model_<steps>_steps.zip`` as (steps, path), oldest
+    first."""
     found = []
     for path in (Path(run_dir) / "checkpoints").glob("model_*_steps.zip"):
         match = re.fullmatch(r"model_(\d+)_steps\.zip", path.name)
         if match:
             found.append((int(match.group(1)), path))
+    return sorted(found)
+
+
+def latest_checkpoint(run_dir: str | Path) -> tuple[Path, int] | None:
+    """The newest complete checkpoint ``checkpoints/model_<steps>_steps.zip`` and its step."""
+    found = checkpoints(run_dir)
     if not found:
         return None
-    step, path = max(found)
+    step, path = found[-1]
     return path, step
 
 
