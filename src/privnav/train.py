@@ -164,7 +164,11 @@ def _new_model(config: TrainConfig, venv: Any, run_dir: Path) -> Any:
         target_kl=ppo.target_kl,
         use_sde=ppo.use_sde,
         sde_sample_freq=ppo.sde_sample_freq,
-        policy_kwargs={**policy_kwargs_for(config), "log_std_init": ppo.log_std_init},
+        policy_kwargs={
+            **policy_kwargs_for(config),
+            "log_std_init": ppo.log_std_init,
+            "share_features_extractor": ppo.share_features,
+        },
         tensorboard_log=str(run_dir / "tb"),
         seed=config.seed,
         device="cpu",
@@ -218,8 +222,8 @@ def check_init_from(config: TrainConfig) -> Path:
 
     Raises:
         FileNotFoundError: ``init_from`` is not a run folder.
-        ValueError: its observation, feature extractor or action parameterisation differs from
-            this run's.
+        ValueError: its observation, feature extractor, action parameterisation or feature
+            sharing differs from this run's.
     """
     source = Path(str(config.init_from))
     if not holds_run(source):
@@ -237,6 +241,12 @@ def check_init_from(config: TrainConfig) -> Path:
         raise ValueError(
             f"TrainConfig: init_from={str(source)!r} has ppo.action={other.ppo.action!r}; this "
             f"run has {config.ppo.action!r} (the same weights would mean other actions)"
+        )
+    if other.ppo.share_features != config.ppo.share_features:
+        raise ValueError(
+            f"TrainConfig: init_from={str(source)!r} has ppo.share_features="
+            f"{other.ppo.share_features!r}; this run has {config.ppo.share_features!r} (its "
+            "weights hold a different set of feature extractors)"
         )
     return source
 

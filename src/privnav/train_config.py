@@ -63,6 +63,10 @@ class PPOConfig:
     """Scale rewards by a running estimate of the discounted return's std (SB3's
     ``VecNormalize(norm_obs=False)``; image observations are already scaled to [0, 1]). The
     statistics restart on resume."""
+    share_features: bool = True
+    """One CNN for the policy and the value head (SB3's ``share_features_extractor``, the
+    thesis); False: the value head has a CNN of its own, so the value loss (which grows with the
+    returns) no longer moves the features the policy steers from. Twice the convolutions."""
     value_warmup_steps: int = 0
     """With ``init_from``: env steps driven by the loaded policy, whose returns fit the value head
     alone (the policy frozen) before PPO updates anything; counted in ``total_steps``. A DAgger

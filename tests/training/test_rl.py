@@ -68,12 +68,16 @@ def test_the_levers_reach_sb3(tmp_path: Path):
                     "use_sde": True,
                     "schedule": "linear",
                     "normalize_reward": True,
+                    "share_features": False,
                 }
             ),
             tmp_path / "run",
         )
     )
     assert model.use_sde
+    policy = model.policy  # the value head's CNN is its own, and so after save and load
+    assert not policy.share_features_extractor
+    assert policy.vf_features_extractor is not policy.pi_features_extractor
     assert model.lr_schedule(0.5) == pytest.approx(1.5e-4)  # 3e-4 falling linearly to 0
     assert model.clip_range(0.25) == pytest.approx(0.05)
     assert model.predict(OBS, deterministic=True)[0][1] == pytest.approx(0.5, abs=0.1)
@@ -108,6 +112,12 @@ def test_value_warm_up_fits_the_value_head_and_leaves_the_policy_as_loaded(tmp_p
             tmp_path / "other",
         )
     assert not (tmp_path / "other").exists()
+    with pytest.raises(ValueError, match=r"ppo\.share_features"):
+        train(
+            dataclasses.replace(warm, ppo=dataclasses.replace(warm.ppo, share_features=False)),
+            tmp_path / "separate",
+        )
+    assert not (tmp_path / "separate").exists()
 
 
 def test_sac_trains_saves_resumes_and_keeps_only_hashes_in_its_replay_buffer(
