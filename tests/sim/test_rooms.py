@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import gymnasium as gym
@@ -118,6 +119,31 @@ def test_a_training_distribution_shapes_the_rooms_and_leaves_the_default_ones_al
         load_train_config(None, hash="hline", room_distribution={"ambient": [0.2, 1.0]})
     with pytest.raises(ValueError, match=r"unknown key.*ambiant.*valid keys"):
         load_train_config(None, hash="hline", rooms=4, room_distribution={"ambiant": [0, 1]})
+
+
+def test_any_tape_colour_changes_the_tape_and_nothing_else_in_the_room():
+    import colorsys
+
+    from privnav.sim.rooms import TAPE_EDGE_COLOURS, RoomDistribution
+
+    any_colour = RoomDistribution(tape_colours="any")
+    hues = []
+    for room in range(60):
+        palette, wheel = random_scene(room), random_scene(room, dist=any_colour)
+        rest = {"tape_edge_rgb": [0, 0, 0], "tape_centre_rgb": [0, 0, 0]}
+        assert dataclasses.replace(palette, **rest) == dataclasses.replace(wheel, **rest)
+        assert wheel.tape_edge_rgb != palette.tape_edge_rgb
+        for rgb in (wheel.tape_edge_rgb, wheel.tape_centre_rgb):
+            hue, sat, val = colorsys.rgb_to_hsv(*(np.asarray(rgb) / 255))
+            assert sat <= 0.9 + 0.01 and 0.7 - 0.01 <= val
+            hues.append(hue)
+    # the palettes hold 4 edge colours; the wheel fills every sixth of the hue circle
+    assert len({tuple(random_scene(r).tape_edge_rgb) for r in range(60)}) > len(TAPE_EDGE_COLOURS)
+    assert len(set(np.floor(np.array(hues) * 6).astype(int))) == 6
+    with pytest.raises(ValueError, match=r"tape_colours.*'palette' or 'any'.*'rainbow'"):
+        RoomDistribution(tape_colours="rainbow")
+    with pytest.raises(ValueError, match=r"tape_value.*0 <= low <= high <= 1"):
+        RoomDistribution(tape_value=(0.9, 1.2))
 
 
 def test_every_suite_condition_renders_differently_from_the_training_room():

@@ -10,6 +10,7 @@ gives the same room.
 
 from __future__ import annotations
 
+import colorsys
 import dataclasses
 import math
 from typing import Literal
@@ -29,6 +30,7 @@ MAX_ROOMS_PER_SPLIT = 1_000_000
 TAPE_EDGE_COLOURS = ((245, 245, 245), (235, 225, 120), (90, 150, 235), (120, 210, 120))
 """Edge tape colours a room draws from (white, pale yellow, blue, green), before jitter."""
 TAPE_CENTRE_COLOURS = ((250, 205, 30), (250, 140, 40), (240, 240, 240))
+TapeColours = Literal["palette", "any"]
 
 
 def room_ids(split: Split, n_rooms: int) -> list[int]:
@@ -71,16 +73,39 @@ class RoomDistribution:
     wall_margin_m: float = 0.7
     """Least distance between the centreline and a wall [m]."""
     floor_rgb: tuple[int, int] = (70, 200)
-    """Each floor channel uniform in ``[low, high)``; the tape colours are fixed palettes, so this
-    sets how close in grey the floor comes to the tape."""
+    """Each floor channel uniform in ``[low, high)``; with the tape's palettes (``tape_colours``)
+    this sets how close in grey the floor comes to the tape."""
     ambient: tuple[float, float] = (0.5, 0.85)
     diffuse: tuple[float, float] = (0.15, 0.45)
     sun: tuple[float, float] = (0.0, 0.35)
+    tape_colours: TapeColours = "palette"
+    """Where the tape's colours come from: "palette" (:data:`TAPE_EDGE_COLOURS` and
+    :data:`TAPE_CENTRE_COLOURS`, a few % of jitter: every room of earlier versions) or "any"
+    (hue uniform on the colour wheel, saturation ``tape_saturation``, value ``tape_value``, for
+    edge and centre tape apart), so that a tape's hue does not name the room it lies in. "any"
+    draws them from a generator of their own: everything else in the room stays as "palette"
+    draws it."""
+    tape_saturation: tuple[float, float] = (0.0, 0.9)
+    tape_value: tuple[float, float] = (0.7, 1.0)
     networks: tuple[str, ...] = ("loop",)
     """Taped layouts a room draws from (:mod:`privnav.sim.network`); the loop alone by default
     (rooms are then exactly those of earlier versions)."""
     camera_height_jitter_m: float = 0.005
     camera_tilt_jitter_deg: float = 1.5
+
+    def __post_init__(self) -> None:
+        if self.tape_colours not in ("palette", "any"):
+            raise ValueError(
+                "RoomDistribution: tape_colours must be 'palette' or 'any'; "
+                f"got {self.tape_colours!r}"
+            )
+        for key in ("tape_saturation", "tape_value"):
+            low, high = getattr(self, key)
+            if not 0.0 <= low <= high <= 1.0:
+                raise ValueError(
+                    f"RoomDistribution: {key} must be (low, high) with 0 <= low <= high <= 1; "
+                    f"got {getattr(self, key)!r}"
+                )
 
 
 def _track(rng: np.random.Generator, base: SceneConfig, dist: RoomDistribution) -> TrackConfig:
@@ -136,6 +161,17 @@ def _colour(rng: np.random.Generator, palette: tuple[tuple[int, int, int], ...])
     return [int(c) for c in np.clip(base * rng.uniform(0.88, 1.05, 3), 0, 255)]
 
 
+def _any_colour(rng: np.random.Generator, dist: RoomDistribution) -> list[int]:
+    """A colour of any hue: HSV with hue uniform, saturation and value in the ranges of ``dist``."""
+    hue, sat, val = (
+        rng.uniform(0, 1),
+        rng.uniform(*dist.tape_saturation),
+        rng.uniform(*dist.tape_value),
+    )
+    rgb = np.array(colorsys.hsv_to_rgb(hue, sat, val)) * 255
+    return [int(c) for c in np.clip(np.round(rgb), 0, 255)]
+
+
 def random_scene(
     room_id: int, base: SceneConfig | None = None, dist: RoomDistribution | None = None
 ) -> SceneConfig:
@@ -149,34 +185,34 @@ def random_scene(
     dist = dist or RoomDistribution()
     rng = np.random.default_rng([room_id, 77])
     camera = base.camera
-    return replace_checked(
-        base,
-        {
-            "seed": int(room_id),
-            "track": dataclasses.asdict(_track(rng, base, dist)),
-            "n_obstacles": int(rng.integers(dist.n_obstacles[0], dist.n_obstacles[1] + 1)),
-            "obstacle_clearance_m": float(rng.uniform(*dist.obstacle_clearance_m)),
-            "texture_richness": float(rng.uniform(*dist.texture_richness)),
-            "floor_rgb": [int(c) for c in rng.integers(*dist.floor_rgb, 3)],
-            "tape_edge_rgb": _colour(rng, TAPE_EDGE_COLOURS),
-            "tape_centre_rgb": _colour(rng, TAPE_CENTRE_COLOURS),
-            "wall_tint": [float(t) for t in rng.uniform(0.8, 1.15, 3)],
-            "light": {
-                "ambient": float(rng.uniform(*dist.ambient)),
-                "diffuse": float(rng.uniform(*dist.diffuse)),
-                "sun": float(rng.uniform(*dist.sun)),
-                "sun_azimuth_deg": float(rng.uniform(0, 360)),
-                "sun_elevation_deg": float(rng.uniform(25, 80)),
-            },
-            "camera": {
-                "mount_height_m": camera.mount_height_m
-                + float(rng.uniform(-1, 1)) * dist.camera_height_jitter_m,
-                "tilt_deg": camera.tilt_deg
-                + float(rng.uniform(-1, 1)) * dist.camera_tilt_jitter_deg,
-            },
+    drawn = {
+        "seed": int(room_id),
+        "track": dataclasses.asdict(_track(rng, base, dist)),
+        "n_obstacles": int(rng.integers(dist.n_obstacles[0], dist.n_obstacles[1] + 1)),
+        "obstacle_clearance_m": float(rng.uniform(*dist.obstacle_clearance_m)),
+        "texture_richness": float(rng.uniform(*dist.texture_richness)),
+        "floor_rgb": [int(c) for c in rng.integers(*dist.floor_rgb, 3)],
+        "tape_edge_rgb": _colour(rng, TAPE_EDGE_COLOURS),
+        "tape_centre_rgb": _colour(rng, TAPE_CENTRE_COLOURS),
+        "wall_tint": [float(t) for t in rng.uniform(0.8, 1.15, 3)],
+        "light": {
+            "ambient": float(rng.uniform(*dist.ambient)),
+            "diffuse": float(rng.uniform(*dist.diffuse)),
+            "sun": float(rng.uniform(*dist.sun)),
+            "sun_azimuth_deg": float(rng.uniform(0, 360)),
+            "sun_elevation_deg": float(rng.uniform(25, 80)),
         },
-        f"random_scene(room {room_id})",
-    )
+        "camera": {
+            "mount_height_m": camera.mount_height_m
+            + float(rng.uniform(-1, 1)) * dist.camera_height_jitter_m,
+            "tilt_deg": camera.tilt_deg + float(rng.uniform(-1, 1)) * dist.camera_tilt_jitter_deg,
+        },
+    }
+    if dist.tape_colours == "any":  # a generator of its own: every other draw as "palette"'s
+        tape_rng = np.random.default_rng([room_id, 78])
+        for key in ("tape_edge_rgb", "tape_centre_rgb"):
+            drawn[key] = _any_colour(tape_rng, dist)
+    return replace_checked(base, drawn, f"random_scene(room {room_id})")
 
 
 __all__ = [
