@@ -144,6 +144,8 @@ def test_any_tape_colour_changes_the_tape_and_nothing_else_in_the_room():
         RoomDistribution(tape_colours="rainbow")
     with pytest.raises(ValueError, match=r"tape_value.*0 <= low <= high <= 1"):
         RoomDistribution(tape_value=(0.9, 1.2))
+    with pytest.raises(ValueError, match=r"tape_saturation.*\(low, high\)"):
+        RoomDistribution(tape_saturation=(0.1, 0.2, 0.3))
 
 
 def test_every_suite_condition_renders_differently_from_the_training_room():

@@ -86,7 +86,9 @@ class RoomDistribution:
     draws them from a generator of their own: everything else in the room stays as "palette"
     draws it."""
     tape_saturation: tuple[float, float] = (0.0, 0.9)
+    """With ``tape_colours="any"``: the tape's HSV saturation, uniform in ``[low, high]``."""
     tape_value: tuple[float, float] = (0.7, 1.0)
+    """With ``tape_colours="any"``: the tape's HSV value (brightness), uniform in ``[low, high]``."""
     networks: tuple[str, ...] = ("loop",)
     """Taped layouts a room draws from (:mod:`privnav.sim.network`); the loop alone by default
     (rooms are then exactly those of earlier versions)."""
@@ -100,8 +102,8 @@ class RoomDistribution:
                 f"got {self.tape_colours!r}"
             )
         for key in ("tape_saturation", "tape_value"):
-            low, high = getattr(self, key)
-            if not 0.0 <= low <= high <= 1.0:
+            bounds = tuple(getattr(self, key))
+            if len(bounds) != 2 or not 0.0 <= bounds[0] <= bounds[1] <= 1.0:
                 raise ValueError(
                     f"RoomDistribution: {key} must be (low, high) with 0 <= low <= high <= 1; "
                     f"got {getattr(self, key)!r}"
