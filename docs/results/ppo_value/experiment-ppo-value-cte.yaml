@@ -1,0 +1,31 @@
+name: ppo-value-cte
+steps: 150000
+seeds:
+- 0
+- 1
+- 2
+parallel: 3
+n_starts: 8
+eval_max_steps: 1500
+suite: null
+cpus_per_run: 0.0
+train:
+  n_envs: 1
+  vec_env: dummy
+  torch_threads: 1
+  features: nature
+  checkpoint_every: 25259
+runs:
+- name: sym-std-1-lr-cte02-kl-normrew
+  hash: hline
+  steps: 0
+  train:
+    ppo:
+      action: symmetric
+      log_std_init: -1.0
+      learning_rate: 0.0001
+      target_kl: 0.05
+      normalize_reward: true
+    env:
+      max_cte_m: 0.2
+followup: null
