@@ -137,8 +137,16 @@ def test_any_tape_colour_changes_the_tape_and_nothing_else_in_the_room():
             hue, sat, val = colorsys.rgb_to_hsv(*(np.asarray(rgb) / 255))
             assert sat <= 0.9 + 0.01 and 0.7 - 0.01 <= val
             hues.append(hue)
-    # the palettes hold 4 edge colours; the wheel fills every sixth of the hue circle
-    assert len({tuple(random_scene(r).tape_edge_rgb) for r in range(60)}) > len(TAPE_EDGE_COLOURS)
+    # a palette tape is one of 4 colours with each channel scaled by 0.88-1.05; an any-hue tape is
+    # mostly none of them, and the wheel fills every sixth of the hue circle
+    def near_palette(rgb: list[int]) -> bool:
+        return any(
+            all(0.88 * b - 1 <= c <= min(255, 1.05 * b) + 1 for c, b in zip(rgb, base, strict=True))
+            for base in TAPE_EDGE_COLOURS
+        )
+
+    assert all(near_palette(random_scene(r).tape_edge_rgb) for r in range(60))
+    assert sum(near_palette(random_scene(r, dist=any_colour).tape_edge_rgb) for r in range(60)) < 15
     assert len(set(np.floor(np.array(hues) * 6).astype(int))) == 6
     with pytest.raises(ValueError, match=r"tape_colours.*'palette' or 'any'.*'rainbow'"):
         RoomDistribution(tape_colours="rainbow")
