@@ -137,6 +137,7 @@ def test_any_tape_colour_changes_the_tape_and_nothing_else_in_the_room():
             hue, sat, val = colorsys.rgb_to_hsv(*(np.asarray(rgb) / 255))
             assert sat <= 0.9 + 0.01 and 0.7 - 0.01 <= val
             hues.append(hue)
+
     # a palette tape is one of 4 colours with each channel scaled by 0.88-1.05; an any-hue tape is
     # mostly none of them, and the wheel fills every sixth of the hue circle
     def near_palette(rgb: list[int]) -> bool:
