@@ -272,14 +272,15 @@ def test_junction_commands_can_be_drawn_more_often():
     np.testing.assert_allclose(weights, [0.1, 0.1, 0.4, 0.4])
 
 
-def test_counterfactual_commands_add_the_other_branch_with_its_own_label():
+@pytest.mark.parametrize("sparse", [False, True])
+def test_counterfactual_commands_add_the_other_branch_with_its_own_label(sparse):
     from privnav.dagger import Dataset, _add_alternatives
 
     class Expert:
         def alternatives(self, pos, yaw):
             return [(3, np.array([0.5, 0.6], np.float32))] if pos[0] > 0 else []
 
-    data = Dataset(4, {"hash": (1, 2, 2), "command": ()})
+    data = Dataset(4, {"hash": (1, 2, 2), "command": ()}, sparse=sparse)
     observations = [
         {"hash": np.full((1, 2, 2), k, np.uint8), "command": np.int64(1)} for k in (7, 9)
     ]
@@ -289,3 +290,56 @@ def test_counterfactual_commands_add_the_other_branch_with_its_own_label():
     assert int(data.obs["command"][0]) == 3 and data.obs["hash"][0].max() == 7
     np.testing.assert_allclose(data.actions[0], [0.5, 0.6])
     assert int(observations[0]["command"]) == 1  # the env's own observation is untouched
+
+
+def test_sparse_rows_give_back_the_dense_rows_they_were_given():
+    from privnav.dagger import SparseRows
+
+    rng = np.random.default_rng(0)
+    dense = (rng.random((50, 3, 8, 8)) < 0.05) * rng.integers(1, 256, (50, 3, 8, 8))
+    dense = dense.astype(np.uint8)
+    dense[7] = 0  # a row with no entry at all
+    rows = SparseRows((3, 8, 8))
+    for chunk in np.array_split(dense, 6):
+        rows.append(chunk)
+    assert len(rows) == 50 and rows.nbytes < dense.nbytes / 3
+    np.testing.assert_array_equal(rows[:], dense)
+    np.testing.assert_array_equal(rows[7], dense[7])
+    batch = rng.integers(50, size=64)
+    np.testing.assert_array_equal(rows[batch], dense[batch])
+    np.testing.assert_array_equal(rows[10:20], dense[10:20])
+    again = SparseRows((3, 8, 8))
+    again.add_saved(**rows.saved(30))
+    again.append(rows)
+    np.testing.assert_array_equal(again[:], np.concatenate([dense[30:], dense]))
+    odd = SparseRows((3, 5))  # 15 bins: not whole 8-byte words
+    odd.append(dense[:3, 0, 0, :5].reshape(1, 3, 5))
+    np.testing.assert_array_equal(odd[0], dense[:3, 0, 0, :5])
+    with pytest.raises(ValueError, match=r"rows must be \(n, \*\(3, 8, 8\)\); got \(3, 8, 8\)"):
+        rows.append(dense[0])
+
+
+def test_a_sparse_dataset_matches_a_dense_one_and_resumes_from_either(tmp_path):
+    from privnav.dagger import Dataset
+
+    rng = np.random.default_rng(1)
+    shape = {"hash": (2, 4, 4), "command": ()}
+    hashes = ((rng.random((12, 2, 4, 4)) < 0.2) * 9).astype(np.uint8)
+    commands = rng.integers(4, size=12)
+    actions = rng.random((12, 2)).astype(np.float32)
+    dense, sparse = Dataset(12, shape), Dataset(12, shape, sparse=True)
+    for data in (dense, sparse):
+        data.add({"hash": hashes[:5], "command": commands[:5]}, actions[:5])
+        data.add({"hash": hashes[5:], "command": commands[5:]}, actions[5:])
+    batch = rng.integers(12, size=20)
+    for key in shape:
+        np.testing.assert_array_equal(sparse.rows(batch)[key], dense.rows(batch)[key])
+    assert "obs_hash_sparse_index" in sparse.saved(0) and "obs_hash" in dense.saved(0)
+    for source in (dense, sparse):  # a round file of either kind resumes either kind of dataset
+        np.savez(tmp_path / "round.npz", **source.saved(5))
+        for target in (Dataset(7, shape), Dataset(7, shape, sparse=True)):
+            with np.load(tmp_path / "round.npz") as saved:
+                target.add_saved(saved)
+            assert target.size == 7
+            np.testing.assert_array_equal(target.rows(np.arange(7))["hash"], hashes[5:])
+            np.testing.assert_array_equal(target.actions[:7], actions[5:])
