@@ -167,7 +167,7 @@ class Dataset:
     ``shape`` is the observation's shape, or for a dict observation (the road network's hash
     and command) a dict of shapes: ``obs`` is then a dict of arrays too. With ``sparse`` the
     uint8 observations (hashes) are kept as :class:`SparseRows` (the colour hash's 81,920-step
-    run: ~0.4 GB instead of ~12 GB); otherwise every array is preallocated for ``capacity``
+    run: ~0.4 GiB instead of ~11.4 GiB); otherwise every array is preallocated for ``capacity``
     rows, whose untouched pages cost no memory.
     """
 
