@@ -21,35 +21,31 @@ import gymnasium as gym
 import numpy as np
 
 import privnav.envs  # noqa: F401
-from privnav.dagger import Dataset
+from privnav.dagger import Dataset, _expert
 from privnav.envs import RANDOM_NETWORKS_ID
-from privnav.sim.expert import PurePursuitDriver
+from privnav.train_config import TrainConfig
 
 COLOUR = "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1"
 
 
 def frames(spec: str, n: int) -> np.ndarray:
+    """``n`` hashes along the routes DAgger's expert drives on road networks (its own expert)."""
+    config = TrainConfig(task="network", hash=spec)
     env = gym.make(RANDOM_NETWORKS_ID, hash=spec)
-    room = env.unwrapped
     obs, info = env.reset(seed=0)
-    expert = PurePursuitDriver(room.track, room.scene_config.car)  # type: ignore[attr-defined]
+    expert = _expert(env, config)
     out = []
     while len(out) < n:
         out.append(obs["hash"])
         obs, _, terminated, truncated, info = env.step(expert.act(info["pos"], info["yaw"]))
         if terminated or truncated:
             obs, info = env.reset()
-            expert = PurePursuitDriver(room.track, room.scene_config.car)  # type: ignore[attr-defined]
+            expert = _expert(env, config)
     env.close()
     return np.stack(out)
 
 
-def median_ms(work, repeats: int = 30) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        work()
-        times.append(time.perf_counter() - start)
+def median_ms(times: list[float]) -> float:
     return 1000 * float(np.median(times))
 
 
@@ -67,15 +63,21 @@ def main() -> None:
     rng = np.random.default_rng(0)
     for sparse in (False, True):
         data = Dataset(len(hashes), shape, sparse=sparse)
-        add = median_ms(
-            lambda: Dataset(2, shape, sparse=sparse).add(
-                {"hash": hashes[:2], "command": commands[:2]}, actions[:2]
+        adds = []
+        for i in range(0, len(hashes) - 1, 2):  # one step of two envs at a time, as DAgger adds
+            start = time.perf_counter()
+            data.add(
+                {"hash": hashes[i : i + 2], "command": commands[i : i + 2]}, actions[i : i + 2]
             )
-        )
-        data.add({"hash": hashes, "command": commands}, actions)
+            adds.append(time.perf_counter() - start)
         store = data.obs["hash"]
-        per_sample = store.nbytes / len(hashes) if sparse else hashes[0].nbytes
-        batch = median_ms(lambda: data.rows(rng.integers(len(hashes), size=256)))
+        per_sample = store.nbytes / data.size if sparse else hashes[0].nbytes
+        draws = []
+        for _ in range(30):
+            start = time.perf_counter()
+            data.rows(rng.integers(data.size, size=256))
+            draws.append(time.perf_counter() - start)
+        add, batch = median_ms(adds), median_ms(draws)
         print(
             f"{'sparse' if sparse else 'dense '}: {per_sample / 1024:7.1f} KiB a sample, "
             f"{per_sample * args.steps * 1.16 / 2**30:5.2f} GiB for {args.steps} steps, "
