@@ -70,11 +70,11 @@ def step_policy(model: Any, obs: np.ndarray, deterministic: bool) -> tuple[np.nd
 
 
 def drive(model: Any, config: Any, starts: int, deterministic: bool) -> dict[str, Any]:
-    from privnav.evaluate import STALL_STEPS, drive_attempt
+    from privnav.evaluate import STALL_STEPS, drive_attempt, evaluation_config
     from privnav.policies import env_actions
     from privnav.run_env import make_room_env
 
-    env = make_room_env(config.hash, config.env)
+    env = make_room_env(config.hash, evaluation_config(config.env, config.env.max_steps))
     means: list[np.ndarray] = []
     stds: list[np.ndarray] = []
 

@@ -113,6 +113,26 @@ class Drive:
         return self.lap and self.hit == "none" and self.max_wheel_cte_m <= half_width_m
 
 
+def evaluation_config(
+    env_config: RoomLoopConfig, max_steps: int, success_cte_m: float = SUCCESS_CTE_M
+) -> RoomLoopConfig:
+    """The env an evaluation drives: ``env_config`` with the attempt's time limit, and a lane no
+    narrower than the criterion's.
+
+    A run may train in a lane narrower than the thesis criterion (``max_cte_m`` 0.15 m, to keep a
+    margin); its evaluation still ends an attempt only where the criterion does, so a lap that
+    strays 0.17 m off the path counts as it would for any other run.
+
+    >>> evaluation_config(RoomLoopConfig(max_cte_m=0.15), 1500).max_cte_m
+    0.2
+    >>> evaluation_config(RoomLoopConfig(), 1500).max_cte_m
+    0.4
+    """
+    return dataclasses.replace(
+        env_config, max_steps=max_steps, max_cte_m=max(env_config.max_cte_m, success_cte_m)
+    )
+
+
 def wheel_positions(
     x_m: float, y_m: float, yaw_rad: float, wheelbase_m: float, track_width_m: float
 ) -> NDArray[np.float64]:
@@ -214,7 +234,7 @@ def evaluate_policy(
     """
     if n_starts < 1:
         raise ValueError(f"evaluate_policy: n_starts must be >= 1; got {n_starts}")
-    config = dataclasses.replace(env_config, max_steps=max_steps)
+    config = evaluation_config(env_config, max_steps, success_cte_m)
     env = gym.make(ROOM_LOOP_ID, hash=hash, **to_mapping(config))
     dt_s = 1.0 / config.scene_config().camera.fps
     results, trajectories = [], []

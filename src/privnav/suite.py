@@ -32,6 +32,7 @@ from privnav.evaluate import (
     Drive,
     Policy,
     drive_attempt,
+    evaluation_config,
 )
 from privnav.stats import bootstrap_ci
 
@@ -122,7 +123,7 @@ def condition_env(
 
     ``env_kwargs`` go to ``gym.make`` (``debug_view=True`` for tests that compare frames).
     """
-    changed = dataclasses.replace(condition.change(config), max_steps=max_steps)
+    changed = evaluation_config(condition.change(config), max_steps)
     if condition.rooms is None:
         return gym.make(ROOM_LOOP_ID, hash=hash, **to_mapping(changed), **env_kwargs)
     return gym.make(

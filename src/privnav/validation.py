@@ -12,7 +12,6 @@ measured elsewhere.
 from __future__ import annotations
 
 import csv
-import dataclasses
 import logging
 from pathlib import Path
 from typing import Any
@@ -22,7 +21,14 @@ import numpy as np
 
 from privnav.config import to_mapping
 from privnav.envs import RANDOM_ROOMS_ID
-from privnav.evaluate import MAX_STEPS, STALL_STEPS, SUCCESS_CTE_M, Policy, drive_attempt
+from privnav.evaluate import (
+    MAX_STEPS,
+    STALL_STEPS,
+    SUCCESS_CTE_M,
+    Policy,
+    drive_attempt,
+    evaluation_config,
+)
 from privnav.runs import append_rows, save_model
 from privnav.suite import start_options
 from privnav.train_config import TrainConfig
@@ -37,7 +43,7 @@ VALIDATION_FIELDS = ("timestep", "success", "mean_coverage", "laps", "attempts",
 
 def validation_env(config: TrainConfig, max_steps: int = MAX_STEPS) -> gym.Env[Any, Any]:
     """``privnav/RandomRooms-v0`` on the validation split, with the run's hash and task."""
-    env_config = dataclasses.replace(config.env, max_steps=max_steps)
+    env_config = evaluation_config(config.env, max_steps)
     return gym.make(
         RANDOM_ROOMS_ID,
         hash=config.hash,

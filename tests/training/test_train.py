@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import signal
@@ -299,3 +300,16 @@ def test_many_channel_hashes_reach_the_network_channel_first(tmp_path: Path, spe
         tensor, _ = model.policy.obs_to_tensor(obs)
     assert tensor.shape == (1, *shape) and float(tensor[0, -1].min()) == 255.0
     assert float(tensor[0, :-1].max()) == 0.0
+
+
+def test_a_narrower_training_lane_is_evaluated_in_the_criterions_lane():
+    """A run trained in a 0.15 m lane still laps in its evaluation when it drives 0.17 m off."""
+    config = RoomLoopConfig(max_cte_m=0.15)
+    evaluation = evaluate_policy(expert_policy(config, offset_m=0.17), "hline", config, n_starts=2)
+    assert [s.end for s in evaluation.starts] == ["lap", "lap"]
+    assert all(0.15 < s.max_abs_cte_m <= 0.2 for s in evaluation.starts), evaluation.starts
+    strict = dataclasses.replace(config, max_cte_m=0.1)
+    narrow = evaluate_policy(
+        expert_policy(strict, offset_m=0.17), "hline", strict, n_starts=1, success_cte_m=0.1
+    )
+    assert narrow.starts[0].end == "off-track"
