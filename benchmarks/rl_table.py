@@ -145,7 +145,7 @@ def main() -> None:
         plan = experiment / "experiment.yaml"
         if plan.is_file():  # the experiment's own order of variants
             for run in yaml.safe_load(plan.read_text())["runs"]:
-                groups[run["name"]] = []
+                groups.setdefault(run["name"], [])
         for folder in sorted(experiment.iterdir()):
             match = re.fullmatch(r"(.+)-s(\d+)", folder.name)
             if match and (folder / "eval.json").is_file():  # trained and evaluated
