@@ -3,7 +3,6 @@ ones (``privnav evaluate RUN --waypoints MAP``)."""
 
 from __future__ import annotations
 
-import dataclasses
 import json
 from pathlib import Path
 from typing import Any
@@ -13,7 +12,7 @@ import numpy as np
 
 from privnav.config import to_mapping
 from privnav.envs import ROOM_LOOP_ID
-from privnav.evaluate import MAX_STEPS, N_STARTS, Policy, drive_attempt
+from privnav.evaluate import MAX_STEPS, N_STARTS, Policy, drive_attempt, evaluation_config
 from privnav.waypoints.mapping import PlaceMap, load_map
 from privnav.waypoints.places import loop_distance
 from privnav.waypoints.recognise import WaypointInfo, WaypointRecogniser
@@ -46,7 +45,7 @@ def validation_waypoints(
     matcher: str = "sequence",
 ) -> dict[str, Any]:
     """Drive ``policy`` from ``n_starts`` starts (as validation) with a recogniser beside it."""
-    config = dataclasses.replace(env_config, max_steps=max_steps)
+    config = evaluation_config(env_config, max_steps)
     env = WaypointInfo(
         gym.make(ROOM_LOOP_ID, hash=hash, **to_mapping(config)),
         WaypointRecogniser(place_map, matcher),
