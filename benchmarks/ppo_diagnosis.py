@@ -9,7 +9,9 @@ Gaussian std (in env units, mean over the states it visits: gSDE's depends on th
 fraction of steps whose deterministic throttle is 0 (the car stops; the thesis policy clips a
 mean <= 0 there) and whose steering mean lies beyond +-1 (saturated), and the
 update statistics TensorBoard logged nearest that step (approx KL, clip fraction, explained
-variance, value loss). Writes ``ppo_diagnosis.json`` into the run folder.
+variance, value loss), and where on the loop (a fraction of its length from the start line)
+each deterministic attempt that did not lap got furthest. Writes ``ppo_diagnosis.json`` into the
+run folder.
 """
 
 from __future__ import annotations
@@ -95,6 +97,10 @@ def drive(model: Any, config: Any, starts: int, deterministic: bool) -> dict[str
     return {
         "laps": sum(d.end == "lap" for d in ends),
         "ends": [d.end for d in ends],
+        # where on the loop (fraction of its length) each attempt that did not lap ended
+        "failed_at": [
+            round((k / starts + d.coverage) % 1.0, 3) for k, d in enumerate(ends) if d.end != "lap"
+        ],
         "coverage": round(float(np.mean([d.coverage for d in ends])), 3),
         "throttle_clipped_to_0": round(float(np.mean(mode[:, 1] <= 0.0)), 3),
         "mean_throttle": round(float(np.mean(mode[:, 1])), 3),
@@ -133,7 +139,8 @@ def main() -> None:
     rows = []
     print(
         f"{'step':>7s} {'det laps':>8s} {'sampled':>8s} {'std':>11s} {'thr<=0':>7s} "
-        f"{'thr':>5s} {'steer>1':>7s} {'kl':>7s} {'clip':>6s} {'ev':>6s} {'vloss':>7s}"
+        f"{'thr':>5s} {'steer>1':>7s} {'kl':>7s} {'clip':>6s} {'ev':>6s} {'vloss':>7s}  "
+        "det fails at (loop fraction)"
     )
     for step, path in models:
         model = load_model(args.run, path)
@@ -161,7 +168,8 @@ def main() -> None:
             f"{std[0]:5.2f},{std[1]:4.2f} {det['throttle_clipped_to_0']:7.2f} "
             f"{det['mean_throttle']:5.2f} {det['steering_saturated']:7.2f} "
             f"{row['approx_kl'] or 0:7.4f} {row['clip_fraction'] or 0:6.3f} "
-            f"{row['explained_variance'] or 0:6.2f} {row['value_loss'] or 0:7.2f}",
+            f"{row['explained_variance'] or 0:6.2f} {row['value_loss'] or 0:7.2f}  "
+            + (",".join(f"{f:.2f}" for f in det["failed_at"]) or "-"),
             flush=True,
         )
     (args.run / "ppo_diagnosis.json").write_text(json.dumps(rows, indent=2) + "\n")
