@@ -254,6 +254,7 @@ def _decision_edges(rows: list[dict[str, Any]], maps: Path) -> dict[int, set[str
 
 
 def summarise(rows: list[dict[str, Any]], maps: Path) -> dict[str, Any]:
+    from privnav.evaluate import SUCCESS_CTE_M
     from privnav.stats import bootstrap_ci
 
     decisions = _decision_edges(rows, maps)
@@ -285,7 +286,9 @@ def summarise(rows: list[dict[str, Any]], maps: Path) -> dict[str, Any]:
             "localisation_near_junctions_within_0.5m": round(
                 float(np.mean([r["localisation_near_junctions_within_0.5m"] for r in group])), 4
             ),
-            "lane_kept": round(float(np.mean([r["max_abs_cte_m"] <= 0.2 for r in group])), 4),
+            "lane_kept": round(
+                float(np.mean([r["max_abs_cte_m"] <= SUCCESS_CTE_M for r in group])), 4
+            ),
             "collisions": sum(r["hit"] != "none" for r in group),
             "arrived_wrong_place": sum(
                 r["arrived"] and r["distance_to_goal_m"] > 0.5 for r in group

@@ -505,6 +505,8 @@ def drive_to(
 ) -> dict[str, Any]:
     """:func:`navigate`'s drive with any driver ``act(obs, info) -> action`` (``obs`` carries
     the navigator's command) in a road-network ``env`` of ``room``."""
+    from privnav.evaluate import SUCCESS_CTE_M
+
     env.reset(options=reset_options(room))  # into the map's room (a split env may be elsewhere)
     network = env.unwrapped.network
     goal_place = network_map.place(goal)
@@ -551,7 +553,11 @@ def drive_to(
         driven.append(tracker.edge)
     distance = float(np.hypot(*(np.asarray(info["pos"]) - goal_xy)))
     success = (
-        arrived and distance <= GOAL_M and driven == intended and max_cte <= 0.2 and hit == "none"
+        arrived
+        and distance <= GOAL_M
+        and driven == intended
+        and max_cte <= SUCCESS_CTE_M
+        and hit == "none"
     )
     return {
         "goal": goal,
