@@ -104,6 +104,8 @@ def test_junction_starts_put_random_starts_before_a_decision() -> None:
     env.close()
     with pytest.raises(ValueError, match="junction_starts must be in"):
         make("chord", junction_starts=2.0)
+    with pytest.raises(ValueError, match="bend_starts is for the loop"):
+        make("chord", bend_starts=0.5)
 
 
 def test_the_command_is_given_announce_m_before_the_junction() -> None:

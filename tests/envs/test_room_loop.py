@@ -111,6 +111,27 @@ def test_initial_states_vary_and_cover_the_loop():
     env.close()
 
 
+def test_bend_starts_put_random_starts_before_the_bends():
+    plain = gym.make("privnav/RoomLoop-v0", hash="hline")
+    bends = gym.make("privnav/RoomLoop-v0", hash="hline", bend_starts=1.0)
+    track = plain.unwrapped.track
+    change = np.abs(np.gradient(track.curvature, track.s_m))  # |dk/ds| [1/m^2]
+
+    def sharp_ahead(s_m: float) -> bool:  # a fast curvature change 0.5-2 m ahead
+        ahead = (s_m + np.linspace(0.5, 2.0, 31)) % track.length_m
+        return bool(change[np.searchsorted(track.s_m, ahead, side="right") - 1].max() > 1.0)
+
+    uniform = np.mean([sharp_ahead(plain.reset(seed=k)[1]["s"]) for k in range(100)])
+    before_bends = np.mean([sharp_ahead(bends.reset(seed=k)[1]["s"]) for k in range(100)])
+    assert before_bends >= uniform + 0.15, (uniform, before_bends)
+    off = gym.make("privnav/RoomLoop-v0", hash="hline", bend_starts=0.0)
+    assert [off.reset(seed=k)[1]["s"] for k in range(5)] == [
+        plain.reset(seed=k)[1]["s"] for k in range(5)
+    ]  # 0 draws nothing: earlier runs' starts are unchanged
+    for env in (plain, bends, off):
+        env.close()
+
+
 def test_reset_start_option_places_the_car_on_the_centreline():
     env = gym.make("privnav/RoomLoop-v0", hash="hline")
     track = env.unwrapped.track
@@ -245,6 +266,7 @@ def test_raw_frames_never_reach_obs_info_or_render(spec):
         ({"max_cte_m": -1.0}, ValueError, ["max_cte_m", "-1.0"]),
         ({"max_steps": 0}, ValueError, ["max_steps", "0"]),
         ({"frame_stack": 0}, ValueError, ["frame_stack", ">= 1", "0"]),
+        ({"bend_starts": 1.5}, ValueError, ["bend_starts", "[0, 1]", "1.5"]),
         ({"hash": "hline:bin=3"}, ValueError, ["bin", "bin=3"]),
         ({"scene": {"camera": {"width_px": -5}}}, ValueError, ["width_px", "-5"]),
         ({"colour": "red"}, ValueError, ["RoomLoopEnv", "unknown key", "colour", "max_cte_m"]),

@@ -58,6 +58,12 @@ class RoomLoopConfig:
     """Road networks: the share of random starts placed 1.5-5 m before a decision junction (a
     lap passes one such junction in ~450 steps, so training sees few branch choices otherwise);
     0: anywhere, by length."""
+    bend_starts: float = 0.0
+    """The loop: the share of random starts placed 0.5-2 m before a point of the centreline
+    drawn with probability proportional to how fast its curvature changes (|dk/ds|: S-bends and
+    the entries of tight bends, where the steering must change and policies leave the lane),
+    instead of anywhere by length; 0: anywhere (no draw: earlier runs' starts unchanged). Not
+    for road networks (``junction_starts`` there)."""
     announce_m: float = ANNOUNCE_M
     """Road networks: a junction's command is given from this far before it [m] (``follow``
     before that), in training and by the navigator that drives the trained policy. The route
@@ -89,6 +95,10 @@ class RoomLoopConfig:
         if not 0.0 <= self.junction_starts <= 1.0:
             raise ValueError(
                 f"RoomLoopEnv: junction_starts must be in [0, 1]; got {self.junction_starts!r}"
+            )
+        if not 0.0 <= self.bend_starts <= 1.0:
+            raise ValueError(
+                f"RoomLoopEnv: bend_starts must be in [0, 1]; got {self.bend_starts!r}"
             )
         if not 0.0 < self.announce_m <= 10.0:
             raise ValueError(

@@ -115,6 +115,11 @@ class _NetworkTask(_Room):
     """What turns a room env into the road-network task (a mixin before the room env)."""
 
     def _setup_network(self) -> None:
+        if self.config.bend_starts > 0:
+            raise ValueError(
+                f"{type(self).__name__}: bend_starts is for the loop (road networks place "
+                f"starts with junction_starts); got bend_starts={self.config.bend_starts!r}"
+            )
         self.hash_space = self.observation_space
         self.observation_space = spaces.Dict(  # type: ignore[assignment]
             {"hash": self.hash_space, "command": spaces.Discrete(len(COMMANDS))}

@@ -140,7 +140,7 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
                 f"{sorted(self.reset_options)}"
             )
         if start is None:
-            fraction = float(self.np_random.uniform(0.0, 1.0))
+            fraction = self._random_start()
             offset = float(self.np_random.uniform(-1, 1)) * self.config.start_lateral_noise_m
             heading_noise = math.radians(self.config.start_heading_noise_deg)
             heading_noise *= float(self.np_random.uniform(-1, 1))
@@ -169,6 +169,17 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
     reset_options = frozenset({"start", "lateral_m", "heading_deg"})
     """``start``: arc-length fraction in [0, 1) (else a random start with the configured noise);
     ``lateral_m`` / ``heading_deg``: an exact offset from that centreline point."""
+
+    def _random_start(self) -> float:
+        """A random start's arc-length fraction: uniform, or (``bend_starts``) before a bend."""
+        share = self.config.bend_starts
+        if share > 0 and self.np_random.random() < share:
+            track = self.track  # where the curvature changes fastest: the steering must change
+            weights = np.abs(np.gradient(track.curvature, track.s_m))
+            i = int(self.np_random.choice(len(weights), p=weights / weights.sum()))
+            lead_m = float(self.np_random.uniform(0.5, 2.0))
+            return float((track.s_m[i] - lead_m) % track.length_m / track.length_m)
+        return float(self.np_random.uniform(0.0, 1.0))
 
     def _reset_room(self, options: dict[str, Any]) -> None:
         """Choose the room of the next episode (one room here; see ``RandomRoomsEnv``)."""
