@@ -6,6 +6,7 @@ parallel: 2
 n_starts: 2
 eval_max_steps: 40
 suite: quick          # the held-out suite, 2 starts per condition
+eval_checkpoints: [128]  # each run's checkpoint at 128 steps too: eval_128.json
 train:
   n_envs: 1
   vec_env: dummy

@@ -72,6 +72,7 @@ def _execute_local(
                 config.eval_max_steps,
                 config.suite,
                 logs / f"{p.label}.log",
+                config.eval_checkpoints,
             ): p
             for p in plan
         }

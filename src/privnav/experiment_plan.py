@@ -65,6 +65,10 @@ class ExperimentConfig:
     """Time limit of each validation attempt [steps]."""
     suite: str | None = None
     """Also run this evaluation suite on every run (``heldout``, ``quick``; see privnav.suite)."""
+    eval_checkpoints: tuple[int, ...] = ()
+    """Also evaluate these checkpoints of every run (env steps, multiples of the runs'
+    ``checkpoint_every``), as the final model, into ``eval_<steps>.json``: e.g. 75777 in a
+    151,552-step run, the checkpoint that stands for a 75k run."""
     cpus_per_run: float = 0.0
     """CPUs each run asks the ray backend for; 0 = what its TrainConfig uses (``n_envs`` env
     processes with ``vec_env: subproc``, else one, and at least ``torch_threads``)."""
@@ -93,7 +97,15 @@ class ExperimentConfig:
                 f"ExperimentConfig: unknown suite {self.suite!r}; valid suites: {', '.join(SUITES)}"
             )
         for run in self.runs:  # every run's TrainConfig must build, before anything starts
-            self.train_config(run, self.seeds[0])
+            config = self.train_config(run, self.seeds[0])
+            for steps in self.eval_checkpoints:
+                every = config.checkpoint_every
+                if not (0 < steps <= config.total_steps and every and steps % every == 0):
+                    raise ValueError(
+                        f"ExperimentConfig: eval_checkpoints must be multiples of "
+                        f"checkpoint_every ({every}) within the run's {config.total_steps} steps "
+                        f"(run {run.name!r}); got {steps!r}"
+                    )
 
     def train_config(self, run: RunSpec, seed: int, steps: int | None = None) -> TrainConfig:
         if run.hash is None and run.name not in THESIS_HASHES:
@@ -133,17 +145,26 @@ class PlannedRun:
         return float(max(envs, self.config.torch_threads))
 
 
-def is_done(planned: PlannedRun, suite: str | None) -> bool:
-    """Trained, evaluated and (when the experiment has one) measured on the suite."""
-    return is_evaluated(planned.folder) and (
-        suite is None or (planned.folder / f"suite_{suite}.json").is_file()
+def is_done(planned: PlannedRun, suite: str | None, checkpoints: tuple[int, ...] = ()) -> bool:
+    """Trained, evaluated (with the ``checkpoints`` asked for) and (when the experiment has
+    one) measured on the suite."""
+    return (
+        is_evaluated(planned.folder)
+        and all((planned.folder / f"eval_{steps}.json").is_file() for steps in checkpoints)
+        and (suite is None or (planned.folder / f"suite_{suite}.json").is_file())
     )
 
 
 def run_one(
-    planned: PlannedRun, n_starts: int, eval_max_steps: int, suite: str | None, log: Path
+    planned: PlannedRun,
+    n_starts: int,
+    eval_max_steps: int,
+    suite: str | None,
+    log: Path,
+    checkpoints: tuple[int, ...] = (),
 ) -> dict[str, Any]:
-    """Train (or resume) and evaluate one run; runs in a worker process, logging to ``log``."""
+    """Train (or resume) and evaluate one run (and its ``checkpoints``: env steps); runs in a
+    worker process, logging to ``log``."""
     from privnav.evaluate import evaluate_run
     from privnav.train import train
 
@@ -159,6 +180,11 @@ def run_one(
         )
     if not is_evaluated(planned.folder):
         evaluate_run(planned.folder, n_starts=n_starts, max_steps=eval_max_steps)
+    for steps in checkpoints:
+        if not (planned.folder / f"eval_{steps}.json").is_file():
+            evaluate_run(
+                planned.folder, n_starts=n_starts, max_steps=eval_max_steps, checkpoint=steps
+            )
     if suite is not None and not (planned.folder / f"suite_{suite}.json").is_file():
         from privnav.suite import evaluate_suite
 

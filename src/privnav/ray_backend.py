@@ -58,12 +58,14 @@ def _trial(
     eval_max_steps: int,
     suite: str | None,
     logs: str,
+    checkpoints: tuple[int, ...] = (),
 ) -> None:
     """One Tune trial: train (or resume) and evaluate the run named by ``params["label"]``."""
     from ray import tune
 
     planned = plans[params["label"]]
-    result = run_one(planned, n_starts, eval_max_steps, suite, Path(logs) / f"{planned.label}.log")
+    log = Path(logs) / f"{planned.label}.log"
+    result = run_one(planned, n_starts, eval_max_steps, suite, log, checkpoints)
     tune.report({k: result[k] for k in ("mean_coverage", "laps_completed", "n_starts")})
 
 
@@ -117,7 +119,7 @@ def execute_ray(
     root = root.resolve()  # trials run in other processes (other machines), other working dirs
     logs = root / "logs"
     logs.mkdir(exist_ok=True)
-    plan = [p for p in plan if not is_done(p, config.suite)]
+    plan = [p for p in plan if not is_done(p, config.suite, config.eval_checkpoints)]
     if not plan:
         return
     plan = [PlannedRun(p.label, p.folder.resolve(), p.config) for p in plan]  # absolute, as logs
@@ -150,6 +152,7 @@ def execute_ray(
         eval_max_steps=config.eval_max_steps,
         suite=config.suite,
         logs=str(logs),
+        checkpoints=config.eval_checkpoints,
     )
     progress = _callback(tune, plan, report, report_every_s)
     tuner = tune.Tuner(

@@ -80,6 +80,9 @@ def test_smoke_experiment_runs_the_whole_path_and_skips_finished_runs(
     results = json.loads((root / "results.json").read_text())
     assert {r["run"] for r in results} == set(runs)
     assert all(json.loads((root / r / "eval.json").read_text())["n_starts"] == 2 for r in runs)
+    for r in runs:  # eval_checkpoints: the 128-step checkpoint too, as the final model
+        early = json.loads((root / r / "eval_128.json").read_text())
+        assert early["checkpoint_steps"] == 128 and early["n_starts"] == 2
     suite = json.loads((root / "raw-s0" / "suite_quick.json").read_text())
     assert [c["name"] for c in suite["conditions"]][:2] == ["training room", "test rooms"]
     assert "## Evaluation suite `quick`" in report and "mirror-blind" in report
@@ -102,6 +105,12 @@ def test_experiment_configs_are_checked_before_anything_runs(tmp_path: Path):
     bad.write_text("name: x\nstepz: 4\nruns:\n  - {name: a, hash: hline}\n")
     with pytest.raises(ConfigError, match=r"stepz.*valid keys.*steps"):
         load_experiment(bad)
+    bad.write_text(
+        "name: x\nsteps: 300\ntrain: {checkpoint_every: 100}\neval_checkpoints: [150]\n"
+        "runs:\n  - {name: a, hash: hline}\n"
+    )
+    with pytest.raises(ConfigError, match=r"eval_checkpoints must be multiples.*100.*150"):
+        load_experiment(bad)
     bad.write_text("name: x\nruns:\n  - {name: mystery}\n")
     with pytest.raises(ConfigError, match=r"'mystery' has no hash.*raw, patch, hline"):
         load_experiment(bad)
@@ -110,9 +119,12 @@ def test_experiment_configs_are_checked_before_anything_runs(tmp_path: Path):
     assert [thesis.train_config(r, 0).hash for r in thesis.runs] == [
         make_hash(spec).spec for spec in THESIS_HASHES.values()
     ]
-    assert (
-        thesis.steps == 75_000 and thesis.followup is not None and thesis.followup.steps == 150_000
-    )
+    # 150k steps with the 75k checkpoint evaluated as well, on 3 seeds; 0.1's grid kept
+    assert thesis.steps == 150_000 and thesis.eval_checkpoints == (75_777,)
+    assert len(thesis.seeds) == 3 and thesis.followup is None
+    old = load_experiment(CONFIGS / "thesis_0.1.yaml")
+    assert [r.name for r in old.runs] == list(THESIS_HASHES)
+    assert old.steps == 75_000 and old.followup is not None and old.followup.steps == 150_000
     # a fine-tuning run starts each seed from that seed's run
     tune = tmp_path / "tune.yaml"
     tune.write_text(
