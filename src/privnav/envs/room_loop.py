@@ -174,9 +174,8 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         """A random start's arc-length fraction: uniform, or (``bend_starts``) before a bend."""
         share = self.config.bend_starts
         if share > 0 and self.np_random.random() < share:
-            track = self.track  # where the curvature changes fastest: the steering must change
-            weights = np.abs(np.gradient(track.curvature, track.s_m))
-            i = int(self.np_random.choice(len(weights), p=weights / weights.sum()))
+            track = self.track
+            i = int(self.np_random.choice(len(track.bend_weights), p=track.bend_weights))
             lead_m = float(self.np_random.uniform(0.5, 2.0))
             return float((track.s_m[i] - lead_m) % track.length_m / track.length_m)
         return float(self.np_random.uniform(0.0, 1.0))

@@ -148,6 +148,11 @@ class Track:
         turn = np.angle(np.exp(1j * (np.roll(self.headings, -1) - np.roll(self.headings, 1))))
         self.curvature = turn / (2 * config.spacing_m)
         """Signed curvature at each sample [1/m]: positive for left turns."""
+        change = np.abs(np.gradient(self.curvature, self.s_m))
+        self.bend_weights = change / change.sum()
+        """How fast the curvature changes at each sample (|dk/ds|), normalised to sum to 1: where
+        the steering must change (S-bends, the entries of tight bends). ``bend_starts`` draws
+        from it."""
 
     @property
     def half_width_m(self) -> float:
