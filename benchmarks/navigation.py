@@ -327,8 +327,12 @@ def main() -> None:
     parser.add_argument("runs", nargs="+", help="runs trained with task: network")
     parser.add_argument("--out", required=True, help="output folder (resumes routes.jsonl)")
     parser.add_argument("--maps", default="runs/nav-maps", help="map cache (default: %(default)s)")
-    parser.add_argument("--train-rooms", type=int, default=4)
-    parser.add_argument("--test-rooms", type=int, default=6)
+    parser.add_argument(
+        "--train-rooms", type=int, default=4, help="train rooms routes drive (0: none)"
+    )
+    parser.add_argument(
+        "--test-rooms", type=int, default=6, help="test rooms routes drive (0: none)"
+    )
     parser.add_argument("--routes", type=int, default=4, help="routes per room")
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument("--conditions", action="store_true", help="dim, bright, people (run 1)")
@@ -360,6 +364,15 @@ def main() -> None:
         "rooms, away from junctions: the lane lost there, beside the junction trials' rate",
     )
     args = parser.parse_args()
+    for name in ("train_rooms", "test_rooms", "routes"):
+        if getattr(args, name) < 0:
+            parser.error(f"--{name.replace('_', '-')} must be >= 0; got {getattr(args, name)}")
+    n_rooms_of = {"train": args.train_rooms, "test": args.test_rooms}
+    route_splits = [split for split, n in n_rooms_of.items() if n > 0]  # 0: that split skipped
+    if args.conditions and not args.test_rooms:
+        parser.error("--conditions drives test rooms; got --test-rooms 0")
+    if (args.junctions or args.lane_control) and not (args.junction_rooms or args.test_rooms):
+        parser.error("--junctions and --lane-control need --junction-rooms (or --test-rooms) >= 1")
 
     from privnav.config import to_mapping
     from privnav.runs import load_run_config
@@ -374,11 +387,11 @@ def main() -> None:
     configs = {run: load_run_config(run) for run in args.runs}
     for run, config in configs.items():
         label = _label(run, config)
-        for split in ("train", "test") if args.routes else ():
+        for split in route_splits if args.routes else ():
             jobs.append((run, label, config.hash, split, "normal"))
     if args.expert:
         for hash in dict.fromkeys(c.hash for c in configs.values()):
-            for split in ("train", "test"):
+            for split in route_splits:
                 jobs.append(
                     (f"expert:{hash}", f"expert + navigator ({hash})", hash, split, "normal")
                 )
@@ -392,8 +405,7 @@ def main() -> None:
     start_time = time.time()
     with done_file.open("a") as log:
         for driver, label, hash, split, condition in jobs:
-            n = args.train_rooms if split == "train" else args.test_rooms
-            for room_id in room_ids(split, n):
+            for room_id in room_ids(split, n_rooms_of[split]):
                 room = {**base, "room": room_id}
                 network_map = _map(hash, room, Path(args.maps))
                 if len(costs) < 3:
