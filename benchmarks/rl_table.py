@@ -11,8 +11,9 @@ Prints one row per variant, over its seeds:
 * success: seeds whose final model meets the thesis criterion (every start laps, max |cte| <=
   0.2 m, no collision); laps: the final models' laps over all seeds' starts, with a 95 %
   bootstrap interval that resamples seeds;
-* det - sampled: the largest gap, over seeds, between the final model's deterministic and
-  sampled laps (of 8);
+* det - sampled: the largest gap, over the seeds diagnosed, between the final model's
+  deterministic and sampled laps (of 8), with how many seeds were diagnosed (the diagnosis
+  columns below read only those seeds);
 * worst drop: the largest fall of deterministic laps (as a fraction of the starts) between
   consecutive checkpoints once a seed has reached 0.5, over seeds;
 * std: the policy's std at the end (steering, throttle; env units, mean over seeds); stops: the
@@ -82,6 +83,7 @@ def variant_row(name: str, folders: list[Path], at: int | None = None) -> dict[s
         row["max_abs_cte_m_at"] = [round(e["max_abs_cte_m"], 3) if e else None for e in earlier]
         row["laps_at"] = [e["laps_completed"] if e else None for e in earlier]
     done = [d for d in diagnoses if d]
+    row["diagnosed"] = len(done)
     if done:
         finals = [d[-1] for d in done]
         row["det_minus_sampled"] = max(
@@ -106,7 +108,7 @@ def markdown(rows: list[dict[str, Any]]) -> str:
     lines = [
         "| variant | seeds | "
         + (f"success at {at:,} | " if at is not None else "")
-        + "success | final laps [95 % CI] | det - sampled (max) | worst drop "
+        + "success | final laps [95 % CI] | det - sampled (max; seeds diagnosed) | worst drop "
         "| std (steer, throttle) | stops at 1st checkpoint | KL | clip | steps/s |",
         "|---|---:|"
         + ("---:|" if at is not None else "")
@@ -120,7 +122,8 @@ def markdown(rows: list[dict[str, Any]]) -> str:
             f"| {r['variant']} | {r['seeds']} | "
             + (f"{r['success_at']}/{r['evaluated_at']} | " if at is not None else "")
             + f"{r['success']}/{r['seeds']} | {ci} | "
-            f"{r.get('det_minus_sampled', '-')} | {r.get('worst_drop', '-')} | "
+            f"{r.get('det_minus_sampled', '-')} ({r['diagnosed']}/{r['seeds']}) | "
+            f"{r.get('worst_drop', '-')} | "
             f"{', '.join(f'{s:.2f}' for s in std) if std else '-'} | "
             f"{r.get('stops_at_first_checkpoint', '-')} | {r.get('approx_kl', '-')} | "
             f"{r.get('clip_fraction', '-')} | {r['steps_per_s']} |"
