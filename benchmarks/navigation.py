@@ -1,7 +1,8 @@
 """Navigation to named places in road networks: routes between random (start, goal) pairs.
 
     python benchmarks/navigation.py RUN [RUN ...] --out DIR [--train-rooms 4] [--test-rooms 6]
-        [--routes 4] [--expert] [--conditions] [--junctions [--junction-split val] [--lane-control]]
+        [--routes 4] [--expert | --expert-only] [--conditions]
+        [--junctions [--junction-split val] [--lane-control]]
 
 Each RUN is a command-conditioned policy (``task: network``). For each room (the first rooms of
 the train split, which every run trained in, and of the test split, which none saw) a map is
@@ -11,15 +12,15 @@ by every run: the navigator
 localises, plans and commands, the policy drives (:func:`privnav.navigation.navigate`). A route
 succeeds when the car stops within 0.5 m of the goal, by the intended route, within 0.2 m of the
 lane on every edge and without a collision. ``--expert`` adds the command-obeying expert driven
-by the same navigator (the navigator's upper bound, per hash); ``--conditions`` repeats the
-test rooms for the first run under dim and bright light and with two people walking;
-``--junctions`` tells each run each branch at every decision junction of the test rooms (or
-``--junction-split val`` rooms, to choose a recipe on), without the navigator (does the policy
-take the branch it is told?); ``--lane-control`` drives each run 4 m along the middle of
-every edge of the same rooms, away from junctions (the lane lost there, the control for the
-junction trials' lane losses); ``--untape-other-branch`` repeats ``--junctions`` with
-the other branch's tape left off the floor (the masking ablation); ``--routes 0`` drives
-no routes.
+by the same navigator (the navigator's upper bound, per hash; ``--expert-only``: it alone);
+``--conditions`` repeats the test rooms for the first run under dim and bright light and with
+two people walking; ``--junctions`` tells each run each branch at every decision junction of
+the test rooms (or ``--junction-split val`` rooms, to choose a recipe on), without the navigator
+(does the policy take the branch it is told?); ``--lane-control`` drives each run 4 m along the
+middle of every edge of the same rooms, away from junctions (the lane lost there, the control
+for the junction trials' lane losses); ``--untape-other-branch`` repeats ``--junctions`` with
+the other branch's tape left off the floor (the masking ablation); ``--routes 0`` drives no
+routes, ``--train-rooms 0`` (or ``--test-rooms 0``) none in that split.
 
 Writes ``routes.jsonl`` (one line per route; the run resumes from it), ``navigation.json`` and
 ``navigation.md`` (success with a 95 % bootstrap CI clustered by room, junction decisions,
@@ -335,6 +336,11 @@ def main() -> None:
     )
     parser.add_argument("--routes", type=int, default=4, help="routes per room")
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
+    parser.add_argument(
+        "--expert-only",
+        action="store_true",
+        help="drive the routes with the command-obeying expert alone (the runs give its hashes)",
+    )
     parser.add_argument("--conditions", action="store_true", help="dim, bright, people (run 1)")
     parser.add_argument(
         "--junctions",
@@ -387,9 +393,9 @@ def main() -> None:
     configs = {run: load_run_config(run) for run in args.runs}
     for run, config in configs.items():
         label = _label(run, config)
-        for split in route_splits if args.routes else ():
+        for split in route_splits if args.routes and not args.expert_only else ():
             jobs.append((run, label, config.hash, split, "normal"))
-    if args.expert:
+    if args.expert or args.expert_only:
         for hash in dict.fromkeys(c.hash for c in configs.values()):
             for split in route_splits:
                 jobs.append(
