@@ -257,18 +257,72 @@ def _draw_weights(data: Dataset, command_weight: float) -> NDArray[np.float64] |
 
 
 def _add_alternatives(
-    data: Dataset, experts: list[Any], observations: list[Any], infos: list[dict[str, Any]]
+    data: Dataset,
+    experts: list[Any],
+    observations: list[Any],
+    infos: list[dict[str, Any]],
+    mirror: Mirror | None = None,
 ) -> None:
     """Add each env's observation under every command it could have been given instead, with
     the expert's action for that command (``dagger.counterfactual``; road networks only, whose
-    experts are the envs' route experts)."""
+    experts are the envs' route experts), and, with ``mirror``, their mirrors too."""
     rows, labels = [], []
     for expert, obs, info in zip(experts, observations, infos, strict=True):
         for command, label in expert.alternatives(info["pos"], info["yaw"]):
             rows.append({**obs, "command": np.int64(command)})
             labels.append(label)
     if rows:
-        data.add(_stack(rows), np.stack(labels))
+        _add(data, _stack(rows), np.stack(labels), mirror)
+
+
+def _add(data: Dataset, obs: Any, actions: NDArray[np.float32], mirror: Mirror | None) -> None:
+    """Add rows, and with ``mirror`` their mirrors after them."""
+    data.add(obs, actions)
+    if mirror is not None:
+        data.add(mirror.obs(obs), mirror.actions(actions))
+
+
+class Mirror:
+    """The left-right mirror of DAgger's rows (``dagger.mirror``): the observation as the camera
+    would hash the mirrored frame, the expert's action for the mirrored world (steering negated)
+    and the mirrored command (``left`` and ``right`` swapped)."""
+
+    def __init__(self, config: TrainConfig) -> None:
+        from privnav.hashes.symmetry import mirror_channels
+        from privnav.sim.network import COMMANDS
+
+        self.channels: NDArray[np.intp] | None = None
+        if config.is_private:  # frame_stack hashes side by side along the channels
+            one = mirror_channels(config.hash)
+            stack = np.arange(config.env.frame_stack)[:, None] * len(one)
+            self.channels = (stack + one[None]).ravel()
+        swap = list(range(len(COMMANDS)))
+        left, right = COMMANDS.index("left"), COMMANDS.index("right")
+        swap[left], swap[right] = right, left
+        self.commands = np.array(swap, np.int64)
+
+    def _image(self, batch: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        if self.channels is None:  # raw frames (B, C, H, W): flip the width
+            return np.ascontiguousarray(batch[..., ::-1])
+        return np.ascontiguousarray(batch[:, self.channels])
+
+    def obs(self, obs: Any) -> Any:
+        """A stacked batch of observations (an array, or a dict with ``hash`` and ``command``),
+        mirrored."""
+        if not isinstance(obs, dict):
+            return self._image(obs)
+        out = dict(obs)
+        out["hash"] = self._image(obs["hash"])
+        if "command" in obs:
+            out["command"] = self.commands[np.asarray(obs["command"], np.int64)]
+        return out
+
+    @staticmethod
+    def actions(actions: NDArray[np.float32]) -> NDArray[np.float32]:
+        """Env actions ``(B, 2)`` (steering, throttle) for the mirrored world."""
+        out = np.array(actions, np.float32, copy=True)
+        out[:, 0] *= -1.0
+        return out
 
 
 def _dtype(key: str) -> type:
@@ -428,7 +482,8 @@ def train_dagger(
     # counterfactual rows come on top of the env steps (~16 % on road networks): room for half
     # as many again, so that the dataset never grows by a copy; untouched rows of np.zeros cost
     # no memory. A hash is stored sparse (it is ~99 % zeros; raw frames are not)
-    headroom = 1.5 if dagger.counterfactual else 1.0
+    headroom = (1.5 if dagger.counterfactual else 1.0) * (2 if dagger.mirror else 1)
+    mirror = Mirror(config) if dagger.mirror else None
     data = Dataset(
         math.ceil(headroom * (config.total_steps + dagger.steps_per_round)),
         shape,
@@ -472,9 +527,9 @@ def train_dagger(
             if beta < 1.0:
                 student = _student_actions(model, obs_batch)
                 actions = np.where((rng.random(n_envs) < beta)[:, None], labels, student)
-            data.add(obs_batch, labels)
+            _add(data, obs_batch, labels, mirror)
             if dagger.counterfactual:
-                _add_alternatives(data, experts, observations, infos)
+                _add_alternatives(data, experts, observations, infos, mirror)
             dones, step_infos = [], []
             for i, env in enumerate(envs):
                 obs, _, terminated, truncated, info = env.step(actions[i])
@@ -492,7 +547,8 @@ def train_dagger(
         update_start = time.time()
         policy.set_training_mode(True)
         draw = _draw_weights(data, dagger.command_weight)
-        for _ in range(math.ceil(dagger.epochs * (data.size - start) / dagger.batch_size)):
+        new_rows = (data.size - start) // (2 if mirror else 1)  # mirrors add no steps
+        for _ in range(math.ceil(dagger.epochs * new_rows / dagger.batch_size)):
             if draw is None:
                 batch = rng.integers(data.size, size=dagger.batch_size)
             else:
@@ -559,6 +615,7 @@ def remove_dataset(run_dir: Path) -> None:
 __all__ = [
     "DAGGER_FIELDS",
     "Dataset",
+    "Mirror",
     "SparseRows",
     "expert_states",
     "probe_loss",

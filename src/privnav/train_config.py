@@ -127,6 +127,11 @@ class DaggerConfig:
     branch taken is known, also learn the same observation under every other command, labelled
     with what the expert does for that command (the env's route expert: ground truth only), so
     that only the command tells the branches apart."""
+    mirror: bool = False
+    """Also learn every row mirrored left to right (Bojarski et al. 2016's flip, on hashes): the
+    hash's cells swapped column for column (:func:`~privnav.hashes.symmetry.mirror_channels`;
+    raw frames flipped), the steering negated, ``left`` and ``right`` swapped. The same
+    gradient steps a round as without it (half their rows mirrored); the dataset doubles."""
     probe_steps: int = 512
     """Memorisation, measured: this many expert-driven, expert-labelled steps in training rooms
     and as many in validation rooms (collected once, never trained on); every round logs the
@@ -316,6 +321,20 @@ class TrainConfig:
                 "TrainConfig: dagger.counterfactual labels the other branches of a junction; it "
                 f"needs task='network'; got task={self.task!r}"
             )
+        if self.dagger.mirror:
+            if self.algo != "dagger" or not self.is_room_loop:
+                raise ValueError(
+                    "TrainConfig: dagger.mirror mirrors DAgger's rows in privnav's room; it needs "
+                    f"algo='dagger' and env_id={ROOM_LOOP_ID!r}; got algo={self.algo!r}, "
+                    f"env_id={self.env_id!r}"
+                )
+            if self.is_private:
+                from privnav.hashes.symmetry import mirror_channels
+
+                try:
+                    mirror_channels(self.hash)
+                except ValueError as error:
+                    raise ValueError(f"TrainConfig: dagger.mirror: {error}") from None
         if self.room_distribution:
             if not self.rooms:
                 raise ValueError(

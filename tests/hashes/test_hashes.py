@@ -592,3 +592,38 @@ def test_the_colour_raw_image_is_each_rgb_channel_resized():
             out[:, c], grey.encode_batch(np.ascontiguousarray(frames[..., c]))[:, 0]
         )
     assert np.array_equal(raw.encode(frames[1]), out[1])
+
+
+@pytest.mark.parametrize(
+    "spec",
+    ["hvline:regions=2", "hvline:regions=4,agc=1", "patch:segment=8,grid_rows=2,grid_cols=4"],
+)
+def test_mirror_channels_give_the_hash_of_the_mirrored_frame(spec):
+    from privnav.hashes.symmetry import mirror_channels
+
+    frames = np.random.default_rng(1).integers(0, 256, (3, 64, 96), dtype=np.uint8)
+    h = make_hash(spec)
+    perm = mirror_channels(spec)
+    mirrored = h.encode_batch(np.ascontiguousarray(frames[:, :, ::-1]))
+    np.testing.assert_array_equal(h.encode_batch(frames)[:, perm], mirrored)
+    assert not np.array_equal(h.encode_batch(frames), mirrored)  # the order matters
+    np.testing.assert_array_equal(perm[perm], np.arange(len(perm)))  # a mirror undoes itself
+
+
+def test_mirror_channels_of_an_uneven_colour_grid_are_close_and_refuse_random_features():
+    from privnav.hashes.symmetry import mirror_channels
+
+    spec = "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1"
+    rng = np.random.default_rng(2)
+    frames = (rng.integers(0, 4, (2, 120, 160, 3)) * 60).astype(np.uint8)  # flat patches
+    frames = np.repeat(np.repeat(frames[:, ::8, ::8], 8, axis=1), 8, axis=2)
+    h = make_hash(spec)
+    perm = mirror_channels(spec)
+    plain = h.encode_batch(frames)
+    mirrored = h.encode_batch(np.ascontiguousarray(frames[:, :, ::-1]))
+    error = np.abs(plain[:, perm].astype(int) - mirrored).mean()
+    # cells of 22 and 23 pixels: not exact, but far nearer than the unpermuted hash (0.23 of its
+    # error on these blocky frames; 0.12 on rendered room frames)
+    assert error < 0.3 * np.abs(plain.astype(int) - mirrored).mean()
+    with pytest.raises(ValueError, match="RandomLines"):
+        mirror_channels("random-lines")

@@ -343,3 +343,46 @@ def test_a_sparse_dataset_matches_a_dense_one_and_resumes_from_either(tmp_path):
             assert target.size == 7
             np.testing.assert_array_equal(target.rows(np.arange(7))["hash"], hashes[5:])
             np.testing.assert_array_equal(target.actions[:7], actions[5:])
+
+
+def test_mirrored_rows_swap_cells_commands_and_steering_and_undo_themselves():
+    from privnav.dagger import Dataset, Mirror
+
+    config = from_mapping(
+        TrainConfig,
+        {
+            "algo": "dagger",
+            "task": "network",
+            "hash": "hvline:regions=2",
+            "dagger": {"mirror": True},
+        },
+    )
+    mirror = Mirror(config)
+    hashes = np.arange(4, dtype=np.uint8)[None, :, None, None] * np.ones((2, 4, 3, 3), np.uint8)
+    obs = {"hash": hashes, "command": np.array([1, 3])}  # left, straight
+    actions = np.array([[0.5, 0.6], [-0.2, 0.3]], np.float32)
+    flipped = mirror.obs(obs)
+    assert flipped["hash"][0, :, 0, 0].tolist() == [2, 3, 0, 1]  # right cell's h, v first
+    assert flipped["command"].tolist() == [2, 3]  # right, straight
+    np.testing.assert_allclose(mirror.actions(actions), [[-0.5, 0.6], [0.2, 0.3]])
+    back = mirror.obs(flipped)
+    np.testing.assert_array_equal(back["hash"], hashes)
+    assert back["command"].tolist() == [1, 3] and obs["command"].tolist() == [1, 3]
+
+    from privnav.dagger import _add
+
+    data = Dataset(4, {"hash": (4, 3, 3), "command": ()}, sparse=True)
+    _add(data, obs, actions, mirror)
+    assert data.size == 4 and data.obs["command"][:4].tolist() == [1, 3, 2, 3]
+    raw = from_mapping(TrainConfig, {"algo": "dagger", "hash": "none", "dagger": {"mirror": True}})
+    frames = np.arange(6, dtype=np.uint8).reshape(1, 1, 2, 3)
+    assert Mirror(raw).obs(frames)[0, 0, 0].tolist() == [2, 1, 0]
+
+
+def test_mirror_is_refused_for_a_hash_without_cells_and_outside_dagger():
+    with pytest.raises(ConfigError, match=r"dagger.mirror.*RandomLines"):
+        from_mapping(
+            TrainConfig, {"algo": "dagger", "hash": "random-lines", "dagger": {"mirror": True}}
+        )
+    with pytest.raises(ConfigError, match=r"dagger.mirror.*algo='ppo'"):
+        from_mapping(TrainConfig, {"algo": "ppo", "dagger": {"mirror": True}})

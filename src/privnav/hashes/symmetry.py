@@ -37,3 +37,38 @@ def mirror_identical_fraction(
     mirrored = h.encode_batch(np.ascontiguousarray(greys[:, :, ::-1]))
     same = np.all(plain.reshape(len(greys), -1) == mirrored.reshape(len(greys), -1), axis=1)
     return float(np.mean(same))
+
+
+def mirror_channels(image_hash: ImageHash | str | Mapping[str, Any] | None) -> NDArray[np.intp]:
+    """The channel order that mirrors a grid hash left to right: ``encode(frame)[perm]`` is
+    (nearly) ``encode(frame[:, ::-1])``.
+
+    A line or patch histogram forgets where in its cell a feature lies, so mirroring the frame
+    moves each cell's histogram to the mirrored cell (column ``c`` to ``cols - 1 - c``; the row,
+    the feature kind and the colour plane stay). It is exact where cells and segments tile the
+    frame symmetrically and close otherwise (a cell a pixel wider than its mirror counts a few
+    more features): the training-time mirror of ``dagger.mirror``, never a camera output.
+
+    Raises:
+        ValueError: the hash has no grid of cells (random lines or circles, the raw frame: its
+            mirror is a flip of the frame, not a channel order).
+
+    >>> mirror_channels("hvline:regions=2").tolist()  # (left h, left v, right h, right v)
+    [2, 3, 0, 1]
+    """
+    from privnav.hashes import make_hash
+    from privnav.hashes.tiled import TiledHash
+
+    h = make_hash(image_hash)
+    if not isinstance(h, TiledHash):
+        raise ValueError(
+            f"mirror_channels: needs a hash of line segments or patches on a grid of cells "
+            f"(patch, hline, vline, hvline); got {type(h).__name__}"
+        )
+    rows, cols = h.grid
+    kinds = len(h.directions)
+    plane, row, col, kind = np.meshgrid(
+        np.arange(h.n_planes), np.arange(rows), np.arange(cols), np.arange(kinds), indexing="ij"
+    )
+    mirrored = ((plane * rows + row) * cols + (cols - 1 - col)) * kinds + kind
+    return mirrored.ravel().astype(np.intp)
