@@ -128,10 +128,11 @@ class DaggerConfig:
     with what the expert does for that command (the env's route expert: ground truth only), so
     that only the command tells the branches apart."""
     mirror: bool = False
-    """Also learn every row mirrored left to right (Bojarski et al. 2016's flip, on hashes): the
-    hash's cells swapped column for column (:func:`~privnav.hashes.symmetry.mirror_channels`;
-    raw frames flipped), the steering negated, ``left`` and ``right`` swapped. The same
-    gradient steps a round as without it (half their rows mirrored); the dataset doubles."""
+    """Also learn every row mirrored left to right (the flip that image-based driving data is
+    augmented with, done on the hash): the hash's cells swapped column for column
+    (:func:`~privnav.hashes.symmetry.mirror_channels`; raw frames flipped), the steering
+    negated, ``left`` and ``right`` swapped. The same gradient steps a round as without it
+    (half their rows mirrored); the dataset doubles."""
     probe_steps: int = 512
     """Memorisation, measured: this many expert-driven, expert-labelled steps in training rooms
     and as many in validation rooms (collected once, never trained on); every round logs the
