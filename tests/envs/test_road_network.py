@@ -153,3 +153,33 @@ def test_the_expert_says_what_every_other_command_would_do_at_a_decision() -> No
     assert max(gaps) > 0.5 and min(gaps) > -0.01
     assert told[-1][2] == []  # past the split: the branch taken is known
     env.close()
+
+
+@pytest.mark.parametrize("network, junction", [("chord", "loop-a"), ("dock", "loop")])
+def test_off_loop_share_sets_how_often_random_routes_leave_the_loop(network, junction) -> None:
+    off_loop = {"chord": "chord", "dock": "dock"}[network]
+    for share, expected in ((1.0, {off_loop}), (0.0, None)):
+        env = make(network, junction_starts=1.0, off_loop_share=share)
+        planned = set()
+        for seed in range(6):
+            _, info = env.reset(seed=seed)
+            assert info["edge"] == junction
+            planned.add(env.unwrapped.next_edge)
+        if expected:
+            assert planned == expected
+        else:
+            assert off_loop not in planned and len(planned) == 1
+        assert env.unwrapped.network.junctions[junction].off_loop == off_loop
+        env.close()
+    with pytest.raises(ValueError, match="off_loop_share must be in"):
+        make("chord", off_loop_share=1.5)
+
+
+def test_random_routes_take_either_way_without_an_off_loop_share() -> None:
+    env = make("chord", junction_starts=1.0)
+    planned = set()
+    for seed in range(12):
+        env.reset(seed=seed)
+        planned.add(env.unwrapped.next_edge)
+    assert planned == {"chord", "loop-b"}
+    env.close()

@@ -58,6 +58,11 @@ class RoomLoopConfig:
     """Road networks: the share of random starts placed 1.5-5 m before a decision junction (a
     lap passes one such junction in ~450 steps, so training sees few branch choices otherwise);
     0: anywhere, by length."""
+    off_loop_share: float | None = None
+    """Road networks: the probability that a random route takes the way off the loop (the
+    chord, the dock's spur) at a junction between it and the loop's continuation; None: either
+    way equally likely (the draw of earlier runs: their routes unchanged). Above 0.5, training
+    drives the branches that leave the loop more often than the loop's own continuation."""
     bend_starts: float = 0.0
     """The loop: the share of random starts placed 0.5-2 m before a point of the centreline
     drawn with probability proportional to how fast its curvature changes (|dk/ds|: S-bends and
@@ -95,6 +100,11 @@ class RoomLoopConfig:
         if not 0.0 <= self.junction_starts <= 1.0:
             raise ValueError(
                 f"RoomLoopEnv: junction_starts must be in [0, 1]; got {self.junction_starts!r}"
+            )
+        if self.off_loop_share is not None and not 0.0 <= self.off_loop_share <= 1.0:
+            raise ValueError(
+                "RoomLoopEnv: off_loop_share must be in [0, 1] or None; got "
+                f"{self.off_loop_share!r}"
             )
         if not 0.0 <= self.bend_starts <= 1.0:
             raise ValueError(

@@ -148,7 +148,14 @@ class _NetworkTask(_Room):
             self.next_edge = self._route[1]
         elif edge.successors:
             self._route = []
-            self.next_edge = edge.successors[int(self.np_random.integers(len(edge.successors)))]
+            share = self.config.off_loop_share
+            off_loop = self.network.junctions[edge.name].off_loop
+            if share is not None and off_loop is not None:
+                (stay,) = (name for name in edge.successors if name != off_loop)
+                self.next_edge = off_loop if self.np_random.random() < share else stay
+            else:
+                n = len(edge.successors)
+                self.next_edge = edge.successors[int(self.np_random.integers(n))]
         else:
             self.next_edge = None
 

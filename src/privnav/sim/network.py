@@ -26,6 +26,9 @@ NetworkName = Literal["loop", "chord", "dock", "eight"]
 NETWORKS: tuple[str, ...] = ("loop", "chord", "dock", "eight")
 EDGE_NAMES: tuple[str, ...] = ("loop", "dock", "loop-a", "loop-b", "chord", "lobe-1", "lobe-2")
 """Every edge name of every network (``TrackConfig.untaped_edges`` names some of them)."""
+LOOP_EDGES: tuple[str, ...] = ("loop", "loop-a", "loop-b", "lobe-1", "lobe-2")
+"""The edges that are the room's loop (or a figure-of-eight's lobes); the chord and the dock's
+spur leave it."""
 
 Command = Literal["follow", "left", "right", "straight"]
 COMMANDS: tuple[str, ...] = ("follow", "left", "right", "straight")
@@ -132,6 +135,13 @@ class Junction:
     @property
     def is_decision(self) -> bool:
         return len(self.commands) > 1
+
+    @property
+    def off_loop(self) -> str | None:
+        """The way on that leaves the loop (the chord, the dock's spur) at a decision junction
+        between it and the loop's own continuation; None elsewhere."""
+        off = [name for name in self.commands if name not in LOOP_EDGES]
+        return off[0] if self.is_decision and len(off) == 1 else None
 
 
 class RoadNetwork:
