@@ -1,5 +1,6 @@
 """The junction trials by what the told way is: the loop's own continuation, or the branch that
-leaves it (the chord, the dock's spur). Told branch taken / branch reached, per file.
+leaves it (the chord, the dock's spur). Told branch taken / branch reached, per file, by command
+and (for the branch) by which branch it is.
 
     python docs/results/navigation/colour-v10/loopbranch.py JUNCTIONS.jsonl [...]
 
@@ -21,7 +22,10 @@ for path in map(Path, sys.argv[1:]):
         if t["taken"] is None:
             continue
         way = "loop" if t["intended"].startswith(("loop", "lobe")) else "branch"
-        for key in ((way, "all"), (way, t["command"])):
+        keys = [(way, "all"), (way, t["command"])]
+        if way == "branch":
+            keys.append(("edge", t["intended"]))
+        for key in keys:
             cells[key][0] += t["taken"] == t["intended"]
             cells[key][1] += 1
     parts = []
@@ -31,4 +35,6 @@ for path in map(Path, sys.argv[1:]):
             f"{c} {x}/{y}" for (w, c), (x, y) in sorted(cells.items()) if w == way and c != "all"
         )
         parts.append(f"told the {way}: {a}/{b} ({by})")
+    edges = ", ".join(f"{e} {x}/{y}" for (w, e), (x, y) in sorted(cells.items()) if w == "edge")
+    parts.append(f"the branch by edge: {edges}")
     print(f"{path}: " + "; ".join(parts))
