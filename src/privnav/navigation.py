@@ -409,22 +409,25 @@ class Navigator:
             # through the junction, keep saying what was decided before it: the branches look
             # alike there, and re-deciding from the branch it seems to be on would fulfil itself
             self._held = self._command if onward else "follow"
+        # just past a junction (onto the goal's edge or a dead end too) its branches are not yet
+        # a lane apart: the command decided before it still holds
+        held = self._held if s < HOLD_M else "follow"
         if edge == goal.edge and self._entered_s < goal.s_m <= s + 0.05:
             if self.confidence >= ARRIVE_CONFIDENCE:
                 return self._decide("follow", True, f"arrived at {goal.name}")
-            return self._decide("follow", False, f"{goal.name} should be here; not sure yet")
+            return self._decide(held, False, f"{goal.name} should be here; not sure yet")
         if edge == goal.edge and self._entered_s < goal.s_m:
-            return self._decide("follow", False, f"{goal.name} ahead on this edge")
+            return self._decide(held, False, f"{goal.name} ahead on this edge")
         try:
             route = self.map.path(edge, goal.edge)
         except ValueError:  # it believes the car is in a dead end: nothing to choose
-            return self._decide("follow", False, f"no way to {goal.name} from {edge}")
+            return self._decide(held, False, f"no way to {goal.name} from {edge}")
         command = "follow"
         length = self.map.edges[edge]["length_m"]
         if length - s <= self.announce_m:
             command = self.map.edges[edge]["commands"].get(route[1], "follow")
-        elif s < HOLD_M and self._held != "follow":
-            command = self._held
+        elif held != "follow":
+            command = held
         said = f"{command} at the junction ahead, then {' -> '.join(route[1:])}"
         return self._decide(command, False, said if command != "follow" else None)
 

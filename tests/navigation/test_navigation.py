@@ -14,6 +14,7 @@ from privnav.navigation import (
     make_network_env,
     save_network_map,
 )
+from privnav.sim.network import COMMANDS
 
 SMALL = {"camera": {"height_px": 48, "width_px": 64}}
 CHORD = {"scene": {**SMALL, "track": {"network": "chord"}}}
@@ -94,6 +95,27 @@ def test_the_navigator_announces_the_turn_before_the_junction(chord_map) -> None
     assert said[0].startswith("left at the junction ahead")
     assert said[-1] == f"arrived at {chord_place.name}"
     env.close()
+
+
+def test_the_turn_is_held_past_the_junction_onto_the_goals_edge(chord_map) -> None:
+    """Onto the goal's own edge the navigator still holds the junction's command for HOLD_M, as
+    the env does in training (its branches are not yet a lane apart there): 'follow' at the
+    junction's mouth leaves the branch to the policy's guess."""
+    env = make_network_env("hline", CHORD, max_steps=600)
+    end = env.unwrapped.network.edges["loop-a"].length_m
+    place = next(p for p in chord_map.places if p.edge == "chord" and p.s_m > 2.0)
+    act = command_expert(env)
+    given = []  # the command on the chord's first 0.4 m (true position)
+
+    def watch(obs, info):
+        if info["edge"] == "chord" and info["edge_s"] < 0.4:
+            given.append(COMMANDS[obs["command"]])
+        return act(obs, info)
+
+    result = drive_to(env, CHORD, chord_map, place.name, watch, start=("loop-a", end - 3.0))
+    env.close()
+    assert result["success"], result
+    assert given and set(given) == {"left"}, given
 
 
 def test_the_navigator_commands_as_far_ahead_as_the_policy_was_trained(chord_map) -> None:
