@@ -422,12 +422,10 @@ class Navigator:
             route = self.map.path(edge, goal.edge)
         except ValueError:  # it believes the car is in a dead end: nothing to choose
             return self._decide(held, False, f"no way to {goal.name} from {edge}")
-        command = "follow"
+        command = held
         length = self.map.edges[edge]["length_m"]
         if length - s <= self.announce_m:
             command = self.map.edges[edge]["commands"].get(route[1], "follow")
-        elif held != "follow":
-            command = held
         said = f"{command} at the junction ahead, then {' -> '.join(route[1:])}"
         return self._decide(command, False, said if command != "follow" else None)
 
