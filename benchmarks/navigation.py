@@ -15,7 +15,8 @@ lane on every edge and without a collision. ``--expert`` adds the command-obeyin
 by the same navigator (the navigator's upper bound, per hash; ``--expert-only``: it alone);
 ``--conditions`` repeats the test rooms for the first run under dim and bright light and with
 two people walking; ``--junctions`` tells each run each branch at every decision junction of
-the test rooms (or ``--junction-split val`` rooms, to choose a recipe on), without the navigator
+the test rooms (or ``--junction-split val`` rooms, to choose a recipe on; ``--junction-skip 16``: the
+validation rooms after the first 16, that nothing was chosen on), without the navigator
 (does the policy take the branch it is told?); ``--lane-control`` drives each run 4 m along the
 middle of every edge of the same rooms, away from junctions (the lane lost there, the control
 for the junction trials' lane losses); ``--untape-other-branch`` repeats ``--junctions`` with
@@ -358,6 +359,13 @@ def main() -> None:
         "--junction-rooms", type=int, default=None, help="rooms --junctions tries (--test-rooms)"
     )
     parser.add_argument(
+        "--junction-skip",
+        type=int,
+        default=0,
+        help="skip the --junction-split's first N rooms (val with 16: validation rooms that no "
+        "recipe was chosen on; default: %(default)s)",
+    )
+    parser.add_argument(
         "--untape-other-branch",
         action="store_true",
         help="--junctions as the masking ablation: each trial's room drawn without the other "
@@ -370,7 +378,7 @@ def main() -> None:
         "rooms, away from junctions: the lane lost there, beside the junction trials' rate",
     )
     args = parser.parse_args()
-    for name in ("train_rooms", "test_rooms", "routes"):
+    for name in ("train_rooms", "test_rooms", "routes", "junction_skip"):
         if getattr(args, name) < 0:
             parser.error(f"--{name.replace('_', '-')} must be >= 0; got {getattr(args, name)}")
     n_rooms_of = {"train": args.train_rooms, "test": args.test_rooms}
@@ -451,7 +459,7 @@ def main() -> None:
         resumes)."""
         with path.open("a") as log:
             for run, config in configs.items():
-                for room_id in room_ids(split, n_rooms):
+                for room_id in room_ids(split, args.junction_skip + n_rooms)[args.junction_skip :]:
                     if done(run, room_id):
                         continue
                     room = {**base, "room": room_id}
