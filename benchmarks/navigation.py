@@ -21,7 +21,8 @@ validation rooms after the first 16, that nothing was chosen on), without the na
 middle of every edge of the same rooms, away from junctions (the lane lost there, the control
 for the junction trials' lane losses); ``--untape-other-branch`` repeats ``--junctions`` with
 the other branch's tape left off the floor (the masking ablation); ``--routes 0`` drives no
-routes, ``--train-rooms 0`` (or ``--test-rooms 0``) none in that split.
+routes, ``--train-rooms 0`` (or ``--test-rooms 0``) none in that split; ``--test-skip 8``
+drives the test rooms after the first 8.
 
 Writes ``routes.jsonl`` (one line per route; the run resumes from it), ``navigation.json`` and
 ``navigation.md`` (success with a 95 % bootstrap CI clustered by room, junction decisions,
@@ -335,6 +336,12 @@ def main() -> None:
     parser.add_argument(
         "--test-rooms", type=int, default=6, help="test rooms routes drive (0: none)"
     )
+    parser.add_argument(
+        "--test-skip",
+        type=int,
+        default=0,
+        help="skip the test split's first N rooms for routes (default: %(default)s)",
+    )
     parser.add_argument("--routes", type=int, default=4, help="routes per room")
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument(
@@ -378,7 +385,7 @@ def main() -> None:
         "rooms, away from junctions: the lane lost there, beside the junction trials' rate",
     )
     args = parser.parse_args()
-    for name in ("train_rooms", "test_rooms", "routes", "junction_skip"):
+    for name in ("train_rooms", "test_rooms", "test_skip", "routes", "junction_skip"):
         if getattr(args, name) < 0:
             parser.error(f"--{name.replace('_', '-')} must be >= 0; got {getattr(args, name)}")
     n_rooms_of = {"train": args.train_rooms, "test": args.test_rooms}
@@ -419,7 +426,8 @@ def main() -> None:
     start_time = time.time()
     with done_file.open("a") as log:
         for driver, label, hash, split, condition in jobs:
-            for room_id in room_ids(split, n_rooms_of[split]):
+            skip = args.test_skip if split == "test" else 0
+            for room_id in room_ids(split, skip + n_rooms_of[split])[skip:]:
                 room = {**base, "room": room_id}
                 network_map = _map(hash, room, Path(args.maps))
                 if len(costs) < 3:
