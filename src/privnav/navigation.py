@@ -389,8 +389,13 @@ class Navigator:
         s = float(self.map.s_m[best])
         near = (self._edge_of == self._edge_of[best]) & (np.abs(self.map.s_m - s) <= 0.5)
         self.confidence = float(self._belief[near].sum())
-        length = self.map.edges[edge]["length_m"]
-        wrapped = edge == self.edge and self.s_m > length - WRAP_M and s < WRAP_M  # round a loop
+        spec = self.map.edges[edge]
+        wrapped = (  # round a loop (on an edge shorter than 2 WRAP_M, that is only driving on)
+            edge == self.edge
+            and edge in spec["successors"]
+            and self.s_m > spec["length_m"] - WRAP_M
+            and s < WRAP_M
+        )
         self.moved_on = edge != self.edge or wrapped
         self.edge, self.s_m = edge, s
         return edge, s

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from privnav.navigation import (
+    WRAP_M,
     Navigator,
     build_network_map,
     command_expert,
@@ -18,6 +19,7 @@ from privnav.sim.network import COMMANDS
 
 SMALL = {"camera": {"height_px": 48, "width_px": 64}}
 CHORD = {"scene": {**SMALL, "track": {"network": "chord"}}}
+DOCK = {"scene": {**SMALL, "track": {"network": "dock"}}}
 
 
 @pytest.fixture(scope="module")
@@ -116,6 +118,31 @@ def test_the_turn_is_held_past_the_junction_onto_the_goals_edge(chord_map) -> No
     env.close()
     assert result["success"], result
     assert given and set(given) == {"left"}, given
+
+
+def test_the_command_is_held_into_a_dead_end_as_far_as_onto_any_edge() -> None:
+    """Driven into the dock when the route goes on round the loop, the navigator still says the
+    junction's command for HOLD_M of the dock (2.2 m long): it once took a step on an edge
+    shorter than 2 WRAP_M for a lap of it and said 'follow' from 0.7 m."""
+    dock_map = build_network_map("hline", DOCK)
+    env = make_network_env("hline", DOCK, max_steps=200)
+    network = env.unwrapped.network
+    end = network.edges["loop"].length_m
+    assert network.edges["dock"].length_m < 2 * WRAP_M
+    commands = network.junctions["loop"].commands
+    place = next(p for p in dock_map.places if p.edge == "loop" and 1.0 < p.s_m < end - 4.0)
+    act = command_expert(env)
+    given = []  # the navigator's command on the dock's 0.3-0.9 m (true position)
+
+    def into_the_dock(obs, info):
+        if info["edge"] == "dock" and 0.3 < info["edge_s"] < 0.9:
+            given.append(COMMANDS[obs["command"]])
+        return act({**obs, "command": COMMANDS.index(commands["dock"])}, info)
+
+    result = drive_to(env, DOCK, dock_map, place.name, into_the_dock, start=("loop", end - 3.0))
+    env.close()
+    assert result["driven"] == ["loop", "dock"], result
+    assert given and set(given) == {commands["loop"]}, given
 
 
 def test_the_navigator_commands_as_far_ahead_as_the_policy_was_trained(chord_map) -> None:
