@@ -46,7 +46,9 @@ def cells_of(trials: list[dict]) -> dict[tuple[str, str, str], list[int]]:
 def show(name: str, trials: list[dict]) -> None:
     rooms = collections.Counter(network(room) for room in {t["room"] for t in trials})
     print(f"{name} (rooms: {', '.join(f'{n} {k}' for k, n in sorted(rooms.items()))})")
-    print("| network, loop | told way | command | told taken / reached | lane lost before / trials |")
+    print(
+        "| network, loop | told way | command | told taken / reached | lane lost before / trials |"
+    )
     print("|---|---|---|---:|---:|")
     for (kind, way, command), (taken, reached, n) in sorted(cells_of(trials).items()):
         print(f"| {kind} | {way} | {command} | {taken}/{reached} | {n - reached}/{n} |")

@@ -14,6 +14,7 @@ difference, with its CI (rooms resampled, each room's trials together, 2,000 tim
 from __future__ import annotations
 
 import json
+import math
 import re
 import sys
 from pathlib import Path
@@ -44,7 +45,9 @@ def by_room(trials: list[dict], columns: list[str]) -> tuple[list[int], np.ndarr
 
 
 def ratio_ci(sums: np.ndarray, rng: np.random.Generator) -> tuple[float, float, float]:
-    """sum(col 0) / sum(col 1) and its room-bootstrap 95 % CI."""
+    """sum(col 0) / sum(col 1) and its room-bootstrap 95 % CI (NaN with no rows)."""
+    if not len(sums) or not sums[:, 1].sum():
+        return math.nan, math.nan, math.nan
     picks = rng.integers(len(sums), size=(RESAMPLES, len(sums)))
     totals = sums[picks].sum(axis=1)
     ok = totals[:, 1] > 0
@@ -70,6 +73,8 @@ def paired(a: list[dict], b: list[dict], key: Any, value: str, rng: np.random.Ge
 
 
 def fmt(value: tuple[float, float, float], num: float, den: float) -> str:
+    if not den:
+        return "-"
     return f"{num:.0f}/{den:.0f} ({value[0]:.2f} [{value[1]:.2f}, {value[2]:.2f}])"
 
 
@@ -84,7 +89,7 @@ def main() -> None:
     junctions: dict[str, list[dict]] = {}
     routes: dict[str, list[dict]] = {}
     for label, folders in sets.items():
-        trials = [t for f in folders for t in rows(f, "junctions.jsonl") if "untaped" not in t]
+        trials = [t for f in folders for t in rows(f, "junctions*.jsonl") if "untaped" not in t]
         for t in trials:
             t.update(reached=t["taken"] is not None, told=t["taken"] == t["intended"], one=1)
             t["lost"] = not t["reached"]
