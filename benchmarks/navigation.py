@@ -15,9 +15,9 @@ lane on every edge and without a collision. ``--expert`` adds the command-obeyin
 by the same navigator (the navigator's upper bound, per hash; ``--expert-only``: it alone);
 ``--conditions`` repeats the test rooms for the first run under dim and bright light and with
 two people walking; ``--junctions`` tells each run each branch at every decision junction of
-the test rooms (or ``--junction-split val`` rooms, to choose a recipe on; ``--junction-skip 16``: the
-validation rooms after the first 16, that nothing was chosen on), without the navigator
-(does the policy take the branch it is told?); ``--lane-control`` drives each run 4 m along the
+the test rooms (or ``--junction-split val`` rooms, to choose a recipe on; with
+``--junction-skip 16``, the validation rooms after the first 16, that nothing was chosen on),
+without the navigator (does the policy take the branch it is told?); ``--lane-control`` drives each run 4 m along the
 middle of every edge of the same rooms, away from junctions (the lane lost there, the control
 for the junction trials' lane losses); ``--untape-other-branch`` repeats ``--junctions`` with
 the other branch's tape left off the floor (the masking ablation); ``--routes 0`` drives no
