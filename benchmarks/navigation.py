@@ -17,12 +17,12 @@ by the same navigator (the navigator's upper bound, per hash; ``--expert-only``:
 two people walking; ``--junctions`` tells each run each branch at every decision junction of
 the test rooms (or ``--junction-split val`` rooms, to choose a recipe on; with
 ``--junction-skip 16``, the validation rooms after the first 16, that nothing was chosen on),
-without the navigator (does the policy take the branch it is told?); ``--lane-control`` drives each run 4 m along the
-middle of every edge of the same rooms, away from junctions (the lane lost there, the control
-for the junction trials' lane losses); ``--untape-other-branch`` repeats ``--junctions`` with
-the other branch's tape left off the floor (the masking ablation); ``--routes 0`` drives no
-routes, ``--train-rooms 0`` (or ``--test-rooms 0``) none in that split; ``--test-skip 8``
-drives the test rooms after the first 8.
+without the navigator (does the policy take the branch it is told?); ``--lane-control``
+drives each run 4 m along the middle of every edge of the same rooms, away from junctions (the
+lane lost there, the control for the junction trials' lane losses); ``--untape-other-branch``
+repeats ``--junctions`` with the other branch's tape left off the floor (the masking
+ablation); ``--routes 0`` drives no routes, ``--train-rooms 0`` (or ``--test-rooms 0``) none in
+that split; ``--test-skip 8`` drives the test rooms after the first 8.
 
 Writes ``routes.jsonl`` (one line per route; the run resumes from it), ``navigation.json`` and
 ``navigation.md`` (success with a 95 % bootstrap CI clustered by room, junction decisions,
@@ -427,7 +427,7 @@ def main() -> None:
     with done_file.open("a") as log:
         for driver, label, hash, split, condition in jobs:
             skip = args.test_skip if split == "test" else 0
-            for room_id in room_ids(split, skip + n_rooms_of[split])[skip:]:
+            for room_id in room_ids(split, n_rooms_of[split], skip):
                 room = {**base, "room": room_id}
                 network_map = _map(hash, room, Path(args.maps))
                 if len(costs) < 3:
@@ -467,7 +467,7 @@ def main() -> None:
         resumes)."""
         with path.open("a") as log:
             for run, config in configs.items():
-                for room_id in room_ids(split, args.junction_skip + n_rooms)[args.junction_skip :]:
+                for room_id in room_ids(split, n_rooms, args.junction_skip):
                     if done(run, room_id):
                         continue
                     room = {**base, "room": room_id}

@@ -390,7 +390,7 @@ class Navigator:
         near = (self._edge_of == self._edge_of[best]) & (np.abs(self.map.s_m - s) <= 0.5)
         self.confidence = float(self._belief[near].sum())
         spec = self.map.edges[edge]
-        wrapped = (  # round a loop (on an edge shorter than 2 WRAP_M, that is only driving on)
+        wrapped = (  # round a loop: only an edge that leads back onto itself (not the dock)
             edge == self.edge
             and edge in spec["successors"]
             and self.s_m > spec["length_m"] - WRAP_M

@@ -33,11 +33,11 @@ TAPE_CENTRE_COLOURS = ((250, 205, 30), (250, 140, 40), (240, 240, 240))
 TapeColours = Literal["palette", "any"]
 
 
-def room_ids(split: Split, n_rooms: int) -> list[int]:
-    """The ids of the first ``n_rooms`` rooms of a split.
+def room_ids(split: Split, n_rooms: int, skip: int = 0) -> list[int]:
+    """The ids of ``n_rooms`` rooms of a split, after its first ``skip``.
 
-    >>> room_ids("test", 2)
-    [2000000, 2000001]
+    >>> room_ids("test", 2), room_ids("val", 2, skip=16)
+    ([2000000, 2000001], [1000016, 1000017])
     """
     if split not in SPLIT_OFFSETS:
         raise ValueError(
@@ -45,7 +45,12 @@ def room_ids(split: Split, n_rooms: int) -> list[int]:
         )
     if not 1 <= n_rooms <= MAX_ROOMS_PER_SPLIT:
         raise ValueError(f"room_ids: n_rooms must be in 1..{MAX_ROOMS_PER_SPLIT}; got {n_rooms!r}")
-    start = SPLIT_OFFSETS[split]
+    if not 0 <= skip <= MAX_ROOMS_PER_SPLIT - n_rooms:
+        raise ValueError(
+            f"room_ids: skip must be in 0..{MAX_ROOMS_PER_SPLIT - n_rooms} for {n_rooms} rooms; "
+            f"got {skip!r}"
+        )
+    start = SPLIT_OFFSETS[split] + skip
     return list(range(start, start + n_rooms))
 
 
