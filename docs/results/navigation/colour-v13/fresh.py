@@ -34,6 +34,16 @@ def seed(row: dict) -> str:
     return match.group(1) if match else row["driver"]
 
 
+def trial_key(t: dict) -> tuple:
+    """A junction trial's pairing: the same seed, room, junction, branch and start."""
+    return seed(t), t["room"], t["edge"], t["intended"], t["before_m"]
+
+
+def route_key(t: dict) -> tuple:
+    """A route's pairing: the same seed, room and (start, goal) pair."""
+    return seed(t), t["room"], t["pair"]
+
+
 def by_room(trials: list[dict], columns: list[str]) -> tuple[list[int], np.ndarray]:
     """Each room's sums of ``columns`` (booleans or counts per trial): rooms, array [rooms, k]."""
     rooms = sorted({t["room"] for t in trials})
@@ -126,14 +136,11 @@ def main() -> None:
         return
     a, b = labels[:2]
     if junctions[a] and junctions[b]:
-        trial = lambda t: (seed(t), t["room"], t["edge"], t["intended"], t["before_m"])  # noqa: E731
-        told = paired(junctions[a], junctions[b], trial, "told", rng)
+        told = paired(junctions[a], junctions[b], trial_key, "told", rng)
         print(f"\n{a} minus {b}, told branch taken of all trials, {told}")
     if routes[a] and routes[b]:
-        pair = lambda t: (seed(t), t["room"], t["pair"])  # noqa: E731
-        print(
-            f"\n{a} minus {b}, routes succeeded, {paired(routes[a], routes[b], pair, 'success', rng)}"
-        )
+        succeeded = paired(routes[a], routes[b], route_key, "success", rng)
+        print(f"\n{a} minus {b}, routes succeeded, {succeeded}")
 
 
 if __name__ == "__main__":
