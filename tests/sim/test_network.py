@@ -11,6 +11,8 @@ from privnav.sim.network import (
     COMMANDS,
     EDGE_NAMES,
     NETWORKS,
+    UNTAPED_HEAD_M,
+    Edge,
     EdgeTracker,
     RoadNetwork,
     network_of,
@@ -102,6 +104,22 @@ def test_an_untaped_branch_leaves_the_road_it_joins_taped_through() -> None:
     # the names untaped_edges accepts are every network's edges, no more
     names = {name for layout in NETWORKS for name in network(layout).edges}
     assert names == set(EDGE_NAMES)
+
+
+def test_untaping_the_docks_loop_leaves_the_approach_taped() -> None:
+    """The dock network's loop is its junction's way on and the way into it: untaped, only the
+    stretch past the junction loses its tape, not the metres the car drives to get there."""
+    net = network("dock")
+    loop, dock = net.edges["loop"], net.edges["dock"]
+    edges, centres = net.tape_curves(untaped=("loop",))
+    tape = np.vstack(edges + centres)
+
+    def taped(edge: Edge, s_m: float) -> bool:
+        return bool(np.min(np.linalg.norm(tape - edge.pose_at(s_m)[:2], axis=1)) < 0.02)
+
+    assert not any(taped(loop, s) for s in (0.5, 1.5, UNTAPED_HEAD_M - 0.2))  # past the junction
+    assert all(taped(loop, loop.length_m - d) for d in (5.0, 3.0, 1.5))  # the approach
+    assert taped(dock, 0.5 * dock.length_m)
 
 
 def drive(net: RoadNetwork, tracker: EdgeTracker, path: list[tuple[str, float, float]]) -> None:

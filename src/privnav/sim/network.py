@@ -34,6 +34,10 @@ Command = Literal["follow", "left", "right", "straight"]
 COMMANDS: tuple[str, ...] = ("follow", "left", "right", "straight")
 """High-level commands (Codevilla et al. 2018), in the order of the observation's index."""
 
+UNTAPED_HEAD_M = 3.0
+"""An untaped edge that is its own successor (the dock network's loop) loses its tape over this
+much past its junction, not all of it (which would untape the approach too) [m]."""
+
 STRAIGHT_DEG = 20.0
 """A branch turning less than this over its first :data:`TURN_PROBE_M` counts as straight on."""
 TURN_PROBE_M = 1.0
@@ -213,7 +217,10 @@ class RoadNetwork:
         ``untaped`` (an ablation, ``TrackConfig.untaped_edges``): edges left without tape, and
         not cutting the others' (their curves are left out of both lists); a name of another
         network's edge is ignored (an env's scene applies to each of its split's rooms), a name
-        of no network's refused."""
+        of no network's refused. An edge that leads back onto itself (the dock network's loop)
+        is the way on from its own junction and the way into it: only its first
+        :data:`UNTAPED_HEAD_M` (at most a third of it) lose their tape, the stretch seen past
+        the junction, and the approach keeps its own."""
         unknown = sorted(set(untaped) - set(EDGE_NAMES))
         if unknown:
             raise ValueError(
@@ -223,16 +230,21 @@ class RoadNetwork:
         edges: list[NDArray[np.float64]] = []
         centres: list[NDArray[np.float64]] = []
         inside_m = self.half_width_m - 0.02
-        taped = [e for e in self.edges.values() if e.name not in untaped]
-        for edge in taped:
-            others = [o for o in taped if o is not edge]
+        taped: dict[str, NDArray[np.bool_]] = {}  # edge -> which of its points are taped
+        for edge in self.edges.values():
+            if edge.name not in untaped:
+                taped[edge.name] = np.ones(len(edge.points), bool)
+            elif edge.name in edge.successors:  # its own way on: untape only past the junction
+                taped[edge.name] = edge.s_m > min(UNTAPED_HEAD_M, edge.length_m / 3)
+        for name, on in taped.items():
+            edge = self.edges[name]
+            others = [self.edges[o].points[m][::3] for o, m in taped.items() if o != name]
             for offset in (-self.half_width_m, self.half_width_m, 0.0):
                 curve = edge.offset_curve(offset)
-                keep = np.ones(len(curve), bool)
+                keep = on.copy()
                 for other in others:
                     near = np.min(
-                        np.linalg.norm(curve[:, None, :] - other.points[None, ::3, :], axis=2),
-                        axis=1,
+                        np.linalg.norm(curve[:, None, :] - other[None, :, :], axis=2), axis=1
                     )
                     keep &= near >= (inside_m if offset else self.half_width_m + 0.02)
                 (centres if offset == 0.0 else edges).append(curve[keep])
