@@ -322,6 +322,11 @@ class TrainConfig:
                 "TrainConfig: env.off_loop_share chooses random routes at road-network "
                 f"junctions; it needs task='network'; got task={self.task!r}"
             )
+        if self.env.untaped_share > 0 and (self.task != "network" or not self.rooms):
+            raise ValueError(
+                "TrainConfig: env.untaped_share redraws road-network rooms untaped; it needs "
+                f"task='network' and rooms > 0; got task={self.task!r}, rooms={self.rooms!r}"
+            )
         if self.dagger.counterfactual and self.task != "network":
             raise ValueError(
                 "TrainConfig: dagger.counterfactual labels the other branches of a junction; it "

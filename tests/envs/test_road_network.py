@@ -95,6 +95,49 @@ def test_random_network_rooms_of_a_split() -> None:
     env.close()
 
 
+def where(info: dict) -> tuple:
+    return info["pos"], info["yaw"]
+
+
+def test_untaped_share_drives_off_the_loop_with_its_continuation_untaped() -> None:
+    """The masking ablation's rooms as training data: a junction start between the loop and a
+    way off it is driven with the loop's continuation untaped and the route off the loop; the
+    next episode in a room is taped again (the compiled room kept), and the expert never drives
+    the untaped edge (nor labels it as the other command's way)."""
+    kwargs = {"hash": "hline", "rooms": "test", "n_rooms": 8, "scene": SMALL}
+    env = gym.make("privnav/RandomNetworks-v0", junction_starts=1.0, untaped_share=1.0, **kwargs)
+    base = env.unwrapped
+    for room, network, stay in ((2_000_006, "dock", "loop"), (2_000_002, "eight", None)):
+        _, info = env.reset(seed=0, options={"room": room})
+        assert base.network.name == network
+        assert base.untaped_edges == ((stay,) if stay else ())  # an eight has nothing to untape
+    room = 2_000_000  # a chord
+    env.reset(options={"room": room, "edge": "loop-a", "s_m": 1.0})
+    taped = base.sim
+    assert base.untaped_edges == ()
+    _, info = env.reset(options={"room": room})
+    assert base.untaped_edges == ("loop-b",) and base.next_edge == "chord"
+    assert base.sim is not taped
+    expert = base.route_expert()
+    told = set()
+    for _ in range(240):
+        _, _, terminated, truncated, info = env.step(expert.act(*where(info)))
+        told.add(info["command"])
+        assert expert.alternatives(*where(info)) == []  # no label for the untaped way
+        if terminated or truncated:
+            break
+    assert "left" in told  # (where a taped room's labels would be)
+    assert info["edges_driven"][:3] == ["loop-a", "chord", "loop-a"]
+    assert "loop-b" not in info["edges_driven"]
+    env.reset(options={"room": room, "edge": "loop-a", "s_m": 1.0})
+    assert base.sim is taped and base.untaped_edges == ()
+    env.close()
+    with pytest.raises(ValueError, match="untaped_share must be in"):
+        make("chord", untaped_share=1.5)
+    with pytest.raises(ValueError, match=r"untaped_share draws untaped rooms.*RandomNetworks"):
+        make("chord", untaped_share=0.5)
+
+
 def test_junction_starts_put_random_starts_before_a_decision() -> None:
     env = make("chord", junction_starts=1.0)
     end = env.unwrapped.network.edges["loop-a"].length_m

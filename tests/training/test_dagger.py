@@ -258,6 +258,8 @@ def test_dagger_and_room_settings_are_checked_by_name():
         from_mapping(TrainConfig, {"algo": "dagger", "dagger": {"counterfactual": True}})
     with pytest.raises(ConfigError, match=r"off_loop_share.*task='network'"):
         from_mapping(TrainConfig, {"env": {"off_loop_share": 0.75}})
+    with pytest.raises(ConfigError, match=r"untaped_share.*task='network' and rooms > 0"):
+        from_mapping(TrainConfig, {"task": "network", "env": {"untaped_share": 0.25}})
     assert RoomLoopConfig().max_steps == 1000
 
 

@@ -63,6 +63,13 @@ class RoomLoopConfig:
     chord, the dock's spur) at a junction between it and the loop's continuation; None: either
     way equally likely (the draw of earlier runs: their routes unchanged). Above 0.5, training
     drives the branches that leave the loop more often than the loop's own continuation."""
+    untaped_share: float = 0.0
+    """Road networks in rooms drawn per episode (``privnav/RandomNetworks-v0``): the share of
+    junction starts (``junction_starts``) at a junction between the loop and a way off it (the
+    chord, the dock's spur) that are driven with the loop's continuation past it untaped
+    (``TrackConfig.untaped_edges``; the dock's loop only past its junction), the route leaving
+    the loop there: the masking ablation's room as training data, where only the branch's own
+    tape leads off the loop. 0: never (no draw: earlier runs' episodes unchanged)."""
     bend_starts: float = 0.0
     """The loop: the share of random starts placed 0.5-2 m before a point of the centreline
     drawn with probability proportional to how fast its curvature changes (|dk/ds|: S-bends and
@@ -105,6 +112,10 @@ class RoomLoopConfig:
             raise ValueError(
                 "RoomLoopEnv: off_loop_share must be in [0, 1] or None; got "
                 f"{self.off_loop_share!r}"
+            )
+        if not 0.0 <= self.untaped_share <= 1.0:
+            raise ValueError(
+                f"RoomLoopEnv: untaped_share must be in [0, 1]; got {self.untaped_share!r}"
             )
         if not 0.0 <= self.bend_starts <= 1.0:
             raise ValueError(

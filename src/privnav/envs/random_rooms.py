@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections import OrderedDict
 from collections.abc import Mapping
 from typing import Any
@@ -58,22 +59,31 @@ class RandomRoomsEnv(RoomLoopEnv):
             RoomDistribution, dict(distribution or {}), "RandomRoomsEnv distribution"
         )
         self.cache_size = cache_size
-        self._cache: OrderedDict[int, RoomSim] = OrderedDict()
+        self._cache: OrderedDict[tuple[int, tuple[str, ...]], RoomSim] = OrderedDict()
+        """Compiled rooms by (room id, the edges :meth:`_untape` left without tape)."""
+        self._untaped: tuple[str, ...] = ()
         self.room_id = self.room_ids[0]
         super().__init__(hash=hash, render_mode=render_mode, debug_view=debug_view, **kwargs)
 
     reset_options = RoomLoopEnv.reset_options | {"room"}
 
-    def _scene(self, room_id: int) -> SceneConfig:
-        return random_scene(room_id, self.config.scene_config(), self.distribution)
+    def _scene(self, room_id: int, untaped: tuple[str, ...] = ()) -> SceneConfig:
+        scene = random_scene(room_id, self.config.scene_config(), self.distribution)
+        if not untaped:
+            return scene
+        edges = (*scene.track.untaped_edges, *untaped)
+        return dataclasses.replace(
+            scene, track=dataclasses.replace(scene.track, untaped_edges=edges)
+        )
 
     def _first_room(self) -> SceneConfig:
         return self._scene(self.room_id)
 
     def _use_room(self, scene: SceneConfig, sim: RoomSim | None = None) -> None:
         super()._use_room(scene, sim)
-        self._cache[self.room_id] = self.sim
-        self._cache.move_to_end(self.room_id)
+        key = (self.room_id, self._untaped)
+        self._cache[key] = self.sim
+        self._cache.move_to_end(key)
         while len(self._cache) > self.cache_size:
             _, evicted = self._cache.popitem(last=False)
             evicted.close()
@@ -87,9 +97,16 @@ class RandomRoomsEnv(RoomLoopEnv):
                 f"RandomRoomsEnv.reset: room {room!r} is not one of the {len(self.room_ids)} "
                 f"{self.split} rooms ({self.room_ids[0]}..{self.room_ids[-1]})"
             )
-        if room != self.room_id or self.sim is not self._cache.get(room):
-            self.room_id = int(room)
-            self._use_room(self._scene(self.room_id), self._cache.get(self.room_id))
+        if room != self.room_id or self.sim is not self._cache.get((room, ())):
+            self.room_id, self._untaped = int(room), ()
+            self._use_room(self._scene(self.room_id), self._cache.get((self.room_id, ())))
+
+    def _untape(self, edges: tuple[str, ...]) -> None:
+        """Drive on in the room now in use with ``edges`` untaped as well (a room of its own,
+        compiled and cached as rooms are); the next room drawn is taped as the scene says."""
+        self._untaped = tuple(edges)
+        key = (self.room_id, self._untaped)
+        self._use_room(self._scene(self.room_id, self._untaped), self._cache.get(key))
 
     def _info(self, cte: float, hit: str, track_vel: float) -> dict[str, Any]:
         return {**super()._info(cte, hit, track_vel), "room": self.room_id}

@@ -91,8 +91,9 @@ class _RouteAdapter:
                 or network.edges[tracker.edge].length_m - tracker.s_m > env.config.announce_m
             ):
                 return []
+            untaped = env.untaped_edges
             for edge, command in junction.commands.items():
-                if command != given:
+                if command != given and edge not in untaped:
                     label = expert.act(xy, yaw_rad, tracker.edge, tracker.s_m, edge)
                     out.append((COMMANDS.index(command), label))
             return out
@@ -100,7 +101,7 @@ class _RouteAdapter:
             return []
         commands = network.junctions[tracker.previous_edge].commands
         for edge, s in tracker.candidates.items():
-            if edge in commands and commands[edge] != given:
+            if edge in commands and commands[edge] != given and edge not in env.untaped_edges:
                 out.append((COMMANDS.index(commands[edge]), expert.act(xy, yaw_rad, edge, s, None)))
         return out
 
@@ -120,6 +121,12 @@ class _NetworkTask(_Room):
                 f"{type(self).__name__}: bend_starts is for the loop (road networks place "
                 f"starts with junction_starts); got bend_starts={self.config.bend_starts!r}"
             )
+        if self.config.untaped_share > 0 and not isinstance(self, RandomRoomsEnv):
+            raise ValueError(
+                f"{type(self).__name__}: untaped_share draws untaped rooms per episode; it needs "
+                f"rooms drawn per episode (privnav/RandomNetworks-v0); got "
+                f"untaped_share={self.config.untaped_share!r}"
+            )
         self.hash_space = self.observation_space
         self.observation_space = spaces.Dict(  # type: ignore[assignment]
             {"hash": self.hash_space, "command": spaces.Discrete(len(COMMANDS))}
@@ -136,6 +143,12 @@ class _NetworkTask(_Room):
     def network(self) -> Any:
         return network_of(self.sim.track)
 
+    @property
+    def untaped_edges(self) -> tuple[str, ...]:
+        """The edges of this room drawn without tape (the scene's, and ``untaped_share``'s):
+        the env's routes never take them."""
+        return tuple(self.sim.track.config.untaped_edges)
+
     def route_expert(self, lookahead_m: float = 0.35, throttle: float = 0.6) -> _RouteAdapter:
         """The privileged driver of the env's route, ``act(pos, yaw)`` as the loop's expert."""
         return _RouteAdapter(self, lookahead_m, throttle)
@@ -150,7 +163,10 @@ class _NetworkTask(_Room):
             self._route = []
             share = self.config.off_loop_share
             off_loop = self.network.junctions[edge.name].off_loop
-            if share is not None and off_loop is not None:
+            ways = [name for name in edge.successors if name not in self.untaped_edges]
+            if len(ways) == 1 and len(edge.successors) > 1:  # the other way is untaped
+                self.next_edge = ways[0]
+            elif share is not None and off_loop is not None:
                 (stay,) = (name for name in edge.successors if name != off_loop)
                 self.next_edge = off_loop if self.np_random.random() < share else stay
             else:
@@ -229,6 +245,15 @@ class _NetworkTask(_Room):
         )
         if near_junction:
             edge_name = decisions[int(self.np_random.integers(len(decisions)))]
+            off_loop = self.network.junctions[edge_name].off_loop
+            if (
+                config.untaped_share > 0
+                and off_loop is not None
+                and self.np_random.random() < config.untaped_share
+            ):
+                (stay,) = (name for name in edges[edge_name].successors if name != off_loop)
+                self._untape((stay,))  # the same room, its loop going on untaped
+                edges = self.network.edges
         elif edge_name is None:
             names = list(edges)
             lengths = np.array([edges[n].length_m for n in names])

@@ -183,6 +183,11 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
     def _reset_room(self, options: dict[str, Any]) -> None:
         """Choose the room of the next episode (one room here; see ``RandomRoomsEnv``)."""
 
+    def _untape(self, edges: tuple[str, ...]) -> None:
+        """Drive on in this room with ``edges`` untaped: only rooms drawn per episode are
+        redrawn (``RandomRoomsEnv``)."""
+        raise NotImplementedError(f"{type(self).__name__}: one room, drawn once")
+
     def step(
         self, action: NDArray[np.float32]
     ) -> tuple[NDArray[np.uint8], float, bool, bool, dict[str, Any]]:
