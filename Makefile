@@ -32,7 +32,7 @@ typecheck: $(STAMP)
 
 # one worker per core; a test file runs in one worker, so its module fixtures are built once
 unit: $(STAMP) $(DONKEY_STAMP)
-	PRIVNAV_DONKEY_PYTHON=$(abspath $(DONKEY))/bin/python $(BIN)/pytest -m "not slow" -n 2 --dist loadfile
+	PRIVNAV_DONKEY_PYTHON=$(abspath $(DONKEY))/bin/python $(BIN)/pytest -m "not slow" -n 2 --dist loadfile --durations 15
 
 test: lint typecheck unit
 
