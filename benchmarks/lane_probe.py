@@ -210,7 +210,7 @@ def markdown(result: dict[str, Any]) -> str:
         result["about"],
         "",
         *([result["privacy_about"], ""] if "privacy_about" in result else []),
-        "| hash | features | "
+        "| hash | channels | "
         + " | ".join(f"{t} R^2" for t in TARGETS)
         + " | approach mean | room re-id | inversion dB | person AUC |",
         "|---|---:|" + "---|" * len(TARGETS) + "---:|---:|---:|---:|",
@@ -230,7 +230,7 @@ def markdown(result: dict[str, Any]) -> str:
             if privacy
             else ["-"] * 3
         )
-        lines.append(f"| `{spec}` | {row['features']} | " + " | ".join(cells) + " |")
+        lines.append(f"| `{spec}` | {row['channels']} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -291,6 +291,7 @@ def _attack_all(
         "(chance in brackets), ridge inversion in dB over the mean image, paired person AUC "
         f"(0.5: the person is invisible; detector {args.detector_epochs} epochs)."
     )
+    path.write_text(json.dumps(result, indent=1) + "\n")
 
 
 def _probe_all(
@@ -302,18 +303,15 @@ def _probe_all(
     labels = {k: np.concatenate([train[k], val[k]]) for k in train if k != "frame"}
     frames = np.concatenate([train["frame"], val["frame"]])
     n_train = len(train["room"])
-    held = np.isin(labels["room"], np.unique(train["room"])[3 * args.train_rooms // 4 :])
-    index = np.arange(len(frames))
-    fit, hold, val_rows = (
-        index[:n_train][~held[:n_train]],
-        index[:n_train][held[:n_train]],
-        index[n_train:],
-    )
+    held = np.isin(train["room"], np.unique(train["room"])[3 * args.train_rooms // 4 :])
+    fit, hold = np.flatnonzero(~held), np.flatnonzero(held)
+    val_rows = np.arange(n_train, len(frames))
     print(f"drove {len(frames)} frames in {time.time() - start:.0f} s", flush=True)
     result["about"] = (
         f"The policies' CNN (cifar) and a linear head; trained on {len(fit)} frames of "
-        f"{args.train_rooms * 3 // 4} training rooms, its epoch (of {args.epochs}) chosen on {len(hold)} frames of "
-        f"{args.train_rooms - args.train_rooms * 3 // 4} others, scored on {len(val_rows)} frames "
+        f"{args.train_rooms * 3 // 4} training rooms, its epoch (of {args.epochs}) chosen on "
+        f"{len(hold)} frames of {args.train_rooms - args.train_rooms * 3 // 4} others, scored "
+        f"on {len(val_rows)} frames "
         f"of validation rooms {args.val_skip}-{args.val_skip + args.val_rooms - 1} (R^2, 95 % "
         f"bootstrap over rooms). `@j`: frames within {APPROACH_M} m before a junction; `to_j`: "
         "the distance to it there. The expert drives the routes with a random weave on its "
@@ -324,7 +322,7 @@ def _probe_all(
         t0 = time.time()
         x = features(spec, frames)
         row = probe(x, labels, fit, hold, val_rows, args.seed, args.epochs)
-        result["hashes"][spec] = {"features": int(x.shape[1]), **row}
+        result["hashes"][spec] = {"channels": int(x.shape[1]), **row}
         path.write_text(json.dumps(result, indent=1) + "\n")
         summary = ", ".join(f"{t} {row[t]['r2']:.2f}" for t in TARGETS)
         print(f"{spec}: {summary} ({time.time() - t0:.0f} s)", flush=True)
