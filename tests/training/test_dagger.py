@@ -256,6 +256,8 @@ def test_dagger_and_room_settings_are_checked_by_name():
         from_mapping(TrainConfig, {"algo": "dagger", "env_id": "CarRacing-v3"})
     with pytest.raises(ConfigError, match=r"counterfactual.*task='network'"):
         from_mapping(TrainConfig, {"algo": "dagger", "dagger": {"counterfactual": True}})
+    with pytest.raises(ConfigError, match=r"junction_starts.*task='network'"):
+        from_mapping(TrainConfig, {"env": {"junction_starts": 0.5}})
     with pytest.raises(ConfigError, match=r"off_loop_share.*task='network'"):
         from_mapping(TrainConfig, {"env": {"off_loop_share": 0.75}})
     with pytest.raises(ConfigError, match=r"untaped_share.*task='network' and rooms > 0"):

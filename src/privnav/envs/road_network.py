@@ -115,6 +115,8 @@ else:
 class _NetworkTask(_Room):
     """What turns a room env into the road-network task (a mixin before the room env)."""
 
+    network_task = True
+
     def _setup_network(self) -> None:
         if self.config.bend_starts > 0:
             raise ValueError(

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -62,6 +62,8 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 15}  # noqa: RUF012 (Gymnasium API)
+    network_task: ClassVar[bool] = False
+    """Whether this env drives a road network (the network-only settings need one)."""
 
     def __init__(
         self,
@@ -76,6 +78,8 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
                 f"got {render_mode!r}"
             )
         self.config = from_mapping(RoomLoopConfig, kwargs, "RoomLoopEnv")
+        if not self.network_task:
+            self._refuse_network_settings()
         self.hash: ImageHash = make_hash(hash)
         self.render_mode = render_mode
         self.debug_view = debug_view
@@ -95,6 +99,26 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
         self._progress_m = 0.0
         self._steps = 0
         self._trail: deque[tuple[float, float]] = deque(maxlen=self.config.trail_length)
+
+    def _refuse_network_settings(self) -> None:
+        """Fail on a road network's settings given to the loop, which would ignore them."""
+        config = self.config
+        given = {
+            name: value
+            for name, value, unset in (
+                ("junction_starts", config.junction_starts, 0.0),
+                ("off_loop_share", config.off_loop_share, None),
+                ("untaped_share", config.untaped_share, 0.0),
+            )
+            if value != unset
+        }
+        if given:
+            settings = ", ".join(f"{name}={value!r}" for name, value in given.items())
+            raise ValueError(
+                f"{type(self).__name__}: junction_starts, off_loop_share and untaped_share are "
+                f"for road networks (privnav/RoadNetwork-v0, privnav/RandomNetworks-v0), and "
+                f"the loop would ignore them; got {settings}"
+            )
 
     # -- the room ---------------------------------------------------------------------------
     def _first_room(self) -> SceneConfig:
