@@ -1,0 +1,51 @@
+"""Routes the navigator ended by announcing arrival too early: it said "arrived" more than
+GOAL_M (0.5 m) from the goal while the policy had kept the lane (max |cte| <= 0.2 m), taken no
+wrong branch and hit nothing. A route ends when the navigator announces arrival, so the
+branches still ahead are never reached and ``routefail.py`` counts such a route as "lane lost
+before a junction" (or "stopped short or elsewhere" when none is ahead).
+
+    python docs/results/navigation/arrival/arrival.py colour-v6 colour-v13 wide-v6 rgb-v6 ...
+
+Reads docs/results/navigation/RECIPE/routes24/routes-s*.jsonl (test routes, rooms 0-23).
+"""
+
+from __future__ import annotations
+
+import collections
+import glob
+import json
+import statistics
+import sys
+
+GOAL_M, LANE_M = 0.5, 0.2
+
+
+def early(route: dict) -> bool:
+    return (
+        route["arrived"]
+        and route["distance_to_goal_m"] > GOAL_M
+        and route["max_abs_cte_m"] <= LANE_M
+        and route["hit"] == "none"
+        and all(j["taken"] in (None, j["intended"]) for j in route["junctions"])
+    )
+
+
+print("| recipe | routes | succeeded | ended early, lane kept | by network (chord, dock, eight) "
+      "| median distance short | median steps | succeeded + ended early |")
+print("|---|---:|---:|---:|---|---:|---:|---:|")
+for recipe in sys.argv[1:]:
+    routes = [
+        json.loads(line)
+        for path in sorted(glob.glob(f"docs/results/navigation/{recipe}/routes24/routes-s*.jsonl"))
+        for line in open(path)
+    ]
+    routes = [r for r in routes if r["split"] == "test"]
+    stopped = [r for r in routes if early(r)]
+    by = collections.Counter(r["network"] for r in stopped)
+    ok = sum(r["success"] for r in routes)
+    print(
+        f"| {recipe} | {len(routes)} | {ok} | {len(stopped)} | "
+        f"{by['chord']}, {by['dock']}, {by['eight']} | "
+        f"{statistics.median(r['distance_to_goal_m'] for r in stopped):.2f} m | "
+        f"{statistics.median(r['steps'] for r in stopped):.0f} | {ok + len(stopped)} |"
+    )
