@@ -49,3 +49,24 @@ for recipe in sys.argv[1:]:
         f"{statistics.median(r['distance_to_goal_m'] for r in stopped):.2f} m | "
         f"{statistics.median(r['steps'] for r in stopped):.0f} | {ok + len(stopped)} |"
     )
+
+print()
+print("Speed along the start edge, routes that stayed on it for more than 15 frames (m/s, median):")
+for recipe in sys.argv[1:]:
+    speeds: dict[str, list[float]] = {"ended early": [], "succeeded": []}
+    for path in glob.glob(f"docs/results/navigation/{recipe}/routes24/routes-s*.jsonl"):
+        for line in open(path):
+            route = json.loads(line)
+            (edge, end_s), (start_edge, start_s) = route["ended_on"], route["start"]
+            if edge != start_edge or len(route["driven"]) != 1 or route["steps"] <= 15:
+                continue
+            kind = "ended early" if early(route) else "succeeded" if route["success"] else None
+            if kind:
+                speeds[kind].append((end_s - start_s) / (route["steps"] / 15))
+    print(
+        f"  {recipe}: "
+        + ", ".join(
+            f"{kind} {statistics.median(v):.2f} ({len(v)} routes)" if v else f"{kind} none"
+            for kind, v in speeds.items()
+        )
+    )

@@ -1,6 +1,9 @@
 """The design search's fast attacks on one hash, as lane_probe.py --privacy scores them (detector
 3 epochs, seed 0, the colour attack dataset's validation rooms): python docs/results/navigation/wide-v6/fastattack.py SPEC OUT (it wrote fast-attacks.json)"""
-import json, sys, time
+import json
+import sys
+import time
+
 from privnav.design.scoring import privacy_scores
 from privnav.privacy.dataset import load_dataset
 
