@@ -84,7 +84,13 @@ def _pairs(network_map: Any, room_id: int, n: int) -> list[tuple[tuple[str, floa
 
 
 def _drive(
-    driver: str, network_map: Any, room: dict[str, Any], start: Any, goal: str, condition: str
+    driver: str,
+    network_map: Any,
+    room: dict[str, Any],
+    start: Any,
+    goal: str,
+    condition: str,
+    odometry: bool = False,
 ) -> dict[str, Any]:
     from privnav.navigation import command_expert, drive_to, make_network_env, navigate
 
@@ -104,6 +110,7 @@ def _drive(
         room=room,
         scene_overrides=extra.get("scene"),
         distribution=extra.get("distribution"),
+        odometry=odometry,
     )
 
 
@@ -343,6 +350,12 @@ def main() -> None:
         help="skip the test split's first N rooms for routes (default: %(default)s)",
     )
     parser.add_argument("--routes", type=int, default=4, help="routes per room")
+    parser.add_argument(
+        "--odometry",
+        action="store_true",
+        help="the navigator's motion model moves at the car's own speed (wheel odometry), not "
+        "the mapping drive's",
+    )
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument(
         "--expert-only",
@@ -435,7 +448,9 @@ def main() -> None:
                 for k, (start, goal) in enumerate(_pairs(network_map, room_id, args.routes)):
                     if (driver, room_id, k, condition) in done:
                         continue
-                    result = _drive(driver, network_map, room, start, goal, condition)
+                    result = _drive(
+                        driver, network_map, room, start, goal, condition, args.odometry
+                    )
                     result.pop("trail")
                     row = {
                         "driver": driver,

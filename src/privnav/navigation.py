@@ -77,6 +77,13 @@ class NetworkMap:
     def edge_names(self) -> list[str]:
         return list(self.edges)
 
+    @property
+    def frame_m(self) -> float:
+        """The median distance between consecutive map frames along an edge [m]: how far the
+        mapping drive moved in one frame."""
+        steps = np.diff(self.s_m)[np.diff(self.edge_index) == 0]
+        return float(np.median(steps[steps > 0]))
+
     def place(self, name: str) -> Place:
         for place in self.places:
             if place.name == name:
@@ -454,11 +461,14 @@ def navigate(
     scene_overrides: Mapping[str, Any] | None = None,
     room: Mapping[str, Any] | None = None,
     distribution: Mapping[str, Any] | None = None,
+    odometry: bool = False,
 ) -> dict[str, Any]:
     """Drive ``run_dir``'s policy to ``goal`` from ``start`` (edge, metres; else a seeded random
     point), the navigator commanding it, in the map's room (``room``: the env fields and room id
     the car is in, refused when they are not the map's). Stops when the navigator announces
-    arrival, on a collision or leaving the lane, or after ``max_steps``.
+    arrival, on a collision or leaving the lane, or after ``max_steps``. ``odometry``: the
+    navigator's motion model moves at the car's own forward speed (its wheels', not its
+    pixels) instead of the mapping drive's.
 
     Returns the outcome: ``success`` (stopped within :data:`GOAL_M` of the goal, by the
     intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
@@ -493,7 +503,9 @@ def navigate(
         return np.asarray(action, np.float32)
 
     try:
-        return drive_to(env, room, network_map, goal, act, start, seed, max_steps, on_decision)
+        return drive_to(
+            env, room, network_map, goal, act, start, seed, max_steps, on_decision, odometry
+        )
     finally:
         env.close()
 
@@ -508,6 +520,7 @@ def drive_to(
     seed: int = 0,
     max_steps: int = 3000,
     on_decision: Any = None,
+    odometry: bool = False,
 ) -> dict[str, Any]:
     """:func:`navigate`'s drive with any driver ``act(obs, info) -> action`` (``obs`` carries
     the navigator's command) in a road-network ``env`` of ``room``."""
@@ -528,8 +541,11 @@ def drive_to(
     goal_xy = np.array(network.edges[goal_place.edge].pose_at(goal_place.s_m)[:2])
     trail, errors, near_junction, said = [info["pos"]], [], [], []
     max_cte, hit, arrived, steps = 0.0, "none", False, 0
+    frame_m, dt_s = network_map.frame_m, env.unwrapped.dt_s
     for steps in range(1, max_steps + 1):
-        decision = navigator.step(obs["hash"])
+        # map frames moved since the last frame: the mapping drive's pace, or the car's own
+        advance = max(0.0, info["forward_vel"]) * dt_s / frame_m if odometry else 1.0
+        decision = navigator.step(obs["hash"], min(advance, 4.0))
         if decision.announcement:
             said.append((steps, decision.announcement))
             if on_decision is not None:

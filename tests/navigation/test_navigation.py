@@ -55,6 +55,36 @@ def test_the_expert_completes_the_route_the_navigator_plans(chord_map) -> None:
     env.close()
 
 
+def test_odometry_moves_the_navigators_belief_at_the_cars_own_pace(chord_map, monkeypatch):
+    assert 0.02 < chord_map.frame_m < 0.06  # the expert's ~0.57 m/s at 15 frames a second
+    env = make_network_env("hline", CHORD, max_steps=120)
+    expert = command_expert(env)
+
+    def slow(obs, info):  # the expert's steering at half its throttle
+        action = expert(obs, info)
+        return np.array([action[0], action[1] / 2], np.float32)
+
+    advances: list[float] = []
+    step = Navigator.step
+
+    def watch(self, hash, advance=1.0):
+        advances.append(advance)
+        return step(self, hash, advance)
+
+    monkeypatch.setattr(Navigator, "step", watch)
+    place = next(p for p in chord_map.places if p.edge == "chord")
+    for odometry in (False, True):
+        advances.clear()
+        drive_to(env, CHORD, chord_map, place.name, slow, ("loop-a", 0.5), odometry=odometry)
+        cruising = np.median(advances[30:])  # past the start's speed-up
+        if odometry:
+            assert advances[0] == 0.0  # standing at the start
+            assert 0.3 < cruising < 0.8, cruising  # about half the mapping drive's pace
+        else:
+            assert set(advances) == {1.0}  # the mapping drive's pace, whatever the car does
+    env.close()
+
+
 def test_a_wrong_command_takes_the_other_branch(chord_map) -> None:
     env = make_network_env("hline", CHORD, max_steps=300)
     end = env.unwrapped.network.edges["loop-a"].length_m
