@@ -353,8 +353,8 @@ def main() -> None:
     parser.add_argument(
         "--odometry",
         action="store_true",
-        help="the navigator's motion model moves at the car's own speed (wheel odometry), not "
-        "the mapping drive's",
+        help="the navigator's motion model moves at the policy's car's own speed (wheel "
+        "odometry), not the mapping drive's (the expert drives at the mapping pace)",
     )
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument(

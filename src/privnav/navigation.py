@@ -541,11 +541,12 @@ def drive_to(
     goal_xy = np.array(network.edges[goal_place.edge].pose_at(goal_place.s_m)[:2])
     trail, errors, near_junction, said = [info["pos"]], [], [], []
     max_cte, hit, arrived, steps = 0.0, "none", False, 0
-    frame_m, dt_s = network_map.frame_m, env.unwrapped.dt_s
+    # odometry: map frames moved in one frame at 1 m/s (the map was driven a frame apart)
+    pace = env.unwrapped.dt_s / network_map.frame_m if odometry else 0.0
     for steps in range(1, max_steps + 1):
-        # map frames moved since the last frame: the mapping drive's pace, or the car's own
-        advance = max(0.0, info["forward_vel"]) * dt_s / frame_m if odometry else 1.0
-        decision = navigator.step(obs["hash"], min(advance, 4.0))
+        # the mapping drive's pace, or the car's own up to the motion kernel's reach (4 frames)
+        advance = min(4.0, max(0.0, info["forward_vel"]) * pace) if odometry else 1.0
+        decision = navigator.step(obs["hash"], advance)
         if decision.announcement:
             said.append((steps, decision.announcement))
             if on_decision is not None:

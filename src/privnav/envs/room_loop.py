@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import deque
 from collections.abc import Mapping
@@ -19,6 +20,9 @@ from privnav.hashes import HashHistory, ImageHash, make_hash, rgb_to_grey
 from privnav.sim.car import BicycleModel, CarState
 from privnav.sim.scene import SceneConfig
 from privnav.sim.world import RoomSim
+
+NETWORK_ONLY = ("junction_starts", "off_loop_share", "untaped_share")
+"""The :class:`RoomLoopConfig` fields only a road network reads (the loop refuses them)."""
 
 
 class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
@@ -102,22 +106,18 @@ class RoomLoopEnv(gym.Env[NDArray[np.uint8], NDArray[np.float32]]):
 
     def _refuse_network_settings(self) -> None:
         """Fail on a road network's settings given to the loop, which would ignore them."""
-        config = self.config
+        defaults = {f.name: f.default for f in dataclasses.fields(RoomLoopConfig)}
         given = {
-            name: value
-            for name, value, unset in (
-                ("junction_starts", config.junction_starts, 0.0),
-                ("off_loop_share", config.off_loop_share, None),
-                ("untaped_share", config.untaped_share, 0.0),
-            )
-            if value != unset
+            name: getattr(self.config, name)
+            for name in NETWORK_ONLY
+            if getattr(self.config, name) != defaults[name]
         }
         if given:
             settings = ", ".join(f"{name}={value!r}" for name, value in given.items())
             raise ValueError(
-                f"{type(self).__name__}: junction_starts, off_loop_share and untaped_share are "
-                f"for road networks (privnav/RoadNetwork-v0, privnav/RandomNetworks-v0), and "
-                f"the loop would ignore them; got {settings}"
+                f"{type(self).__name__}: {', '.join(NETWORK_ONLY)} are for road networks "
+                f"(privnav/RoadNetwork-v0, privnav/RandomNetworks-v0), and the loop would "
+                f"ignore them; got {settings}"
             )
 
     # -- the room ---------------------------------------------------------------------------
