@@ -1,11 +1,13 @@
 """Navigation to named places in road networks: routes between random (start, goal) pairs.
 
-    python benchmarks/navigation.py RUN [RUN ...] --out DIR [--train-rooms 4] [--test-rooms 6]
+    python benchmarks/navigation.py RUN [RUN ...] --out DIR [--train-rooms 4] [--val-rooms 0]
+        [--test-rooms 6]
         [--routes 4] [--expert | --expert-only] [--conditions]
         [--junctions [--junction-split val] [--lane-control]]
 
 Each RUN is a command-conditioned policy (``task: network``). For each room (the first rooms of
-the train split, which every run trained in, and of the test split, which none saw) a map is
+the train split, which every run trained in, of the validation split, to choose the navigator's
+settings on, and of the test split, which none saw) a map is
 made once per hash (one expert drive of every edge, hashes only; cached under ``--maps``), and
 the same (start, goal) pairs, seeded by the room (no start within 1 m of its goal), are driven
 by every run: the navigator
@@ -91,6 +93,7 @@ def _drive(
     goal: str,
     condition: str,
     odometry: bool = False,
+    navigator_options: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     from privnav.navigation import command_expert, drive_to, make_network_env, navigate
 
@@ -98,7 +101,17 @@ def _drive(
     if driver.startswith("expert:"):
         env = make_network_env(network_map.hash, room, max_steps=2500)
         try:
-            return drive_to(env, room, network_map, goal, command_expert(env), start, 0, 2500)
+            return drive_to(
+                env,
+                room,
+                network_map,
+                goal,
+                command_expert(env),
+                start,
+                0,
+                2500,
+                navigator_options=navigator_options,
+            )
         finally:
             env.close()
     return navigate(
@@ -111,6 +124,7 @@ def _drive(
         scene_overrides=extra.get("scene"),
         distribution=extra.get("distribution"),
         odometry=odometry,
+        navigator_options=navigator_options,
     )
 
 
@@ -333,12 +347,21 @@ def _label(run: str, config: Any) -> str:
 
 
 def main() -> None:
+    from privnav.navigation import ARRIVE_FRAMES, ARRIVE_PAST_M
+
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("runs", nargs="+", help="runs trained with task: network")
     parser.add_argument("--out", required=True, help="output folder (resumes routes.jsonl)")
     parser.add_argument("--maps", default="runs/nav-maps", help="map cache (default: %(default)s)")
     parser.add_argument(
         "--train-rooms", type=int, default=4, help="train rooms routes drive (0: none)"
+    )
+    parser.add_argument(
+        "--val-rooms",
+        type=int,
+        default=0,
+        help="validation rooms routes drive (default: %(default)s): to choose the navigator's "
+        "settings on, not the test rooms",
     )
     parser.add_argument(
         "--test-rooms", type=int, default=6, help="test rooms routes drive (0: none)"
@@ -355,6 +378,20 @@ def main() -> None:
         action="store_true",
         help="the navigator's motion model moves at the policy's car's own speed (wheel "
         "odometry), not the mapping drive's (the expert drives at the mapping pace)",
+    )
+    parser.add_argument(
+        "--arrive-frames",
+        type=int,
+        default=ARRIVE_FRAMES,
+        help="frames in a row the estimate must be at the goal before arrival (default: "
+        "%(default)s)",
+    )
+    parser.add_argument(
+        "--arrive-past-m",
+        type=float,
+        default=ARRIVE_PAST_M,
+        help="arrival only while the estimate is at most this far past the goal [m] (default: "
+        "%(default)s)",
     )
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument(
@@ -398,10 +435,15 @@ def main() -> None:
         "rooms, away from junctions: the lane lost there, beside the junction trials' rate",
     )
     args = parser.parse_args()
-    for name in ("train_rooms", "test_rooms", "test_skip", "routes", "junction_skip"):
+    for name in ("train_rooms", "val_rooms", "test_rooms", "test_skip", "routes", "junction_skip"):
         if getattr(args, name) < 0:
             parser.error(f"--{name.replace('_', '-')} must be >= 0; got {getattr(args, name)}")
-    n_rooms_of = {"train": args.train_rooms, "test": args.test_rooms}
+    if args.arrive_frames < 1 or not args.arrive_past_m > 0:
+        parser.error(
+            "--arrive-frames must be >= 1 and --arrive-past-m > 0; got "
+            f"{args.arrive_frames} and {args.arrive_past_m}"
+        )
+    n_rooms_of = {"train": args.train_rooms, "val": args.val_rooms, "test": args.test_rooms}
     route_splits = [split for split, n in n_rooms_of.items() if n > 0]  # 0: that split skipped
     if args.conditions and not args.test_rooms:
         parser.error("--conditions drives test rooms; got --test-rooms 0")
@@ -449,7 +491,14 @@ def main() -> None:
                     if (driver, room_id, k, condition) in done:
                         continue
                     result = _drive(
-                        driver, network_map, room, start, goal, condition, args.odometry
+                        driver,
+                        network_map,
+                        room,
+                        start,
+                        goal,
+                        condition,
+                        args.odometry,
+                        {"arrive_frames": args.arrive_frames, "arrive_past_m": args.arrive_past_m},
                     )
                     result.pop("trail")
                     row = {

@@ -41,6 +41,12 @@ SHARPNESS = 15.0
 ARRIVE_CONFIDENCE = 0.6
 """The navigator announces arrival only while this much of its belief lies within 0.5 m of its
 estimate (a first frame, or a car it has just lost, may match the goal's place by chance)."""
+ARRIVE_FRAMES = 1
+"""... and only once the estimate has been at the goal (with that confidence) this many frames
+in a row (a one-frame flicker onto another place is not an arrival)."""
+ARRIVE_PAST_M = math.inf
+"""... and only while the estimate lies at most this far past the goal [m] (an estimate that
+leaps far past it has jumped, not arrived: it plans on as a car past its goal)."""
 WRAP_M = 1.5
 """An edge that leads back onto itself (a loop) is driven round when the estimate goes from
 its last this-many metres to its first (a jump back elsewhere is a correction, not a lap)."""
@@ -301,12 +307,27 @@ class Navigator:
             the policy was trained with (its env config's ``announce_m``).
     """
 
-    def __init__(self, network_map: NetworkMap, goal: str, announce_m: float = ANNOUNCE_M) -> None:
+    def __init__(
+        self,
+        network_map: NetworkMap,
+        goal: str,
+        announce_m: float = ANNOUNCE_M,
+        arrive_frames: int = ARRIVE_FRAMES,
+        arrive_past_m: float = ARRIVE_PAST_M,
+    ) -> None:
         from privnav.waypoints.matchers import Features
 
         if not announce_m > 0:
             raise ValueError(f"Navigator: announce_m must be > 0 m; got {announce_m!r}")
+        if not (isinstance(arrive_frames, int) and arrive_frames >= 1):
+            raise ValueError(f"Navigator: arrive_frames must be an int >= 1; got {arrive_frames!r}")
+        if not arrive_past_m > 0:
+            raise ValueError(f"Navigator: arrive_past_m must be > 0 m; got {arrive_past_m!r}")
         self.announce_m = announce_m
+        self.arrive_frames = arrive_frames
+        self.arrive_past_m = arrive_past_m
+        self._at_goal = 0
+        """Frames in a row the estimate has been at the goal, confident."""
         self.map = network_map
         self.goal = network_map.place(goal)
         self.features = Features(network_map.hashes)
@@ -424,11 +445,17 @@ class Navigator:
         # just past a junction (onto the goal's edge or a dead end too) its branches are not yet
         # a lane apart: the command decided before it still holds
         held = self._held if s < HOLD_M else "follow"
-        if edge == goal.edge and self._entered_s < goal.s_m <= s + 0.05:
-            if self.confidence >= ARRIVE_CONFIDENCE:
+        at_goal = (
+            edge == goal.edge
+            and self._entered_s < goal.s_m <= s + 0.05
+            and s - goal.s_m <= self.arrive_past_m
+        )
+        self._at_goal = self._at_goal + 1 if at_goal and self.confidence >= ARRIVE_CONFIDENCE else 0
+        if at_goal:
+            if self._at_goal >= self.arrive_frames:
                 return self._decide("follow", True, f"arrived at {goal.name}")
             return self._decide(held, False, f"{goal.name} should be here; not sure yet")
-        if edge == goal.edge and self._entered_s < goal.s_m:
+        if edge == goal.edge and self._entered_s < goal.s_m and s + 0.05 < goal.s_m:
             return self._decide(held, False, f"{goal.name} ahead on this edge")
         try:
             route = self.map.path(edge, goal.edge)
@@ -462,13 +489,15 @@ def navigate(
     room: Mapping[str, Any] | None = None,
     distribution: Mapping[str, Any] | None = None,
     odometry: bool = False,
+    navigator_options: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Drive ``run_dir``'s policy to ``goal`` from ``start`` (edge, metres; else a seeded random
     point), the navigator commanding it, in the map's room (``room``: the env fields and room id
     the car is in, refused when they are not the map's). Stops when the navigator announces
     arrival, on a collision or leaving the lane, or after ``max_steps``. ``odometry``: the
     navigator's motion model moves at the car's own forward speed (its wheels', not its
-    pixels) instead of the mapping drive's.
+    pixels) instead of the mapping drive's. ``navigator_options``: :class:`Navigator`'s
+    keyword arguments (``arrive_frames``, ``arrive_past_m``).
 
     Returns the outcome: ``success`` (stopped within :data:`GOAL_M` of the goal, by the
     intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
@@ -504,7 +533,17 @@ def navigate(
 
     try:
         return drive_to(
-            env, room, network_map, goal, act, start, seed, max_steps, on_decision, odometry
+            env,
+            room,
+            network_map,
+            goal,
+            act,
+            start,
+            seed,
+            max_steps,
+            on_decision,
+            odometry,
+            navigator_options,
         )
     finally:
         env.close()
@@ -521,6 +560,7 @@ def drive_to(
     max_steps: int = 3000,
     on_decision: Any = None,
     odometry: bool = False,
+    navigator_options: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """:func:`navigate`'s drive with any driver ``act(obs, info) -> action`` (``obs`` carries
     the navigator's command) in a road-network ``env`` of ``room``."""
@@ -537,7 +577,9 @@ def drive_to(
     intended = _intended_route(network_map, start, goal_place)
     obs, info = env.reset(seed=seed, options=reset_options(room, edge=start[0], s_m=start[1]))
     # commands as far before a junction as the env gives them (the policy's training distance)
-    navigator = Navigator(network_map, goal, announce_m=env.unwrapped.config.announce_m)
+    navigator = Navigator(
+        network_map, goal, announce_m=env.unwrapped.config.announce_m, **(navigator_options or {})
+    )
     goal_xy = np.array(network.edges[goal_place.edge].pose_at(goal_place.s_m)[:2])
     trail, errors, near_junction, said = [info["pos"]], [], [], []
     max_cte, hit, arrived, steps = 0.0, "none", False, 0

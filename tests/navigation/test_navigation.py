@@ -256,3 +256,36 @@ def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
     )
     assert refused != 0
     assert "this map was made in another room" in capsys.readouterr().err
+
+
+def test_arrival_waits_for_the_estimate_to_reach_the_goal_not_leap_past_it(chord_map) -> None:
+    """The map's own hashes walked along the chord through its place, then a leap 2 m past it:
+    the defaults announce arrival at the leap's first confident frame; ``arrive_past_m`` does
+    not (it plans on as past the goal) and ``arrive_frames`` waits that many frames in a row."""
+    place = next(p for p in chord_map.places if p.edge == "chord" and 1.5 < p.s_m)
+    on_chord = np.flatnonzero(chord_map.edge_index == chord_map.edge_names.index("chord"))
+    on_chord = on_chord[np.argsort(chord_map.s_m[on_chord])]
+    s = chord_map.s_m[on_chord]
+    before = on_chord[(s > place.s_m - 1.0) & (s < place.s_m - 0.3)]
+    leap = int(on_chord[np.argmin(np.abs(s - (place.s_m + 2.0)))])
+    walk = on_chord[(s > place.s_m - 1.0) & (s < place.s_m + 0.4)]
+
+    def first_arrival(frames, **options):
+        navigator = Navigator(chord_map, place.name, **options)
+        for k, frame in enumerate(frames):
+            decision = navigator.step(chord_map.hashes[frame])
+            if decision.arrived:
+                return k, decision.s_m
+        return None, None
+
+    leaping = [*before, *[leap] * 10]
+    k, s_at = first_arrival(leaping)
+    assert k is not None and s_at - place.s_m > 1.5  # arrived where the estimate leapt to
+    assert first_arrival(leaping, arrive_past_m=0.5) == (None, None)
+    k1, s1 = first_arrival(walk)
+    k3, s3 = first_arrival(walk, arrive_frames=3, arrive_past_m=0.5)
+    assert k1 is not None and k3 == k1 + 2 and 0 <= s3 - place.s_m <= 0.5
+    with pytest.raises(ValueError, match="arrive_frames must be an int >= 1"):
+        Navigator(chord_map, place.name, arrive_frames=0)
+    with pytest.raises(ValueError, match="arrive_past_m must be > 0"):
+        Navigator(chord_map, place.name, arrive_past_m=0.0)
