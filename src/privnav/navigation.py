@@ -43,10 +43,12 @@ ARRIVE_CONFIDENCE = 0.6
 estimate (a first frame, or a car it has just lost, may match the goal's place by chance)."""
 ARRIVE_FRAMES = 1
 """... and only once the estimate has been at the goal (with that confidence) this many frames
-in a row (a one-frame flicker onto another place is not an arrival)."""
-ARRIVE_PAST_M = math.inf
-"""... and only while the estimate lies at most this far past the goal [m] (an estimate that
-leaps far past it has jumped, not arrived: it plans on as a car past its goal)."""
+in a row (3 did no better than 1 on the validation routes)."""
+ARRIVE_PAST_M = GOAL_M
+"""... and only while the estimate lies at most this far past the goal [m]: an estimate that
+leaps further past it has jumped (a mode elsewhere won, or the first frames settled), not
+arrived, and it plans on as a car past its goal. Without it (``math.inf``, the rule before) v6
+ended 52 of 192 validation routes early and reached 38 goals; with it, 8 and 57."""
 WRAP_M = 1.5
 """An edge that leads back onto itself (a loop) is driven round when the estimate goes from
 its last this-many metres to its first (a jump back elsewhere is a correction, not a lap)."""

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -260,8 +262,9 @@ def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
 
 def test_arrival_waits_for_the_estimate_to_reach_the_goal_not_leap_past_it(chord_map) -> None:
     """The map's own hashes walked along the chord through its place, then a leap 2 m past it:
-    the defaults announce arrival at the leap's first confident frame; ``arrive_past_m`` does
-    not (it plans on as past the goal) and ``arrive_frames`` waits that many frames in a row."""
+    the rule before ``arrive_past_m`` announced arrival at the leap's first confident frame; the
+    default does not (it plans on as past the goal), and ``arrive_frames`` waits that many
+    frames in a row."""
     place = next(p for p in chord_map.places if p.edge == "chord" and 1.5 < p.s_m)
     on_chord = np.flatnonzero(chord_map.edge_index == chord_map.edge_names.index("chord"))
     on_chord = on_chord[np.argsort(chord_map.s_m[on_chord])]
@@ -279,11 +282,11 @@ def test_arrival_waits_for_the_estimate_to_reach_the_goal_not_leap_past_it(chord
         return None, None
 
     leaping = [*before, *[leap] * 10]
-    k, s_at = first_arrival(leaping)
+    k, s_at = first_arrival(leaping, arrive_past_m=math.inf)
     assert k is not None and s_at - place.s_m > 1.5  # arrived where the estimate leapt to
-    assert first_arrival(leaping, arrive_past_m=0.5) == (None, None)
-    k1, s1 = first_arrival(walk)
-    k3, s3 = first_arrival(walk, arrive_frames=3, arrive_past_m=0.5)
+    assert first_arrival(leaping) == (None, None)
+    k1, _ = first_arrival(walk)
+    k3, s3 = first_arrival(walk, arrive_frames=3)
     assert k1 is not None and k3 == k1 + 2 and 0 <= s3 - place.s_m <= 0.5
     with pytest.raises(ValueError, match="arrive_frames must be an int >= 1"):
         Navigator(chord_map, place.name, arrive_frames=0)
