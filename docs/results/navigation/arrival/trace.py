@@ -2,6 +2,7 @@
 car was against where the car was (validation routes: a diagnosis, not a result).
 
     python docs/results/navigation/arrival/trace.py ROUTES.jsonl MAPS OUT.jsonl [--all]
+    python docs/results/navigation/arrival/trace.py --summary OUT.jsonl
 
 ROUTES.jsonl: a benchmarks/navigation.py routes file; MAPS: its --maps folder. Each early route
 (arrival.py's rule; ``--all``: every route) is driven again, the same start, goal, policy and
@@ -12,6 +13,7 @@ metres and cross-track error, the estimate's edge and metres, and the navigator'
 from __future__ import annotations
 
 import json
+import math
 import os
 import sys
 from pathlib import Path
@@ -100,7 +102,31 @@ def trace(row: dict, maps: Path) -> dict:
     }
 
 
+def summary(path: Path) -> None:
+    """Per traced route: frames, the estimate's last move, and how far past the goal it lay
+    when arrival was announced."""
+    past = []
+    print("| room | pair | network | frames | last move of the estimate | estimate past the goal |")
+    print("|---|---:|---|---:|---:|---:|")
+    for line in path.read_text().splitlines():
+        t = json.loads(line)
+        last, prev = t["frames"][-1], t["frames"][-2]
+        move = last["est"][1] - prev["est"][1] if last["est"][0] == prev["est"][0] else math.nan
+        past.append(last["est"][1] - t["goal"][1] if last["est"][0] == t["goal"][0] else math.nan)
+        print(
+            f"| {t['room']} | {t['pair']} | {t['network']} | {len(t['frames'])} | {move:+.2f} m "
+            f"| {past[-1]:+.2f} m |"
+        )
+    print(
+        f"\n{len(past)} routes, reproduced as logged: the estimate lay more than 0.5 m past the "
+        f"goal on {sum(p > 0.5 for p in past)}; median {float(np.nanmedian(past)):.2f} m"
+    )
+
+
 def main() -> None:
+    if sys.argv[1] == "--summary":
+        summary(Path(sys.argv[2]))
+        return
     routes, maps, out = Path(sys.argv[1]), Path(sys.argv[2]), Path(sys.argv[3])
     rows = [json.loads(line) for line in routes.read_text().splitlines()]
     chosen = rows if "--all" in sys.argv else [r for r in rows if early(r)]
