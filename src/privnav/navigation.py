@@ -350,8 +350,7 @@ class Navigator:
         self._last_said: str | None = None
 
     def _scores(self, hash: NDArray[np.uint8]) -> NDArray[np.float32]:
-        scores: NDArray[np.float32] = self.features.map @ self.features(hash[None])[0]
-        return scores
+        return self.features.similarity(hash)
 
     def _links(self) -> tuple[NDArray[np.int64], list[tuple[int, list[int]]]]:
         """Each map frame's next frame on its edge, and each edge's last frame with the first

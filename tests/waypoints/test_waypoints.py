@@ -246,3 +246,23 @@ def test_a_run_maps_its_own_room_and_its_validation_laps_announce_waypoints(
     assert main(["waypoints", "map", "--hash", "hline:segment=8", "--out", str(other)]) == 0
     assert main([*args, "--waypoints", str(other)]) == 2
     assert "was made in another room" in capsys.readouterr().err
+
+
+def test_similarity_from_the_filled_bins_is_the_dense_product():
+    """Features.similarity (the navigator's per-frame scores, read from a hash's filled bins)
+    equals the cosine of the standardised hashes over the whole map, for a map place, a new
+    hash, one filling bins the map never varied, and an empty one."""
+    from privnav.waypoints.matchers import Features
+
+    rng = np.random.default_rng(0)
+    counts = rng.poisson(3.0, (40, 6, 8, 8)) * (rng.random((40, 6, 8, 8)) < 0.1)
+    counts[:, 0] = 5  # bins constant over the map: dropped
+    features = Features(counts.astype(np.uint8))
+    query = rng.poisson(3.0, (6, 8, 8)) * (rng.random((6, 8, 8)) < 0.1)
+    outside = query.copy()
+    outside[0] = 9  # a bin the map kept constant, filled differently
+    for hash in (counts[7], query, outside, np.zeros_like(query)):
+        hash = hash.astype(np.uint8)
+        dense = features.map @ features(hash[None])[0]
+        np.testing.assert_allclose(features.similarity(hash), dense, atol=1e-5)
+    assert int(np.argmax(features.similarity(counts[7].astype(np.uint8)))) == 7

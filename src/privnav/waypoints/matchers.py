@@ -61,6 +61,26 @@ class Features:
         self.mean = flat.mean(axis=0)[self.keep]
         self.scale = 1.0 / np.maximum(std[self.keep], 1.0)  # rarely used bins stay small
         self.map = self(map_hashes)
+        # for similarities: a hash's few filled bins, not all of them (see :meth:`similarity`)
+        self._map_t = np.ascontiguousarray(self.map.T)
+        self._shift = self.mean * self.scale
+        self._offset = (self.map @ self._shift).astype(np.float64)
+        self._shift_sq = float(self._shift.astype(np.float64) @ self._shift)
+
+    def similarity(self, hash: NDArray[np.uint8]) -> NDArray[np.float32]:
+        """Cosine similarity of one hash to every map place: ``map @ self(hash[None])[0]``,
+        from the hash's filled bins only. A standardised hash is ``h * scale - mean * scale``,
+        so its dot with a map place is the dot over the filled bins less a constant, and its
+        norm follows the same way. A frame fills a tenth of the bins a room's map keeps, so
+        this reads a tenth of the map (the dense product over a colour hash's map, 10-24 MB,
+        was bound by memory: 0.2-1.7 ms a frame)."""
+        flat = hash.reshape(-1)[self.keep]
+        filled = np.flatnonzero(flat)
+        values = flat[filled].astype(np.float32) * self.scale[filled]
+        dots = values @ np.take(self._map_t, filled, axis=0) - self._offset
+        norm_sq = self._shift_sq + float(values @ (values - 2.0 * self._shift[filled]))
+        out: NDArray[np.float32] = (dots / max(np.sqrt(max(norm_sq, 0.0)), 1e-6)).astype(np.float32)
+        return out
 
     def __call__(self, hashes: NDArray[np.uint8]) -> NDArray[np.float32]:
         flat = hashes.reshape(len(hashes), -1)[:, self.keep]
