@@ -15,6 +15,7 @@ precision-recall curves threshold.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections import deque
 from typing import Any, Literal
 
@@ -61,11 +62,21 @@ class Features:
         self.mean = flat.mean(axis=0)[self.keep]
         self.scale = 1.0 / np.maximum(std[self.keep], 1.0)  # rarely used bins stay small
         self.map = self(map_hashes)
-        # for similarities: a hash's few filled bins, not all of them (see :meth:`similarity`)
-        self._map_t = np.ascontiguousarray(self.map.T)
-        self._shift = self.mean * self.scale
-        self._offset = (self.map @ self._shift).astype(np.float64)
-        self._shift_sq = float(self._shift.astype(np.float64) @ self._shift)
+
+    @functools.cached_property
+    def _by_bin(
+        self,
+    ) -> tuple[NDArray[np.float32], NDArray[np.float32], NDArray[np.float64], float]:
+        """For :meth:`similarity` (made on its first call): the map bin by bin, the standardised
+        hash's constant part, its dot with every map place, and its squared norm."""
+        shift = self.mean * self.scale
+        offset = (self.map @ shift).astype(np.float64)
+        return (
+            np.ascontiguousarray(self.map.T),
+            shift,
+            offset,
+            float(shift.astype(np.float64) @ shift),
+        )
 
     def similarity(self, hash: NDArray[np.uint8]) -> NDArray[np.float32]:
         """Cosine similarity of one hash to every map place: ``map @ self(hash[None])[0]``,
@@ -74,11 +85,12 @@ class Features:
         norm follows the same way. A frame fills a tenth of the bins a room's map keeps, so
         this reads a tenth of the map (the dense product over a colour hash's map, 10-24 MB,
         was bound by memory: 0.2-1.7 ms a frame)."""
+        by_bin, shift, offset, shift_sq = self._by_bin
         flat = hash.reshape(-1)[self.keep]
         filled = np.flatnonzero(flat)
         values = flat[filled].astype(np.float32) * self.scale[filled]
-        dots = values @ np.take(self._map_t, filled, axis=0) - self._offset
-        norm_sq = self._shift_sq + float(values @ (values - 2.0 * self._shift[filled]))
+        dots = values @ np.take(by_bin, filled, axis=0) - offset
+        norm_sq = shift_sq + float(values @ (values - 2.0 * shift[filled]))
         out: NDArray[np.float32] = (dots / max(np.sqrt(max(norm_sq, 0.0)), 1e-6)).astype(np.float32)
         return out
 
