@@ -16,28 +16,29 @@ import argparse
 import os
 import statistics
 import sys
-import time
 from pathlib import Path
+from typing import Any
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import numpy as np
 
+def cost(network_map: Any, dense: bool) -> float:
+    """``benchmarks/navigation.py``'s median ms a frame; ``dense``: with the product over the
+    whole map that the filled bins replaced."""
+    from navigation import _navigator_cost
 
-def cost(network_map, dense: bool, frames: int = 300) -> float:
     from privnav.navigation import Navigator
 
-    navigator = Navigator(network_map, network_map.places[0].name)
-    if dense:  # the product over the whole map, as before
-        features = navigator.features
-        navigator._scores = lambda hash: features.map @ features(hash[None])[0]  # type: ignore[method-assign]
-    times = []
-    for i in range(min(frames, len(network_map.hashes))):
-        start = time.perf_counter()
-        navigator.step(network_map.hashes[i])
-        times.append(time.perf_counter() - start)
-    return 1000 * float(np.median(times))
+    goal = network_map.places[0].name
+    if not dense:
+        return _navigator_cost(network_map, goal)
+    filled_bins = Navigator._scores
+    Navigator._scores = lambda self, hash: self.features.map @ self.features(hash[None])[0]  # type: ignore[method-assign]
+    try:
+        return _navigator_cost(network_map, goal)
+    finally:
+        Navigator._scores = filled_bins  # type: ignore[method-assign]
 
 
 def main() -> int:
