@@ -2,7 +2,7 @@
 
     python benchmarks/navigation.py RUN [RUN ...] --out DIR [--train-rooms 4] [--val-rooms 0]
         [--test-rooms 6]
-        [--routes 4] [--expert | --expert-only] [--conditions]
+        [--routes 4] [--symmetric] [--expert | --expert-only] [--conditions]
         [--junctions [--junction-split val] [--lane-control]]
 
 Each RUN is a command-conditioned policy (``task: network``). For each room (the first rooms of
@@ -11,7 +11,8 @@ settings on, and of the test split, which none saw) a map is
 made once per hash (one expert drive of every edge, hashes only; cached under ``--maps``), and
 the same (start, goal) pairs, seeded by the room (no start within 1 m of its goal), are driven
 by every run: the navigator
-localises, plans and commands, the policy drives (:func:`privnav.navigation.navigate`). A route
+localises, plans and commands, the policy drives (:func:`privnav.navigation.navigate`;
+``--symmetric``: averaged with its own mirror image). A route
 succeeds when the car stops within 0.5 m of the goal, by the intended route, within 0.2 m of the
 lane on every edge and without a collision. ``--expert`` adds the command-obeying expert driven
 by the same navigator (the navigator's upper bound, per hash; ``--expert-only``: it alone);
@@ -94,6 +95,7 @@ def _drive(
     condition: str,
     odometry: bool = False,
     navigator_options: dict[str, Any] | None = None,
+    symmetric: bool = False,
 ) -> dict[str, Any]:
     from privnav.navigation import command_expert, drive_to, make_network_env, navigate
 
@@ -125,6 +127,7 @@ def _drive(
         distribution=extra.get("distribution"),
         odometry=odometry,
         navigator_options=navigator_options,
+        symmetric=symmetric,
     )
 
 
@@ -393,6 +396,12 @@ def main() -> None:
         help="arrival only while the estimate is at most this far past the goal [m] (default: "
         "%(default)s)",
     )
+    parser.add_argument(
+        "--symmetric",
+        action="store_true",
+        help="each policy drives averaged with its own mirror image (the hash's channels "
+        "mirrored, left and right swapped, the steering negated back)",
+    )
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument(
         "--expert-only",
@@ -499,6 +508,7 @@ def main() -> None:
                         condition,
                         args.odometry,
                         {"arrive_frames": args.arrive_frames, "arrive_past_m": args.arrive_past_m},
+                        args.symmetric,
                     )
                     result.pop("trail")
                     row = {

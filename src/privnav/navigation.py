@@ -491,6 +491,7 @@ def navigate(
     distribution: Mapping[str, Any] | None = None,
     odometry: bool = False,
     navigator_options: Mapping[str, Any] | None = None,
+    symmetric: bool = False,
 ) -> dict[str, Any]:
     """Drive ``run_dir``'s policy to ``goal`` from ``start`` (edge, metres; else a seeded random
     point), the navigator commanding it, in the map's room (``room``: the env fields and room id
@@ -498,7 +499,8 @@ def navigate(
     arrival, on a collision or leaving the lane, or after ``max_steps``. ``odometry``: the
     navigator's motion model moves at the car's own forward speed (its wheels', not its
     pixels) instead of the mapping drive's. ``navigator_options``: :class:`Navigator`'s
-    keyword arguments (``arrive_frames``, ``arrive_past_m``).
+    keyword arguments (``arrive_frames``, ``arrive_past_m``). ``symmetric``: the policy drives
+    averaged with its own mirror image (:func:`mirror_averaged`).
 
     Returns the outcome: ``success`` (stopped within :data:`GOAL_M` of the goal, by the
     intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
@@ -528,9 +530,18 @@ def navigate(
     env = make_network_env(config.hash, room, max_steps=max_steps, announce_m=config.env.announce_m)
     torch.set_num_threads(1)
 
-    def act(obs: dict[str, Any], info: dict[str, Any]) -> NDArray[np.float32]:
+    def predict(obs: dict[str, Any]) -> NDArray[np.float32]:
         action, _ = model.predict(obs, deterministic=True)
         return np.asarray(action, np.float32)
+
+    if symmetric:
+        from privnav.dagger import Mirror
+
+        act = mirror_averaged(predict, Mirror(config))
+    else:
+
+        def act(obs: dict[str, Any], info: dict[str, Any]) -> NDArray[np.float32]:
+            return predict(obs)
 
     try:
         return drive_to(
@@ -548,6 +559,25 @@ def navigate(
         )
     finally:
         env.close()
+
+
+def mirror_averaged(predict: Any, mirror: Any) -> Any:
+    """A driver ``act(obs, info)`` that averages ``predict``'s action for ``obs`` with its
+    action for the mirrored world, mirrored back: the hash as the camera would hash the
+    left-right mirrored frame, the command's ``left`` and ``right`` swapped, and that action's
+    steering negated (``mirror``: a :class:`privnav.dagger.Mirror`). Both go through ``predict``
+    as one batch of two. A policy that is already mirror-symmetric drives as before; one that
+    leans to a side leans half as much. The camera computes no mirrored hash: it is the same
+    hash's channels permuted, on the car."""
+
+    def act(obs: dict[str, Any], info: dict[str, Any]) -> NDArray[np.float32]:
+        one = {key: np.asarray(value)[None] for key, value in obs.items()}
+        flipped = mirror.obs(one)
+        batch = {key: np.concatenate([one[key], flipped[key]]) for key in one}
+        actions = np.asarray(predict(batch), np.float32)
+        return ((actions[0] + mirror.actions(actions[1:])[0]) / 2.0).astype(np.float32)
+
+    return act
 
 
 def drive_to(

@@ -385,6 +385,38 @@ def test_mirrored_rows_swap_cells_commands_and_steering_and_undo_themselves():
     assert Mirror(raw).obs(frames)[0, 0, 0].tolist() == [2, 1, 0]
 
 
+def test_the_mirror_averaged_driver_cancels_a_lean_and_keeps_a_symmetric_policy():
+    from privnav.dagger import Mirror
+    from privnav.navigation import mirror_averaged
+
+    config = from_mapping(
+        TrainConfig, {"algo": "dagger", "task": "network", "hash": "hvline:regions=2"}
+    )
+    mirror = Mirror(config)
+    hashes = np.zeros((4, 3, 3), np.uint8)
+    hashes[0] = 9  # the left cell's h channel: the scene leans left
+    seen = []
+
+    def leaning(batch):  # steers +0.3 whatever it sees: a lean to one side
+        seen.append(batch)
+        return np.tile(np.array([0.3, 0.5], np.float32), (len(batch["command"]), 1))
+
+    action = mirror_averaged(leaning, mirror)({"hash": hashes, "command": 1}, {})
+    np.testing.assert_allclose(action, [0.0, 0.5], atol=1e-7)
+    (batch,) = seen  # one batch of two: the frame, then its mirror
+    assert batch["command"].tolist() == [1, 2]  # left, and right in the mirrored world
+    assert batch["hash"][1, 2].max() == 9 and batch["hash"][1, 0].max() == 0
+
+    def symmetric(batch):  # steers toward the brighter side's h channel: mirror-symmetric
+        h = batch["hash"].reshape(len(batch["hash"]), 4, -1).sum(axis=2).astype(np.float32)
+        steer = (h[:, 0] - h[:, 2]) / 100.0
+        return np.stack([steer, np.full_like(steer, 0.4)], axis=1)
+
+    action = mirror_averaged(symmetric, mirror)({"hash": hashes, "command": 3}, {})
+    np.testing.assert_allclose(action, symmetric({"hash": hashes[None], "command": [3]})[0])
+    assert action[0] == pytest.approx(0.81)
+
+
 def test_mirror_is_refused_for_a_hash_without_cells_and_outside_dagger():
     with pytest.raises(ConfigError, match=r"dagger.mirror.*RandomLines"):
         from_mapping(
