@@ -34,7 +34,9 @@ typecheck: $(STAMP)
 unit: $(STAMP) $(DONKEY_STAMP)
 	PRIVNAV_DONKEY_PYTHON=$(abspath $(DONKEY))/bin/python $(BIN)/pytest -m "not slow" -n 2 --dist loadfile --durations 15
 
-test: lint typecheck unit
+# the two environments install side by side, and lint and types run beside the tests
+test:
+	$(MAKE) -j2 lint typecheck unit
 
 $(DONKEY_STAMP):
 	$(PYTHON) -m venv $(DONKEY)
