@@ -1,10 +1,11 @@
 """Why routes fail: each failed route counted once, by the first reason in this order.
 
-    python docs/results/navigation/colour-v6/routefail.py ROUTES.jsonl [...]
+    python docs/results/navigation/colour-v6/routefail.py [--split val] ROUTES.jsonl [...]
 
 Reasons: the lane lost before a junction (no branch taken), the wrong branch taken, a
 collision, the lane lost elsewhere (|cte| > 0.2 m on an edge, the route's branches right),
-stopped short or elsewhere (none of these). Only test-room routes are counted.
+stopped short or elsewhere (none of these). Only test-room routes are counted (``--split val``:
+validation-room routes).
 """
 
 from __future__ import annotations
@@ -30,8 +31,16 @@ def reason(route: dict) -> str:
     return "stopped short or elsewhere"
 
 
-for path in map(Path, sys.argv[1:]):
-    routes = [json.loads(line) for line in path.read_text().splitlines()]
-    counts = collections.Counter(reason(r) for r in routes if r["split"] == "test")
-    total = sum(counts.values())
-    print(f"{path}: {total} test routes: " + ", ".join(f"{k} {v}" for k, v in counts.most_common()))
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    split = "test"
+    if args[:1] == ["--split"]:
+        split, args = args[1], args[2:]
+    for path in map(Path, args):
+        routes = [json.loads(line) for line in path.read_text().splitlines()]
+        counts = collections.Counter(reason(r) for r in routes if r["split"] == split)
+        total = sum(counts.values())
+        print(
+            f"{path}: {total} {split} routes: "
+            + ", ".join(f"{k} {v}" for k, v in counts.most_common())
+        )

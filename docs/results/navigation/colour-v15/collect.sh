@@ -1,0 +1,38 @@
+#!/bin/bash
+# Collect colour v15's routes (runs/valroutes-v15*, runs/testroutes-v15*-{0,8,16}, by runs/evalv15.sh)
+# into docs/results/navigation/colour-v15/, and compare them, paired, with the committed routes.
+cd /work/main && source .venv/bin/activate
+V=docs/results/navigation; C=$V/colour-v15; F="python $V/colour-v13/fresh.py"; W=$V/arrival/window
+for tag in "" -sym; do
+  R=runs/valroutes-v15$tag; [ -f $R/navigation.md ] || continue
+  mkdir -p $C/val$tag; cp $R/routes.jsonl $R/navigation.md $C/val$tag/
+done
+for tag in "" -sym; do
+  ls runs/testroutes-v15$tag-16/navigation.md >/dev/null 2>&1 || continue
+  mkdir -p $C/test$tag; : > $C/test$tag/routes.jsonl
+  for k in 0 8 16; do
+    cat runs/testroutes-v15$tag-$k/routes.jsonl >> $C/test$tag/routes.jsonl
+    cp runs/testroutes-v15$tag-$k/navigation.md $C/test$tag/navigation-rooms$k.md
+  done
+done
+{ echo "# colour v15 (v6 with dagger.mirror), 3 seeds: validation routes (rooms 0-15, 4 pairs a room) to choose on, test routes (rooms 0-23, the same 288 pairs) to report; PLAN.md"; echo
+  echo "## validation routes: v15 against v6 (the arrival window, committed), paired"
+  $F v15=$C/val v6=$V/arrival/v6-val-window | tail -5; echo
+  [ -d $C/val-sym ] && { echo "## validation routes: v15 symmetric against v15, paired"; $F v15-symmetric=$C/val-sym v15=$C/val | tail -5; echo; }
+  echo "## first failure reasons, validation routes"
+  for d in $V/arrival/v6-val-window $C/val $C/val-sym; do
+    [ -d $d ] && { cat $d/routes*.jsonl > /tmp/v15-reasons.jsonl; python $V/colour-v6/routefail.py --split val /tmp/v15-reasons.jsonl | sed "s|/tmp/v15-reasons.jsonl|$d|"; }
+  done; echo
+  if [ -d $C/test ]; then
+    echo "## test routes: v15 against v6, v13 and raw RGB (all with the arrival window), paired"
+    $F v15=$C/test v6=$W/v6 | tail -5
+    $F v15=$C/test v13=$W/v13 | tail -1
+    $F v15=$C/test rgb=$W/rgb-v6 | tail -1; echo
+    [ -d $C/test-sym ] && { echo "## test routes: v15 symmetric against v15 and v6, paired"; $F v15-symmetric=$C/test-sym v15=$C/test | tail -5; $F v15-symmetric=$C/test-sym v6=$W/v6 | tail -1; echo; }
+    echo "## first failure reasons, test routes"
+    for d in $W/v6 $W/v13 $W/rgb-v6 $C/test $C/test-sym; do
+      [ -d $d ] && { cat $d/routes*.jsonl > /tmp/v15-reasons.jsonl; python $V/colour-v6/routefail.py /tmp/v15-reasons.jsonl | sed "s|/tmp/v15-reasons.jsonl|$d|"; }
+    done
+  fi
+} > $C/routes.txt 2>&1
+cat $C/routes.txt
