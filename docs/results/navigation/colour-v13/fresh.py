@@ -8,7 +8,8 @@ rooms) under one label. Per label: the told branch taken of those reached and of
 lane lost before the branch, the lane control lost (4 m mid-edge), and the routes that
 succeeded. With two labels or more, the first two are also compared trial for trial (the same
 seed, room, junction, branch and start; for routes the same seed, room and pair): the
-difference, with its CI (rooms resampled, each room's trials together, 2,000 times, seed 0).
+difference, with its CI (rooms resampled, each room's trials together, 2,000 times, seed 0); for
+junction trials also the lane lost before the branch and in the lane control, paired the same way.
 """
 
 from __future__ import annotations
@@ -42,6 +43,11 @@ def trial_key(t: dict) -> tuple:
 def route_key(t: dict) -> tuple:
     """A route's pairing: the same seed, room and (start, goal) pair."""
     return seed(t), t["room"], t["pair"]
+
+
+def lane_key(t: dict) -> tuple:
+    """A lane-control trial's pairing: the same seed, room, edge and start."""
+    return seed(t), t["room"], t["edge"], t["start_s_m"]
 
 
 def by_room(trials: list[dict], columns: list[str]) -> tuple[list[int], np.ndarray]:
@@ -138,6 +144,12 @@ def main() -> None:
     if junctions[a] and junctions[b]:
         told = paired(junctions[a], junctions[b], trial_key, "told", rng)
         print(f"\n{a} minus {b}, told branch taken of all trials, {told}")
+        lost = paired(junctions[a], junctions[b], trial_key, "lost", rng)
+        print(f"{a} minus {b}, lane lost before the branch, {lost}")
+        lanes = [[t for f in sets[x] for t in rows(f, "lane.jsonl")] for x in (a, b)]
+        if all(lanes):
+            mid = paired(*lanes, lane_key, "lost", rng)
+            print(f"{a} minus {b}, lane control lost, {mid}")
     if routes[a] and routes[b]:
         succeeded = paired(routes[a], routes[b], route_key, "success", rng)
         print(f"\n{a} minus {b}, routes succeeded, {succeeded}")

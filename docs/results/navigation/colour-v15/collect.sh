@@ -7,6 +7,9 @@ for tag in "" -sym; do
   R=runs/valroutes-v15$tag; [ -f $R/navigation.md ] || continue
   mkdir -p $C/val$tag; cp $R/routes.jsonl $R/navigation.md $C/val$tag/
 done
+if [ -f runs/lanes-v15/navigation.md ]; then
+  mkdir -p $C/lanes; cp runs/lanes-v15/{junctions.jsonl,lane.jsonl,navigation.md} $C/lanes/
+fi
 for tag in "" -sym; do
   ls runs/testroutes-v15$tag-16/navigation.md >/dev/null 2>&1 || continue
   mkdir -p $C/test$tag; : > $C/test$tag/routes.jsonl
@@ -19,6 +22,7 @@ done
   echo "## validation routes: v15 against v6 (the arrival window, committed), paired"
   $F v15=$C/val v6=$V/arrival/v6-val-window | tail -5; echo
   [ -d $C/val-sym ] && { echo "## validation routes: v15 symmetric against v15, paired"; $F v15-symmetric=$C/val-sym v15=$C/val | tail -5; echo; }
+  [ -d $C/lanes ] && { echo "## junction trials and lane control, validation rooms 0-15: v15 against v6 (committed), paired"; $F v15=$C/lanes v6=$V/colour-v6/val | tail -7; echo; }
   echo "## first failure reasons, validation routes"
   for d in $V/arrival/v6-val-window $C/val $C/val-sym; do
     [ -d $d ] && { cat $d/routes*.jsonl > /tmp/v15-reasons.jsonl; python $V/colour-v6/routefail.py --split val /tmp/v15-reasons.jsonl | sed "s|/tmp/v15-reasons.jsonl|$d|"; }
