@@ -20,19 +20,19 @@ for tag in "" -sym; do
 done
 { echo "# colour v15 (v6 with dagger.mirror), 3 seeds: validation routes (rooms 0-15, 4 pairs a room) to choose on, test routes (rooms 0-23, the same 288 pairs) to report; PLAN.md"; echo
   echo "## validation routes: v15 against v6 (the arrival window, committed), paired"
-  $F v15=$C/val v6=$V/arrival/v6-val-window | tail -5; echo
-  [ -d $C/val-sym ] && { echo "## validation routes: v15 symmetric against v15, paired"; $F v15-symmetric=$C/val-sym v15=$C/val | tail -5; echo; }
-  [ -d $C/lanes ] && { echo "## junction trials and lane control, validation rooms 0-15: v15 against v6 (committed), paired"; $F v15=$C/lanes v6=$V/colour-v6/val | tail -7; echo; }
+  $F v15=$C/val v6=$V/arrival/v6-val-window | tail -6; echo
+  [ -d $C/val-sym ] && { echo "## validation routes: v15 symmetric against v15, paired"; $F v15-symmetric=$C/val-sym v15=$C/val | tail -6; echo; }
+  [ -d $C/lanes ] && { echo "## junction trials and lane control, validation rooms 0-15: v15 against v6 (committed), paired"; $F v15=$C/lanes v6=$V/colour-v6/val | tail -8; echo; }
   echo "## first failure reasons, validation routes"
   for d in $V/arrival/v6-val-window $C/val $C/val-sym; do
     [ -d $d ] && { cat $d/routes*.jsonl > /tmp/v15-reasons.jsonl; python $V/colour-v6/routefail.py --split val /tmp/v15-reasons.jsonl | sed "s|/tmp/v15-reasons.jsonl|$d|"; }
   done; echo
   if [ -d $C/test ]; then
     echo "## test routes: v15 against v6, v13 and raw RGB (all with the arrival window), paired"
-    $F v15=$C/test v6=$W/v6 | tail -5
+    $F v15=$C/test v6=$W/v6 | tail -6
     $F v15=$C/test v13=$W/v13 | tail -1
     $F v15=$C/test rgb=$W/rgb-v6 | tail -1; echo
-    [ -d $C/test-sym ] && { echo "## test routes: v15 symmetric against v15 and v6, paired"; $F v15-symmetric=$C/test-sym v15=$C/test | tail -5; $F v15-symmetric=$C/test-sym v6=$W/v6 | tail -1; echo; }
+    [ -d $C/test-sym ] && { echo "## test routes: v15 symmetric against v15 and v6, paired"; $F v15-symmetric=$C/test-sym v15=$C/test | tail -6; $F v15-symmetric=$C/test-sym v6=$W/v6 | tail -1; echo; }
     echo "## first failure reasons, test routes"
     for d in $W/v6 $W/v13 $W/rgb-v6 $C/test $C/test-sym; do
       [ -d $d ] && { cat $d/routes*.jsonl > /tmp/v15-reasons.jsonl; python $V/colour-v6/routefail.py /tmp/v15-reasons.jsonl | sed "s|/tmp/v15-reasons.jsonl|$d|"; }
