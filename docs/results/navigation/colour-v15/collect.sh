@@ -32,11 +32,21 @@ done
     $F v15=$C/test v6=$W/v6 | tail -6
     $F v15=$C/test v13=$W/v13 | tail -1
     $F v15=$C/test rgb=$W/rgb-v6 | tail -1; echo
-    [ -d $C/test-sym ] && { echo "## test routes: v15 symmetric against v15 and v6, paired"; $F v15-symmetric=$C/test-sym v15=$C/test | tail -6; $F v15-symmetric=$C/test-sym v6=$W/v6 | tail -1; echo; }
+    [ -d $C/test-sym ] && { echo "## test routes: v15 symmetric against v15 and v6, paired"; $F v15-symmetric=$C/test-sym v15=$C/test | tail -6; $F v15-symmetric=$C/test-sym v6=$W/v6 | tail -1; $F v15-symmetric=$C/test-sym v13=$W/v13 | tail -1; $F v15-symmetric=$C/test-sym rgb=$W/rgb-v6 | tail -1; echo; }
     echo "## first failure reasons, test routes"
     for d in $W/v6 $W/v13 $W/rgb-v6 $C/test $C/test-sym; do
       [ -d $d ] && { cat $d/routes*.jsonl > /tmp/v15-reasons.jsonl; python $V/colour-v6/routefail.py /tmp/v15-reasons.jsonl | sed "s|/tmp/v15-reasons.jsonl|$d|"; }
     done
   fi
+  echo; echo "## decisions on the routes (correct / reached) and localisation within 0.5 m near junctions (mean over routes)"
+  for d in $V/arrival/v6-val-window $C/val $C/val-sym $W/v6 $W/v13 $W/rgb-v6 $C/test $C/test-sym; do
+    [ -d $d ] && python -c "
+import json, sys, glob
+rows = [json.loads(l) for f in sorted(glob.glob('$d/routes*.jsonl')) for l in open(f)]
+js = [j for r in rows for j in r['junctions'] if j['taken'] is not None]
+loc = [r['localisation_near_junctions_within_0.5m'] for r in rows if r['localisation_near_junctions_within_0.5m'] is not None]
+print(f'$d: {len(rows)} routes, decisions {sum(j[\"taken\"] == j[\"intended\"] for j in js)}/{len(js)}, localised near junctions {sum(loc) / len(loc):.3f}')
+"
+  done
 } > $C/routes.txt 2>&1
 cat $C/routes.txt
