@@ -244,15 +244,12 @@ def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
     result = json.loads((out / f"to-{place}-seed0.json").read_text())
     assert result["goal"] == place and result["intended"][0] == result["driven"][0]
     assert (out / f"to-{place}-seed0.png").stat().st_size > 10_000
-    from privnav.navigation import navigate
-
     # the policy averaged with its mirror image: the real model's batch of two (hash, command)
-    network_map = load_network_map(tmp_path / "map.npz")
-    start = tuple(result["start"])
-    plain = navigate(run, network_map, place, start=start, max_steps=12)
-    mirrored = navigate(run, network_map, place, start=start, max_steps=12, symmetric=True)
-    assert mirrored["intended"] == plain["intended"] and mirrored["steps"] >= 1
-    assert mirrored["start"] == plain["start"]
+    argv = ["navigate", str(run), "--map", str(tmp_path / "map.npz"), "--to", place]
+    assert main([*argv, "--out", str(out), "--symmetric"]) == 0
+    mirrored = json.loads((out / f"to-{place}-seed0-symmetric.json").read_text())
+    assert mirrored["start"] == result["start"] and mirrored["intended"] == result["intended"]
+    assert mirrored["steps"] >= 1 and (out / f"to-{place}-seed0.json").is_file()
     refused = main(
         [
             "navigate",

@@ -51,7 +51,14 @@ def cmd_navigate(args: argparse.Namespace) -> None:
     start = (args.from_edge, args.from_s) if args.from_edge else None
     print(f"to {args.to}: driving {args.run} on {network_map.hash}")
     result = navigate(
-        args.run, network_map, args.to, start=start, seed=args.seed, on_decision=say, room=room
+        args.run,
+        network_map,
+        args.to,
+        start=start,
+        seed=args.seed,
+        on_decision=say,
+        room=room,
+        symmetric=args.symmetric,
     )
     verdict = "reached" if result["success"] else "NOT reached"
     print(
@@ -63,7 +70,9 @@ def cmd_navigate(args: argparse.Namespace) -> None:
     )
     out = Path(args.out) if args.out else Path(args.run) / "navigate"
     out.mkdir(parents=True, exist_ok=True)
-    stem = f"to-{args.to.replace(' ', '_')}-seed{args.seed}"
+    stem = f"to-{args.to.replace(' ', '_')}-seed{args.seed}" + (
+        "-symmetric" if args.symmetric else ""
+    )
     picture = draw_route(network_map, result, out / f"{stem}.png")
     (out / f"{stem}.json").write_text(json.dumps(result, indent=2) + "\n")
     print(f"wrote {picture} and {out / f'{stem}.json'}")
@@ -98,6 +107,12 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
     p.add_argument("--seed", type=int, default=0, help="seed of the random start")
     p.add_argument(
         "--room", type=int, default=None, help="the room the car is in (default: the map's)"
+    )
+    p.add_argument(
+        "--symmetric",
+        action="store_true",
+        help="drive with the policy averaged with its own mirror image (the hash's cells and "
+        "left/right swapped, the steering negated back): twice the policy's cost a frame",
     )
     p.add_argument("--out", default=None, help="folder for the route's picture and JSON")
     p.set_defaults(func=cmd_navigate)
