@@ -8,7 +8,8 @@ by=collections.defaultdict(list)
 for r in rows: by[r['condition']].append(r)
 rng=np.random.default_rng(0)
 normal={(r['room'],r['pair']):r['success'] for r in by['normal']}
-print("| condition (v13 seed 0, test rooms 0-23) | routes | succeeded [95 % CI, rooms resampled] | paired with normal light |")
+label=" and ".join(sorted({r['driver'].rsplit('/',1)[-1] for r in rows}))
+print(f"| condition ({label}, test rooms {min(r['room'] for r in rows)-2000000}-{max(r['room'] for r in rows)-2000000}) | routes | succeeded [95 % CI, rooms resampled] | paired with normal light |")
 print("|---|---:|---|---|")
 for cond in ['normal','dim','bright','people']:
     rs=by[cond]; rooms=sorted({r['room'] for r in rs})
