@@ -60,7 +60,7 @@ def main() -> int:
         {"hash": h, "command": k % len(COMMANDS)}
         for k, h in enumerate(network_map.hashes[: args.frames])
     ]
-    times: dict[str, list[float]] = {name: [] for name in drivers}
+    times: dict[str, list[float]] = {}
     for _ in range(2):  # the first pass warms up; the second is timed
         for name, act in drivers.items():
             times[name] = []

@@ -534,15 +534,11 @@ def navigate(
         action, _ = model.predict(obs, deterministic=True)
         return np.asarray(action, np.float32)
 
+    act: Any = lambda obs, info: predict(obs)  # noqa: E731
     if symmetric:
         from privnav.dagger import Mirror
 
         act = mirror_averaged(predict, Mirror(config))
-    else:
-
-        def act(obs: dict[str, Any], info: dict[str, Any]) -> NDArray[np.float32]:
-            return predict(obs)
-
     try:
         return drive_to(
             env,
