@@ -2,7 +2,7 @@
 
     python benchmarks/navigation.py RUN [RUN ...] --out DIR [--train-rooms 4] [--val-rooms 0]
         [--test-rooms 6]
-        [--routes 4] [--symmetric] [--expert | --expert-only] [--conditions]
+        [--routes 4] [--symmetric] [--ensemble] [--expert | --expert-only] [--conditions]
         [--junctions [--junction-split val] [--lane-control]]
 
 Each RUN is a command-conditioned policy (``task: network``). For each room (the first rooms of
@@ -12,7 +12,8 @@ made once per hash (one expert drive of every edge, hashes only; cached under ``
 the same (start, goal) pairs, seeded by the room (no start within 1 m of its goal), are driven
 by every run: the navigator
 localises, plans and commands, the policy drives (:func:`privnav.navigation.navigate`;
-``--symmetric``: averaged with its own mirror image). A route
+``--symmetric``: averaged with its own mirror image; ``--ensemble``: the RUNs drive as one
+driver, their actions averaged each frame). A route
 succeeds when the car stops within 0.5 m of the goal, by the intended route, within 0.2 m of the
 lane on every edge and without a collision. ``--expert`` adds the command-obeying expert driven
 by the same navigator (the navigator's upper bound, per hash; ``--expert-only``: it alone);
@@ -117,7 +118,7 @@ def _drive(
         finally:
             env.close()
     return navigate(
-        driver,
+        driver.split("+"),  # one run, or an ensemble's runs
         network_map,
         goal,
         start=start,
@@ -402,6 +403,12 @@ def main() -> None:
         help="each policy drives averaged with its own mirror image (the hash's channels "
         "mirrored, left and right swapped, the steering negated back)",
     )
+    parser.add_argument(
+        "--ensemble",
+        action="store_true",
+        help="the RUNs drive as one driver, their actions averaged each frame (with "
+        "--symmetric, each policy's averaged with its mirror's first)",
+    )
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument(
         "--expert-only",
@@ -456,6 +463,10 @@ def main() -> None:
     route_splits = [split for split, n in n_rooms_of.items() if n > 0]  # 0: that split skipped
     if args.conditions and not args.test_rooms:
         parser.error("--conditions drives test rooms; got --test-rooms 0")
+    if args.ensemble and (args.junctions or args.lane_control or args.untape_other_branch):
+        parser.error("--ensemble drives routes only; got --junctions or --lane-control")
+    if args.ensemble and len(args.runs) < 2:
+        parser.error(f"--ensemble needs at least 2 runs; got {len(args.runs)}")
     if (args.junctions or args.lane_control) and not (args.junction_rooms or args.test_rooms):
         parser.error("--junctions and --lane-control need --junction-rooms (or --test-rooms) >= 1")
 
@@ -470,10 +481,17 @@ def main() -> None:
     done = {(r["driver"], r["room"], r["pair"], r["condition"]) for r in rows}
     jobs: list[tuple[str, str, str, str, str]] = []  # driver, label, hash, split, condition
     configs = {run: load_run_config(run) for run in args.runs}
-    for run, config in configs.items():
-        label = _label(run, config)
+    hashes = sorted({config.hash for config in configs.values()})
+    if args.ensemble and len(hashes) > 1:
+        parser.error(f"--ensemble needs runs of one hash; got {', '.join(hashes)}")
+    # driver, label, hash: each run, or the ensemble's runs joined by "+"
+    drivers = [(run, _label(run, config), config.hash) for run, config in configs.items()]
+    if args.ensemble:
+        _, label, hash = drivers[0]
+        drivers = [("+".join(args.runs), f"{label} ensemble of {len(args.runs)}", hash)]
+    for driver, label, hash in drivers:
         for split in route_splits if args.routes and not args.expert_only else ():
-            jobs.append((run, label, config.hash, split, "normal"))
+            jobs.append((driver, label, hash, split, "normal"))
     if args.expert or args.expert_only:
         for hash in dict.fromkeys(c.hash for c in configs.values()):
             for split in route_splits:
@@ -481,10 +499,9 @@ def main() -> None:
                     (f"expert:{hash}", f"expert + navigator ({hash})", hash, split, "normal")
                 )
     if args.conditions:
-        first = args.runs[0]
-        label = _label(first, configs[first])
+        driver, label, hash = drivers[0]
         for condition in CONDITIONS:
-            jobs.append((first, label, configs[first].hash, "test", condition))
+            jobs.append((driver, label, hash, "test", condition))
     base = to_mapping(next(iter(configs.values())).env)
     costs = []
     start_time = time.time()

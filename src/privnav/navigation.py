@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -479,7 +479,7 @@ class Navigator:
 
 # -- driving to a place ----------------------------------------------------------------------
 def navigate(
-    run_dir: str | Path,
+    run_dir: str | Path | Sequence[str | Path],
     network_map: NetworkMap,
     goal: str,
     start: tuple[str, float] | None = None,
@@ -500,7 +500,10 @@ def navigate(
     navigator's motion model moves at the car's own forward speed (its wheels', not its
     pixels) instead of the mapping drive's. ``navigator_options``: :class:`Navigator`'s
     keyword arguments (``arrive_frames``, ``arrive_past_m``). ``symmetric``: the policy drives
-    averaged with its own mirror image (:func:`mirror_averaged`).
+    averaged with its own mirror image (:func:`mirror_averaged`). Several runs (``run_dir`` a
+    list) drive as one ensemble: each frame their actions are averaged
+    (:func:`ensemble_predict`; with ``symmetric``, each policy's and its mirror's, one batch
+    of two a policy).
 
     Returns the outcome: ``success`` (stopped within :data:`GOAL_M` of the goal, by the
     intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
@@ -510,17 +513,27 @@ def navigate(
 
     from privnav.runs import load_model, load_run_config
 
-    config = load_run_config(run_dir)
-    if config.task != "network":
-        raise ValueError(
-            f"{run_dir} was trained on task {config.task!r}; navigation needs a run trained "
-            "with task: network (a command-conditioned policy)"
-        )
-    if config.hash != network_map.hash:
-        raise ValueError(
-            f"the map holds {network_map.hash!r} hashes; {run_dir} sees {config.hash!r}"
-        )
-    model = load_model(run_dir)
+    runs = [run_dir] if isinstance(run_dir, (str, Path)) else list(run_dir)
+    if not runs:
+        raise ValueError("run_dir: expected a run, or a non-empty list of runs; got none")
+    configs = [load_run_config(run) for run in runs]
+    config = configs[0]
+    for run, other in zip(runs, configs, strict=True):
+        if other.task != "network":
+            raise ValueError(
+                f"{run} was trained on task {other.task!r}; navigation needs a run trained "
+                "with task: network (a command-conditioned policy)"
+            )
+        if other.hash != network_map.hash:
+            raise ValueError(
+                f"the map holds {network_map.hash!r} hashes; {run} sees {other.hash!r}"
+            )
+        if other.env.announce_m != config.env.announce_m:
+            raise ValueError(
+                f"an ensemble's runs must be told commands as far before a junction: {run} at "
+                f"{other.env.announce_m} m, {runs[0]} at {config.env.announce_m} m"
+            )
+    models = [load_model(run) for run in runs]
     room = dict(room if room is not None else network_map.room)
     network_map.check_room(room)
     if scene_overrides:  # the same room with people in it, say
@@ -530,10 +543,7 @@ def navigate(
     env = make_network_env(config.hash, room, max_steps=max_steps, announce_m=config.env.announce_m)
     torch.set_num_threads(1)
 
-    def predict(obs: dict[str, Any]) -> NDArray[np.float32]:
-        action, _ = model.predict(obs, deterministic=True)
-        return np.asarray(action, np.float32)
-
+    predict = ensemble_predict(models)
     act: Any = lambda obs, info: predict(obs)  # noqa: E731
     if symmetric:
         from privnav.dagger import Mirror
@@ -555,6 +565,17 @@ def navigate(
         )
     finally:
         env.close()
+
+
+def ensemble_predict(models: Sequence[Any]) -> Any:
+    """``predict(obs) -> actions``: the mean of the models' deterministic actions (one model:
+    its own). ``obs`` may be a batch."""
+
+    def predict(obs: dict[str, Any]) -> NDArray[np.float32]:
+        actions = [np.asarray(m.predict(obs, deterministic=True)[0], np.float32) for m in models]
+        return np.mean(actions, axis=0, dtype=np.float32) if len(actions) > 1 else actions[0]
+
+    return predict
 
 
 def mirror_averaged(predict: Any, mirror: Any) -> Any:
