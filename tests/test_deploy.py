@@ -245,3 +245,50 @@ def model_hash(run: Path) -> str:
     from privnav.runs import load_run_config
 
     return load_run_config(run).hash
+
+
+def test_an_ensemble_exported_mirror_averaged_drives_as_the_navigator_drives_it(
+    run: Path, tmp_path: Path, capsys
+):
+    """``export_onnx(ensemble=..., symmetric=True)``: one graph that averages two policies,
+    each with its own mirror image, matches :func:`privnav.navigation.navigate`'s driver (the
+    same models through SB3's ``predict``) under every command."""
+    import onnxruntime as ort
+
+    from privnav.cli import main
+    from privnav.dagger import Mirror
+    from privnav.navigation import ensemble_predict, mirror_averaged
+    from privnav.runs import load_run_config
+
+    network = {"scene": {**SMALL["scene"], "track": {"network": "chord"}}}
+    runs = [
+        small_run(tmp_path / f"run{seed}", task="network", algo="dagger", env=network, seed=seed)
+        for seed in (0, 1)
+    ]
+    path = tmp_path / "ensemble.onnx"
+    argv = ["export", str(runs[0]), "-o", str(path), "--ensemble", str(runs[1]), "--symmetric"]
+    assert main(argv) == 0
+    assert "2 policies averaged, each with its mirror image" in capsys.readouterr().out
+    assert read_metadata(path)["driver"] == {"runs": ["run0", "run1"], "symmetric": True}
+    plain = ort.InferenceSession(
+        str(export_onnx(runs[0], tmp_path / "plain.onnx")), providers=["CPUExecutionProvider"]
+    )
+    session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+    drive = mirror_averaged(
+        ensemble_predict([load_model(r) for r in runs]), Mirror(load_run_config(runs[0]))
+    )
+    env = gym.make("privnav/RoadNetwork-v0", hash=model_hash(runs[0]), **network)
+    obs, _ = env.reset(seed=0)
+    gaps = []
+    for step in range(6):
+        for command in range(4):
+            inputs = {"observation": obs["hash"][None], "command": np.array([command], np.int64)}
+            onnx_action = session.run(["action"], inputs)[0][0]
+            expected = drive({**obs, "command": command}, {})
+            assert np.max(np.abs(onnx_action - expected)) <= 1e-5
+            gaps.append(np.max(np.abs(onnx_action - plain.run(["action"], inputs)[0][0])))
+        obs, *_ = env.step(np.array([0.2 * np.sin(step), 0.5], np.float32))
+    env.close()
+    assert max(gaps) > 1e-3  # the ensemble and the mirror change what the graph does
+    with pytest.raises(ValueError, match=r"ensemble: .* must see what"):
+        export_onnx(runs[0], tmp_path / "mixed.onnx", ensemble=[run])  # a loop policy

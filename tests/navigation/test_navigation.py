@@ -250,6 +250,10 @@ def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
     mirrored = json.loads((out / f"to-{place}-seed0-symmetric.json").read_text())
     assert mirrored["start"] == result["start"] and mirrored["intended"] == result["intended"]
     assert mirrored["steps"] >= 1 and (out / f"to-{place}-seed0.json").is_file()
+    # an ensemble of the run with itself: the mean of equal actions, the same drive
+    assert main([*argv, "--out", str(out), "--symmetric", "--ensemble", str(run)]) == 0
+    twice = json.loads((out / f"to-{place}-seed0-ensemble2-symmetric.json").read_text())
+    assert twice["trail"] == mirrored["trail"] and twice["driven"] == mirrored["driven"]
     refused = main(
         [
             "navigate",

@@ -417,6 +417,25 @@ def test_the_mirror_averaged_driver_cancels_a_lean_and_keeps_a_symmetric_policy(
     assert action[0] == pytest.approx(0.81)
 
 
+def test_an_ensemble_predicts_the_mean_of_its_models_actions_for_a_batch():
+    from privnav.navigation import ensemble_predict
+
+    class Fixed:  # SB3's predict: (actions, state), one row per observation
+        def __init__(self, action):
+            self.action = np.array(action, np.float32)
+
+        def predict(self, obs, deterministic=False):
+            assert deterministic
+            return np.tile(self.action, (len(obs["command"]), 1)), None
+
+    obs = {"hash": np.zeros((2, 4, 3, 3), np.uint8), "command": np.array([0, 1])}
+    both = ensemble_predict([Fixed([0.4, 0.2]), Fixed([-0.2, 0.6])])(obs)
+    np.testing.assert_allclose(both, [[0.1, 0.4], [0.1, 0.4]], atol=1e-7)
+    assert both.dtype == np.float32
+    one = ensemble_predict([Fixed([0.4, 0.2])])(obs)
+    np.testing.assert_array_equal(one[0], np.array([0.4, 0.2], np.float32))
+
+
 def test_mirror_is_refused_for_a_hash_without_cells_and_outside_dagger():
     with pytest.raises(ConfigError, match=r"dagger.mirror.*RandomLines"):
         from_mapping(

@@ -49,9 +49,10 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         )
 
     start = (args.from_edge, args.from_s) if args.from_edge else None
-    print(f"to {args.to}: driving {args.run} on {network_map.hash}")
+    runs = [args.run, *(args.ensemble or [])]
+    print(f"to {args.to}: driving {' + '.join(runs)} on {network_map.hash}")
     result = navigate(
-        args.run,
+        runs,
         network_map,
         args.to,
         start=start,
@@ -70,8 +71,10 @@ def cmd_navigate(args: argparse.Namespace) -> None:
     )
     out = Path(args.out) if args.out else Path(args.run) / "navigate"
     out.mkdir(parents=True, exist_ok=True)
-    stem = f"to-{args.to.replace(' ', '_')}-seed{args.seed}" + (
-        "-symmetric" if args.symmetric else ""
+    stem = (
+        f"to-{args.to.replace(' ', '_')}-seed{args.seed}"
+        + (f"-ensemble{len(runs)}" if len(runs) > 1 else "")
+        + ("-symmetric" if args.symmetric else "")
     )
     picture = draw_route(network_map, result, out / f"{stem}.png")
     (out / f"{stem}.json").write_text(json.dumps(result, indent=2) + "\n")
@@ -113,6 +116,14 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         action="store_true",
         help="drive with the policy averaged with its own mirror image (the hash's cells and "
         "left/right swapped, the steering negated back): twice the policy's cost a frame",
+    )
+    p.add_argument(
+        "--ensemble",
+        nargs="+",
+        default=None,
+        metavar="RUN",
+        help="more runs of the same hash that drive with RUN as one: their actions averaged "
+        "each frame (each run's cost a frame)",
     )
     p.add_argument("--out", default=None, help="folder for the route's picture and JSON")
     p.set_defaults(func=cmd_navigate)

@@ -80,13 +80,66 @@ def _policy_module(model: Any) -> Any:
     return Actor().eval()
 
 
-def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | None = None) -> Path:
+def _driver_module(actors: list[Any], mirror: Any | None) -> Any:
+    """One torch module that drives as :func:`privnav.navigation.navigate` does: the mean of
+    the ``actors``' actions, each (with a :class:`privnav.dagger.Mirror`) averaged with its
+    action for the mirrored observation and command, the steering negated back."""
+    import torch
+    from torch import nn
+
+    class Driver(nn.Module):
+        channels: torch.Tensor
+        commands: torch.Tensor
+        sign: torch.Tensor
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.actors = nn.ModuleList(actors)
+            self.mirrored = mirror is not None
+            self.flip_width = mirror is not None and mirror.channels is None  # raw frames
+            channels = mirror.channels if mirror is not None and mirror.channels is not None else []
+            commands = mirror.commands if mirror is not None else []
+            self.register_buffer("channels", torch.as_tensor(np.asarray(channels, np.int64)))
+            self.register_buffer("commands", torch.as_tensor(np.asarray(commands, np.int64)))
+            self.register_buffer("sign", torch.tensor([-1.0, 1.0]))
+
+        def forward(
+            self, observation: torch.Tensor, command: torch.Tensor | None = None
+        ) -> torch.Tensor:
+            actions = [actor(observation, command) for actor in self.actors]
+            if self.mirrored:
+                if self.flip_width:
+                    flipped = torch.flip(observation, dims=[-1])
+                else:
+                    flipped = torch.index_select(observation, 1, self.channels)
+                swapped = None if command is None else self.commands[command.long()]
+                actions = [
+                    0.5 * (a + self.sign * actor(flipped, swapped))
+                    for a, actor in zip(actions, self.actors, strict=True)
+                ]
+            return torch.stack(actions).mean(dim=0)
+
+    return Driver().eval()
+
+
+def export_onnx(
+    run_dir: str | Path,
+    out: str | Path,
+    checkpoint: str | Path | None = None,
+    ensemble: list[str | Path] | tuple[str | Path, ...] = (),
+    symmetric: bool = False,
+) -> Path:
     """Write a run's deterministic policy as ONNX, its sensor described in the metadata.
 
     Args:
         run_dir: a trained run folder (``config.yaml``, ``model.zip``).
         out: the ``.onnx`` file to write (never overwritten).
         checkpoint: a checkpoint zip of the run instead of ``model.zip``.
+        ensemble: more runs of the same hash and task whose policies drive with ``run_dir``'s,
+            their actions averaged inside the graph (``privnav navigate --ensemble``).
+        symmetric: each policy averaged with its own mirror image inside the graph (the
+            hash's channels mirrored, ``left`` and ``right`` swapped, the steering negated
+            back; ``privnav navigate --symmetric``). The car still computes one hash a frame.
 
     Returns:
         The written path. The model takes ``observation`` uint8 ``(1, C, H, W)`` (the hash's
@@ -111,8 +164,24 @@ def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | N
     if out.exists():
         raise FileExistsError(f"{out} exists; choose another -o")
     config = load_run_config(run_dir)
+    if ensemble and checkpoint:
+        raise ValueError("checkpoint: one run's checkpoint cannot be exported with an ensemble")
+    for other in ensemble:
+        theirs = load_run_config(other)
+        mine = (config.hash, config.task, observation_shape(config), config.env.announce_m)
+        if (theirs.hash, theirs.task, observation_shape(theirs), theirs.env.announce_m) != mine:
+            raise ValueError(
+                f"ensemble: {other} must see what {run_dir} sees (hash, task, observation, "
+                f"announce_m {mine}); it has {theirs.hash!r}, {theirs.task!r}, "
+                f"{observation_shape(theirs)}, {theirs.env.announce_m}"
+            )
     model = load_model(run_dir, Path(checkpoint) if checkpoint else None)
     actor = _policy_module(model)
+    if ensemble or symmetric:
+        from privnav.dagger import Mirror
+
+        members = [actor, *(_policy_module(load_model(other)) for other in ensemble)]
+        actor = _driver_module(members, Mirror(config) if symmetric else None)
     example: tuple[Any, ...] = (torch.zeros((1, *observation_shape(config)), dtype=torch.uint8),)
     names = ["observation"]
     if config.task == "network":
@@ -139,6 +208,11 @@ def export_onnx(run_dir: str | Path, out: str | Path, checkpoint: str | Path | N
         ),
         "privnav_version": privnav.__version__,
         "run": Path(run_dir).name,
+        # how the graph drives: its policies' actions averaged, each with its mirror's or not
+        "driver": {
+            "runs": [Path(r).name for r in (run_dir, *ensemble)],
+            "symmetric": bool(symmetric),
+        },
     }
     proto = onnx.load(str(out))
     entry = proto.metadata_props.add()
