@@ -208,12 +208,27 @@ def test_the_pilot_drives_a_real_donkeycar_vehicle_loop_without_torch_or_mujoco(
     assert np.allclose(out["actions"], expected, atol=1e-5)
 
 
-def test_a_road_network_policy_exports_with_its_command_and_the_pilot_takes_one(tmp_path: Path):
+NETWORK = {"scene": {**SMALL["scene"], "track": {"network": "chord"}}}
+
+
+@pytest.fixture(scope="module")
+def network_runs(tmp_path_factory) -> list[Path]:
+    """Two tiny road-network policies (seeds 0 and 1), told commands 0.8 m before a junction."""
+    folder = tmp_path_factory.mktemp("network")
+    env = {**NETWORK, "announce_m": 0.8}
+    return [
+        small_run(folder / f"run{seed}", task="network", algo="dagger", env=env, seed=seed)
+        for seed in (0, 1)
+    ]
+
+
+def test_a_road_network_policy_exports_with_its_command_and_the_pilot_takes_one(
+    network_runs: list[Path], tmp_path: Path
+):
     import onnxruntime as ort
 
-    network = {"scene": {**SMALL["scene"], "track": {"network": "chord"}}}
-    env = {**network, "announce_m": 0.8}  # commands 0.8 m before a junction in training
-    run = small_run(tmp_path / "run", task="network", algo="dagger", env=env)
+    network = NETWORK
+    run = network_runs[0]
     path = export_onnx(run, tmp_path / "policy.onnx")
     assert read_metadata(path)["commands"] == ["follow", "left", "right", "straight"]
     assert read_metadata(path)["announce_m"] == 0.8  # so must the car's navigator
@@ -248,7 +263,7 @@ def model_hash(run: Path) -> str:
 
 
 def test_an_ensemble_exported_mirror_averaged_drives_as_the_navigator_drives_it(
-    run: Path, tmp_path: Path, capsys
+    run: Path, network_runs: list[Path], tmp_path: Path, capsys
 ):
     """``export_onnx(ensemble=..., symmetric=True)``: one graph that averages two policies,
     each with its own mirror image, matches :func:`privnav.navigation.navigate`'s driver (the
@@ -260,11 +275,7 @@ def test_an_ensemble_exported_mirror_averaged_drives_as_the_navigator_drives_it(
     from privnav.navigation import ensemble_predict, mirror_averaged
     from privnav.runs import load_run_config
 
-    network = {"scene": {**SMALL["scene"], "track": {"network": "chord"}}}
-    runs = [
-        small_run(tmp_path / f"run{seed}", task="network", algo="dagger", env=network, seed=seed)
-        for seed in (0, 1)
-    ]
+    network, runs = NETWORK, network_runs
     path = tmp_path / "ensemble.onnx"
     argv = ["export", str(runs[0]), "-o", str(path), "--ensemble", str(runs[1]), "--symmetric"]
     assert main(argv) == 0
