@@ -2,7 +2,8 @@
 
     python benchmarks/navigation.py RUN [RUN ...] --out DIR [--train-rooms 4] [--val-rooms 0]
         [--test-rooms 6]
-        [--routes 4] [--symmetric] [--ensemble] [--expert | --expert-only] [--conditions]
+        [--routes 4] [--symmetric] [--ensemble] [--steer-gain 1.0] [--expert | --expert-only]
+        [--conditions]
         [--junctions [--junction-split val] [--lane-control]]
 
 Each RUN is a command-conditioned policy (``task: network``). For each room (the first rooms of
@@ -13,7 +14,7 @@ the same (start, goal) pairs, seeded by the room (no start within 1 m of its goa
 by every run: the navigator
 localises, plans and commands, the policy drives (:func:`privnav.navigation.navigate`;
 ``--symmetric``: averaged with its own mirror image; ``--ensemble``: the RUNs drive as one
-driver, their actions averaged each frame). A route
+driver, their actions averaged each frame; ``--steer-gain``: the steering scaled). A route
 succeeds when the car stops within 0.5 m of the goal, by the intended route, within 0.2 m of the
 lane on every edge and without a collision. ``--expert`` adds the command-obeying expert driven
 by the same navigator (the navigator's upper bound, per hash; ``--expert-only``: it alone);
@@ -97,6 +98,7 @@ def _drive(
     odometry: bool = False,
     navigator_options: dict[str, Any] | None = None,
     symmetric: bool = False,
+    steer_gain: float = 1.0,
 ) -> dict[str, Any]:
     from privnav.navigation import command_expert, drive_to, make_network_env, navigate
 
@@ -129,6 +131,7 @@ def _drive(
         odometry=odometry,
         navigator_options=navigator_options,
         symmetric=symmetric,
+        steer_gain=steer_gain,
     )
 
 
@@ -409,6 +412,13 @@ def main() -> None:
         help="the RUNs drive as one driver, their actions averaged each frame (with "
         "--symmetric, each policy's averaged with its mirror's first)",
     )
+    parser.add_argument(
+        "--steer-gain",
+        type=float,
+        default=1.0,
+        help="the driver's steering multiplied by this and clipped to [-1, 1] (default: "
+        "%(default)s; ensemble/calibrate.py fits one on validation frames)",
+    )
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument(
         "--expert-only",
@@ -454,6 +464,8 @@ def main() -> None:
     for name in ("train_rooms", "val_rooms", "test_rooms", "test_skip", "routes", "junction_skip"):
         if getattr(args, name) < 0:
             parser.error(f"--{name.replace('_', '-')} must be >= 0; got {getattr(args, name)}")
+    if not args.steer_gain > 0:
+        parser.error(f"--steer-gain must be > 0; got {args.steer_gain}")
     if args.arrive_frames < 1 or not args.arrive_past_m > 0:
         parser.error(
             "--arrive-frames must be >= 1 and --arrive-past-m > 0; got "
@@ -526,6 +538,7 @@ def main() -> None:
                         args.odometry,
                         {"arrive_frames": args.arrive_frames, "arrive_past_m": args.arrive_past_m},
                         args.symmetric,
+                        args.steer_gain,
                     )
                     result.pop("trail")
                     row = {

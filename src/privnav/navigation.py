@@ -492,6 +492,7 @@ def navigate(
     odometry: bool = False,
     navigator_options: Mapping[str, Any] | None = None,
     symmetric: bool = False,
+    steer_gain: float = 1.0,
 ) -> dict[str, Any]:
     """Drive ``run_dir``'s policy to ``goal`` from ``start`` (edge, metres; else a seeded random
     point), the navigator commanding it, in the map's room (``room``: the env fields and room id
@@ -503,7 +504,8 @@ def navigate(
     averaged with its own mirror image (:func:`mirror_averaged`). Several runs (``run_dir`` a
     list) drive as one ensemble: each frame their actions are averaged
     (:func:`ensemble_predict`; with ``symmetric``, each policy's and its mirror's, one batch
-    of two a policy).
+    of two a policy). ``steer_gain``: the driver's steering is multiplied by it and clipped to
+    [-1, 1] (:func:`with_steer_gain`).
 
     Returns the outcome: ``success`` (stopped within :data:`GOAL_M` of the goal, by the
     intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
@@ -533,6 +535,8 @@ def navigate(
                 f"an ensemble's runs must be told commands as far before a junction: {run} at "
                 f"{other.env.announce_m} m, {runs[0]} at {config.env.announce_m} m"
             )
+    if not steer_gain > 0:
+        raise ValueError(f"steer_gain must be > 0; got {steer_gain!r}")
     models = [load_model(run) for run in runs]
     room = dict(room if room is not None else network_map.room)
     network_map.check_room(room)
@@ -549,6 +553,8 @@ def navigate(
         from privnav.dagger import Mirror
 
         act = mirror_averaged(predict, Mirror(config))
+    if steer_gain != 1.0:
+        act = with_steer_gain(act, steer_gain)
     try:
         return drive_to(
             env,
@@ -595,6 +601,19 @@ def mirror_averaged(predict: Any, mirror: Any) -> Any:
         return ((actions[0] + mirror.actions(actions[1:])[0]) / 2.0).astype(np.float32)
 
     return act
+
+
+def with_steer_gain(act: Any, gain: float) -> Any:
+    """``act(obs, info)`` with its steering multiplied by ``gain`` and clipped to [-1, 1]: a
+    policy that steers too little into curves in rooms it never saw (the attenuation of a
+    least-squares fit to a noisy input) steers as much as the expert on average."""
+
+    def steered(obs: dict[str, Any], info: dict[str, Any]) -> NDArray[np.float32]:
+        action = np.array(act(obs, info), np.float32, copy=True)
+        action[0] = np.clip(gain * action[0], -1.0, 1.0)
+        return action
+
+    return steered
 
 
 def drive_to(

@@ -60,6 +60,7 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         on_decision=say,
         room=room,
         symmetric=args.symmetric,
+        steer_gain=args.steer_gain,
     )
     verdict = "reached" if result["success"] else "NOT reached"
     print(
@@ -75,6 +76,7 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         f"to-{args.to.replace(' ', '_')}-seed{args.seed}"
         + (f"-ensemble{len(runs)}" if len(runs) > 1 else "")
         + ("-symmetric" if args.symmetric else "")
+        + (f"-gain{args.steer_gain:g}" if args.steer_gain != 1.0 else "")
     )
     picture = draw_route(network_map, result, out / f"{stem}.png")
     (out / f"{stem}.json").write_text(json.dumps(result, indent=2) + "\n")
@@ -124,6 +126,12 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         metavar="RUN",
         help="more runs of the same hash that drive with RUN as one: their actions averaged "
         "each frame (each run's cost a frame)",
+    )
+    p.add_argument(
+        "--steer-gain",
+        type=float,
+        default=1.0,
+        help="multiply the driver's steering by this, clipped to [-1, 1] (default: %(default)s)",
     )
     p.add_argument("--out", default=None, help="folder for the route's picture and JSON")
     p.set_defaults(func=cmd_navigate)

@@ -6,7 +6,8 @@ ENSEMBLE_DIR holds ``routes.jsonl`` of ensemble drivers (``benchmarks/navigation
 --ensemble``: a driver's name is its runs joined by ``+``); SINGLES_DIR the routes of single
 runs (one driver a run), on the same rooms and pairs; ``+`` pools folders (thirds of the test
 rooms). For each ensemble: its success, and the paired difference on each route: the ensemble's
-success minus the mean of its members' success on the same (room, pair), with a 95 % interval
+success minus the mean of its members' success on the same (room, pair) (or, where SINGLES_DIR
+holds the same ensemble driven another way, its own success there), with a 95 % interval
 that resamples rooms (2,000 times, seed 0). Routes that any member lacks are left out, and
 counted. With more than one ensemble, the differences are also pooled over them.
 """
@@ -60,7 +61,12 @@ def main(argv: list[str]) -> None:
         members = driver.split("+")
         diffs, rooms, wins, missing = [], [], [], 0
         for row in (r for r in ensembles if r["driver"] == driver):
-            theirs = [single.get((m, row["room"], row["pair"])) for m in members]
+            same = single.get((driver, row["room"], row["pair"]))  # the same driver, changed
+            theirs = (
+                [same]
+                if same is not None
+                else [single.get((m, row["room"], row["pair"])) for m in members]
+            )
             if None in theirs:
                 missing += 1
                 continue
