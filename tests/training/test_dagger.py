@@ -436,6 +436,17 @@ def test_an_ensemble_predicts_the_mean_of_its_models_actions_for_a_batch():
     np.testing.assert_array_equal(one[0], np.array([0.4, 0.2], np.float32))
 
 
+def test_a_steering_gain_scales_and_clips_the_steering_and_leaves_the_throttle():
+    from privnav.navigation import with_steer_gain
+
+    action = np.array([0.3, 0.6], np.float32)
+    act = with_steer_gain(lambda obs, info: action, 1.5)
+    np.testing.assert_allclose(act({}, {}), [0.45, 0.6], atol=1e-6)
+    assert action.tolist() == pytest.approx([0.3, 0.6])  # the driver's own action is kept
+    action[:] = [-0.8, 0.5]
+    np.testing.assert_allclose(act({}, {}), [-1.0, 0.5], atol=1e-6)  # clipped to the range
+
+
 def test_mirror_is_refused_for_a_hash_without_cells_and_outside_dagger():
     with pytest.raises(ConfigError, match=r"dagger.mirror.*RandomLines"):
         from_mapping(
