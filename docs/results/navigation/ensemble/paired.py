@@ -1,6 +1,6 @@
 """An ensemble's routes against its members' own, route for route.
 
-    python docs/results/navigation/ensemble/paired.py [--split val] ENSEMBLE_DIR[+DIR ...] SINGLES_DIR[+DIR ...]
+    python docs/results/navigation/ensemble/paired.py [--split val] [--any] ENSEMBLE_DIR[+DIR ...] SINGLES_DIR[+DIR ...]
 
 ENSEMBLE_DIR holds ``routes.jsonl`` of ensemble drivers (``benchmarks/navigation.py
 --ensemble``: a driver's name is its runs joined by ``+``); SINGLES_DIR the routes of single
@@ -9,7 +9,9 @@ rooms). For each ensemble: its success, and the paired difference on each route:
 success minus the mean of its members' success on the same (room, pair) (or, where SINGLES_DIR
 holds the same ensemble driven another way, its own success there), with a 95 % interval
 that resamples rooms (2,000 times, seed 0). Routes that any member lacks are left out, and
-counted. With more than one ensemble, the differences are also pooled over them.
+counted. ``--any``: against whatever drivers SINGLES_DIR holds (another hash's policies, say),
+their mean on the route. Routes are read from every ``routes*.jsonl`` of a folder. With more
+than one ensemble, the differences are also pooled over them.
 """
 
 from __future__ import annotations
@@ -26,7 +28,9 @@ RESAMPLES = 2000
 def routes(folders: str, split: str) -> list[dict]:
     out = []
     for folder in folders.split("+"):
-        for line in (Path(folder) / "routes.jsonl").read_text().splitlines():
+        for line in (
+            line for path in sorted(Path(folder).glob("routes*.jsonl")) for line in open(path)
+        ):
             row = json.loads(line)
             if row["split"] == split and row["condition"] == "normal":
                 out.append(row)
@@ -49,16 +53,18 @@ def interval(diffs: list[float], rooms: list[int]) -> tuple[float, float, float]
 
 
 def main(argv: list[str]) -> None:
-    split = "test"
+    split, any_driver = "test", "--any" in argv
+    argv = [a for a in argv if a != "--any"]
     if argv[:1] == ["--split"]:
         split, argv = argv[1], argv[2:]
     if len(argv) != 2:
         raise SystemExit(__doc__)
     ensembles, singles = routes(argv[0], split), routes(argv[1], split)
     single = {(r["driver"], r["room"], r["pair"]): float(r["success"]) for r in singles}
+    others = list(dict.fromkeys(r["driver"] for r in singles))
     pooled: tuple[list[float], list[int]] = ([], [])
     for driver in dict.fromkeys(r["driver"] for r in ensembles):
-        members = driver.split("+")
+        members = others if any_driver else driver.split("+")
         diffs, rooms, wins, missing = [], [], [], 0
         for row in (r for r in ensembles if r["driver"] == driver):
             same = single.get((driver, row["room"], row["pair"]))  # the same driver, changed
@@ -74,10 +80,11 @@ def main(argv: list[str]) -> None:
             rooms.append(row["room"])
             wins.append(float(row["success"]))
         mean, low, high = interval(diffs, rooms)
-        names = " + ".join(Path(m).name for m in members)
+        names = " + ".join(Path(m).name for m in driver.split("+"))
+        against = ", ".join(Path(m).name for m in others) if any_driver else "its members"
         print(
             f"{names}: {int(sum(wins))}/{len(wins)} {split} routes ({len(set(rooms))} rooms); "
-            f"its members on the same routes {np.mean(wins) - mean:.3f} on average; paired "
+            f"{against} on the same routes {np.mean(wins) - mean:.3f} on average; paired "
             f"difference {mean:+.3f} [{low:+.3f}, {high:+.3f}]"
             + (f"; {missing} routes left out (a member lacks them)" if missing else "")
         )
