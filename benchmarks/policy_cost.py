@@ -1,7 +1,8 @@
 """The command-conditioned policy's cost a frame, plain and averaged with its mirror image
-(``navigate(symmetric=True)``: one SB3 ``predict`` on a batch of two), in one run.
+(``navigate(symmetric=True)``: one SB3 ``predict`` on a batch of two), in one run; with more
+runs, also their ensemble mirror-averaged (``navigate([RUN, ...], symmetric=True)``).
 
-    python benchmarks/policy_cost.py RUN MAP [--frames 300]
+    python benchmarks/policy_cost.py RUN MAP [--ensemble RUN ...] [--frames 300]
 
 RUN is a run trained with ``task: network``, MAP a network map of its hash
 (``benchmarks/navigation.py --maps``): the policy acts on the map's own hashes (up to
@@ -27,6 +28,9 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("run", help="a run trained with task: network")
     parser.add_argument("map", help="a network map (.npz) of the run's hash")
+    parser.add_argument(
+        "--ensemble", nargs="+", default=[], metavar="RUN", help="more runs of the same hash"
+    )
     parser.add_argument("--frames", type=int, default=300, help="frames (default: %(default)s)")
     args = parser.parse_args()
     if args.frames < 1:
@@ -34,7 +38,7 @@ def main() -> int:
     import torch
 
     from privnav.dagger import Mirror
-    from privnav.navigation import load_network_map, mirror_averaged
+    from privnav.navigation import ensemble_predict, load_network_map, mirror_averaged
     from privnav.runs import load_model, load_run_config
     from privnav.sim.network import COMMANDS
 
@@ -47,15 +51,15 @@ def main() -> int:
             file=sys.stderr,
         )
         return 2
-    model = load_model(args.run)
-
-    def predict(obs):
-        return model.predict(obs, deterministic=True)[0]
-
+    predict = ensemble_predict([load_model(args.run)])
     drivers = {
         "plain": lambda obs, info: predict(obs),
         "mirror-averaged": mirror_averaged(predict, Mirror(config)),
     }
+    if args.ensemble:
+        models = [load_model(run) for run in [args.run, *args.ensemble]]
+        name = f"ensemble of {len(models)}, mirror-averaged"
+        drivers[name] = mirror_averaged(ensemble_predict(models), Mirror(config))
     frames = [
         {"hash": h, "command": k % len(COMMANDS)}
         for k, h in enumerate(network_map.hashes[: args.frames])
@@ -75,7 +79,8 @@ def main() -> int:
             f"{name:16} {medians[name]:.3f} ms a frame (median of {len(ts)}; 90th percentile "
             f"{1000 * float(np.percentile(ts, 90)):.3f} ms)"
         )
-    print(f"ratio: {medians['mirror-averaged'] / medians['plain']:.2f}")
+    for name in list(medians)[1:]:
+        print(f"ratio, {name} to plain: {medians[name] / medians['plain']:.2f}")
     return 0
 
 
