@@ -265,28 +265,33 @@ def model_hash(run: Path) -> str:
 def test_an_ensemble_exported_mirror_averaged_drives_as_the_navigator_drives_it(
     run: Path, network_runs: list[Path], tmp_path: Path, capsys
 ):
-    """``export_onnx(ensemble=..., symmetric=True)``: one graph that averages two policies,
-    each with its own mirror image, matches :func:`privnav.navigation.navigate`'s driver (the
+    """``export_onnx(ensemble=..., symmetric=True, steer_gain=1.5)``: one graph that averages
+    two policies, each with its own mirror image, and scales the steering, matches :func:`privnav.navigation.navigate`'s driver (the
     same models through SB3's ``predict``) under every command."""
     import onnxruntime as ort
 
     from privnav.cli import main
     from privnav.dagger import Mirror
-    from privnav.navigation import ensemble_predict, mirror_averaged
+    from privnav.navigation import ensemble_predict, mirror_averaged, with_steer_gain
     from privnav.runs import load_run_config
 
     network, runs = NETWORK, network_runs
     path = tmp_path / "ensemble.onnx"
     argv = ["export", str(runs[0]), "-o", str(path), "--ensemble", str(runs[1]), "--symmetric"]
-    assert main(argv) == 0
-    assert "2 policies averaged, each with its mirror image" in capsys.readouterr().out
-    assert read_metadata(path)["driver"] == {"runs": ["run0", "run1"], "symmetric": True}
+    assert main([*argv, "--steer-gain", "1.5"]) == 0
+    printed = capsys.readouterr().out
+    assert "2 policies averaged, each with its mirror image, steering x 1.5" in printed
+    driver = {"runs": ["run0", "run1"], "symmetric": True, "steer_gain": 1.5}
+    assert read_metadata(path)["driver"] == driver
     plain = ort.InferenceSession(
         str(export_onnx(runs[0], tmp_path / "plain.onnx")), providers=["CPUExecutionProvider"]
     )
     session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
-    drive = mirror_averaged(
-        ensemble_predict([load_model(r) for r in runs]), Mirror(load_run_config(runs[0]))
+    drive = with_steer_gain(
+        mirror_averaged(
+            ensemble_predict([load_model(r) for r in runs]), Mirror(load_run_config(runs[0]))
+        ),
+        1.5,
     )
     env = gym.make("privnav/RoadNetwork-v0", hash=model_hash(runs[0]), **network)
     obs, _ = env.reset(seed=0)

@@ -14,6 +14,7 @@ def cmd_export(args: argparse.Namespace) -> None:
         checkpoint=args.checkpoint,
         ensemble=args.ensemble or (),
         symmetric=args.symmetric,
+        steer_gain=args.steer_gain,
     )
     meta = read_metadata(path)
     driver = meta["driver"]
@@ -22,6 +23,7 @@ def cmd_export(args: argparse.Namespace) -> None:
         f"wrote {path}: {meta['hash']} on {meta['camera_height_px']}x{meta['camera_width_px']} "
         f"frames -> (steering, throttle), {how}"
         + (", each with its mirror image" if driver["symmetric"] else "")
+        + (f", steering x {driver['steer_gain']:g}" if driver["steer_gain"] != 1.0 else "")
     )
 
 
@@ -46,5 +48,12 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         action="store_true",
         help="each policy averaged with its own mirror image inside the graph (privnav "
         "navigate --symmetric)",
+    )
+    p.add_argument(
+        "--steer-gain",
+        type=float,
+        default=1.0,
+        help="the steering multiplied by this and clipped to [-1, 1] inside the graph (privnav "
+        "navigate --steer-gain; default: %(default)s)",
     )
     p.set_defaults(func=cmd_export)

@@ -80,10 +80,11 @@ def _policy_module(model: Any) -> Any:
     return Actor().eval()
 
 
-def _driver_module(actors: list[Any], mirror: Any | None) -> Any:
+def _driver_module(actors: list[Any], mirror: Any | None, steer_gain: float = 1.0) -> Any:
     """One torch module that drives as :func:`privnav.navigation.navigate` does: the mean of
     the ``actors``' actions, each (with a :class:`privnav.dagger.Mirror`) averaged with its
-    action for the mirrored observation and command, the steering negated back."""
+    action for the mirrored observation and command, the steering negated back, then
+    multiplied by ``steer_gain`` and clipped to [-1, 1]."""
     import torch
     from torch import nn
 
@@ -91,6 +92,7 @@ def _driver_module(actors: list[Any], mirror: Any | None) -> Any:
         channels: torch.Tensor
         commands: torch.Tensor
         sign: torch.Tensor
+        gain: torch.Tensor
 
         def __init__(self) -> None:
             super().__init__()
@@ -102,6 +104,7 @@ def _driver_module(actors: list[Any], mirror: Any | None) -> Any:
             self.register_buffer("channels", torch.as_tensor(np.asarray(channels, np.int64)))
             self.register_buffer("commands", torch.as_tensor(np.asarray(commands, np.int64)))
             self.register_buffer("sign", torch.tensor([-1.0, 1.0]))
+            self.register_buffer("gain", torch.tensor([steer_gain, 1.0]))
 
         def forward(
             self, observation: torch.Tensor, command: torch.Tensor | None = None
@@ -117,7 +120,8 @@ def _driver_module(actors: list[Any], mirror: Any | None) -> Any:
                     0.5 * (a + self.sign * actor(flipped, swapped))
                     for a, actor in zip(actions, self.actors, strict=True)
                 ]
-            return torch.stack(actions).mean(dim=0)
+            action = torch.stack(actions).mean(dim=0) * self.gain
+            return torch.cat([torch.clamp(action[:, :1], -1.0, 1.0), action[:, 1:]], dim=1)
 
     return Driver().eval()
 
@@ -128,6 +132,7 @@ def export_onnx(
     checkpoint: str | Path | None = None,
     ensemble: list[str | Path] | tuple[str | Path, ...] = (),
     symmetric: bool = False,
+    steer_gain: float = 1.0,
 ) -> Path:
     """Write a run's deterministic policy as ONNX, its sensor described in the metadata.
 
@@ -140,6 +145,8 @@ def export_onnx(
         symmetric: each policy averaged with its own mirror image inside the graph (the
             hash's channels mirrored, ``left`` and ``right`` swapped, the steering negated
             back; ``privnav navigate --symmetric``). The car still computes one hash a frame.
+        steer_gain: the steering multiplied by it and clipped to [-1, 1] inside the graph
+            (``privnav navigate --steer-gain``).
 
     Returns:
         The written path. The model takes ``observation`` uint8 ``(1, C, H, W)`` (the hash's
@@ -164,6 +171,8 @@ def export_onnx(
     if out.exists():
         raise FileExistsError(f"{out} exists; choose another -o")
     config = load_run_config(run_dir)
+    if not steer_gain > 0:
+        raise ValueError(f"steer_gain must be > 0; got {steer_gain!r}")
     if ensemble and checkpoint:
         raise ValueError("checkpoint: one run's checkpoint cannot be exported with an ensemble")
     for other in ensemble:
@@ -177,11 +186,11 @@ def export_onnx(
             )
     model = load_model(run_dir, Path(checkpoint) if checkpoint else None)
     actor = _policy_module(model)
-    if ensemble or symmetric:
+    if ensemble or symmetric or steer_gain != 1.0:
         from privnav.dagger import Mirror
 
         members = [actor, *(_policy_module(load_model(other)) for other in ensemble)]
-        actor = _driver_module(members, Mirror(config) if symmetric else None)
+        actor = _driver_module(members, Mirror(config) if symmetric else None, steer_gain)
     example: tuple[Any, ...] = (torch.zeros((1, *observation_shape(config)), dtype=torch.uint8),)
     names = ["observation"]
     if config.task == "network":
@@ -212,6 +221,7 @@ def export_onnx(
         "driver": {
             "runs": [Path(r).name for r in (run_dir, *ensemble)],
             "symmetric": bool(symmetric),
+            "steer_gain": float(steer_gain),
         },
     }
     proto = onnx.load(str(out))
