@@ -24,6 +24,8 @@ done
   for d in $E/test-rgb*; do [ -d $d ] && { echo "raw RGB ($d):"; $P --any $E/test-012 $d; $P --any $d $V/arrival/window/rgb-v6; }; done
   L=""; for m in 12 02 01; do [ -d $E/test-$m ] && L="$L+$E/test-$m"; done
   [ -n "$L" ] && { echo; echo "## the leave-one-out ensembles of two, against their members"; $P ${L#+} $V/colour-v15/test-sym; }
+  echo; echo "## decisions on the routes: every junction reached, and the decision junctions alone"
+  python $E/decisions.py $V/colour-v15/val-sym $E/val* $V/arrival/window/rgb-v6 $V/colour-v15/test-sym $E/test-*
   echo; echo "## first failure reasons"
   for d in $V/colour-v15/val-sym $E/val $E/val-gain*; do [ -d $d ] && python $F --split val $d/routes.jsonl; done
   for d in $V/colour-v15/test-sym $E/test-*; do [ -d $d ] && python $F $d/routes.jsonl; done

@@ -17,7 +17,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[4] / "benchmarks"))
 
-import navigation as bench  # noqa: E402  (benchmarks/navigation.py)
+import navigation as bench  # benchmarks/navigation.py
 
 for folder in sys.argv[1:]:
     rows = [
