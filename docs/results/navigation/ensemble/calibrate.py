@@ -68,10 +68,22 @@ def main() -> None:
 
     def steer(run: str) -> np.ndarray:
         model = load_model(run)
-        plain = model.predict(obs, deterministic=True)[0][:, 0]
+
+        def predict(batch: dict) -> np.ndarray:  # in chunks: a CNN's activations on 5,000
+            # raw frames at once would take gigabytes
+            return np.concatenate(
+                [
+                    model.predict(
+                        {k: v[i : i + 256] for k, v in batch.items()}, deterministic=True
+                    )[0][:, 0]
+                    for i in range(0, len(batch["command"]), 256)
+                ]
+            )
+
+        plain = predict(obs)
         if not args.symmetric:
             return plain
-        return (plain - model.predict(mirror.obs(obs), deterministic=True)[0][:, 0]) / 2
+        return (plain - predict(mirror.obs(obs))) / 2
 
     each = {run: steer(run) for run in args.runs}
     drivers = (
