@@ -21,7 +21,7 @@ done
   $P $E/test-012 $V/colour-v15/test-sym
   $P --any $E/test-012 $V/arrival/window/rgb-v6
   for d in $E/test-012-gain*; do [ -d $d ] && { echo "with the gain ($d):"; $P $d $E/test-012; $P $d $V/colour-v15/test-sym; $P --any $d $V/arrival/window/rgb-v6; }; done
-  for d in $E/test-rgb*; do [ -d $d ] && { echo "raw RGB ($d):"; $P --any $E/test-012 $d; $P --any $d $V/arrival/window/rgb-v6; }; done
+  for d in $E/test-rgb*; do [ -d $d ] && { echo "raw RGB ($d):"; $P --any $E/test-012-gain1.438 $d; $P --any $d $V/arrival/window/rgb-v6; }; done
   L=""; for m in 12 02 01; do [ -d $E/test-$m ] && L="$L+$E/test-$m"; done
   [ -n "$L" ] && { echo; echo "## the leave-one-out ensembles of two, against their members"; $P ${L#+} $V/colour-v15/test-sym; }
   echo; echo "## decisions on the routes: every junction reached, and the decision junctions alone"

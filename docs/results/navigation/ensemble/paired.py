@@ -81,7 +81,11 @@ def main(argv: list[str]) -> None:
             wins.append(float(row["success"]))
         mean, low, high = interval(diffs, rooms)
         names = " + ".join(Path(m).name for m in driver.split("+"))
-        against = ", ".join(Path(m).name for m in others) if any_driver else "its members"
+        against = (
+            ", ".join(" + ".join(Path(x).name for x in m.split("+")) for m in others)
+            if any_driver
+            else "its members"
+        )
         print(
             f"{names}: {int(sum(wins))}/{len(wins)} {split} routes ({len(set(rooms))} rooms); "
             f"{against} on the same routes {np.mean(wins) - mean:.3f} on average; paired "
