@@ -22,6 +22,12 @@ done
   $P --any $E/test-012 $V/arrival/window/rgb-v6
   for d in $E/test-012-gain*; do [ -d $d ] && { echo "with the gain ($d):"; $P $d $E/test-012; $P $d $V/colour-v15/test-sym; $P --any $d $V/arrival/window/rgb-v6; }; done
   for d in $E/test-rgb*; do [ -d $d ] && { echo "raw RGB ($d):"; $P --any $E/test-012-gain1.438 $d; $P --any $d $V/arrival/window/rgb-v6; }; done
+  if ls runs/testroutes-rgb-v15-plain-s*/navigation.md >/dev/null 2>&1; then
+    R=$E/test-rgb-v15-plain; mkdir -p $R
+    for k in 0 1 2; do cp runs/testroutes-rgb-v15-plain-s$k/routes.jsonl $R/routes-s$k.jsonl; cp runs/testroutes-rgb-v15-plain-s$k/navigation.md $R/navigation-s$k.md; done
+    echo "raw RGB v15 one policy a seed, plain (test rooms 0-7), and the raw ensemble against them (its routes in rooms 8-23 left out):"
+    $P --any $R $V/arrival/window/rgb-v6; $P $E/test-rgb012-gain0.926 $R
+  fi
   L=""; for m in 12 02 01; do [ -d $E/test-$m ] && L="$L+$E/test-$m"; done
   [ -n "$L" ] && { echo; echo "## the leave-one-out ensembles of two, against their members"; $P ${L#+} $V/colour-v15/test-sym; }
   echo; echo "## decisions on the routes: every junction reached, and the decision junctions alone"
