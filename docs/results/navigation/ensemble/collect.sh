@@ -17,6 +17,12 @@ done
   echo "## validation routes (rooms 0-15, 4 pairs a room): the choice"
   $P --split val $E/val $V/colour-v15/val-sym
   for d in $E/val-gain*; do [ -d $d ] && { echo "with the gain ($d) against without:"; $P --split val $d $E/val; }; done
+  if ls runs/valroutes-v15-sym-gain-s*/navigation.md >/dev/null 2>&1; then
+    G=$E/val-single-gain; mkdir -p $G
+    for k in 0 1 2; do cp runs/valroutes-v15-sym-gain-s$k/routes.jsonl $G/routes-s$k.jsonl; cp runs/valroutes-v15-sym-gain-s$k/navigation.md $G/navigation-s$k.md; done
+    echo "the ablation: each seed mirror-averaged with its own gain, against itself without (paired seed for seed):"
+    $P --split val $G $V/colour-v15/val-sym
+  fi
   echo; echo "## test routes (rooms 0-23, the same 96 pairs): the report"
   $P $E/test-012 $V/colour-v15/test-sym
   $P --any $E/test-012 $V/arrival/window/rgb-v6
@@ -33,7 +39,9 @@ done
   echo; echo "## decisions on the routes: every junction reached, and the decision junctions alone"
   python $E/decisions.py $V/colour-v15/val-sym $E/val* $V/arrival/window/rgb-v6 $V/colour-v15/test-sym $E/test-*
   echo; echo "## first failure reasons"
-  for d in $V/colour-v15/val-sym $E/val $E/val-gain*; do [ -d $d ] && python $F --split val $d/routes.jsonl; done
+  for d in $V/colour-v15/val-sym $E/val $E/val-gain* $E/val-single-gain; do
+    [ -d $d ] && { cat $d/routes*.jsonl > /tmp/ens-reasons.jsonl; python $F --split val /tmp/ens-reasons.jsonl | sed "s|/tmp/ens-reasons.jsonl|$d|"; }
+  done
   for d in $V/colour-v15/test-sym $E/test-*; do [ -d $d ] && python $F $d/routes.jsonl; done
 } > $E/routes.txt 2>&1
 cat $E/routes.txt
