@@ -51,13 +51,13 @@ def main() -> int:
             file=sys.stderr,
         )
         return 2
-    predict = ensemble_predict([load_model(args.run)])
+    models = [load_model(run) for run in [args.run, *args.ensemble]]  # each loaded once
+    predict = ensemble_predict(models[:1])
     drivers = {
         "plain": lambda obs, info: predict(obs),
         "mirror-averaged": mirror_averaged(predict, Mirror(config)),
     }
     if args.ensemble:
-        models = [load_model(run) for run in [args.run, *args.ensemble]]
         name = f"ensemble of {len(models)}, mirror-averaged"
         drivers[name] = mirror_averaged(ensemble_predict(models), Mirror(config))
     frames = [

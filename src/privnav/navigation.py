@@ -578,8 +578,8 @@ def ensemble_predict(models: Sequence[Any]) -> Any:
     its own). ``obs`` may be a batch."""
 
     def predict(obs: dict[str, Any]) -> NDArray[np.float32]:
-        actions = [np.asarray(m.predict(obs, deterministic=True)[0], np.float32) for m in models]
-        return np.mean(actions, axis=0, dtype=np.float32) if len(actions) > 1 else actions[0]
+        actions = [m.predict(obs, deterministic=True)[0] for m in models]
+        return np.mean(actions, axis=0, dtype=np.float32)
 
     return predict
 

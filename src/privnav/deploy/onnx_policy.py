@@ -175,14 +175,15 @@ def export_onnx(
         raise ValueError(f"steer_gain must be > 0; got {steer_gain!r}")
     if ensemble and checkpoint:
         raise ValueError("checkpoint: one run's checkpoint cannot be exported with an ensemble")
+
+    def sees(c: Any) -> tuple[Any, ...]:  # what a policy must share to join the ensemble
+        return c.hash, c.task, observation_shape(c), c.env.announce_m
+
     for other in ensemble:
-        theirs = load_run_config(other)
-        mine = (config.hash, config.task, observation_shape(config), config.env.announce_m)
-        if (theirs.hash, theirs.task, observation_shape(theirs), theirs.env.announce_m) != mine:
+        if (theirs := sees(load_run_config(other))) != sees(config):
             raise ValueError(
                 f"ensemble: {other} must see what {run_dir} sees (hash, task, observation, "
-                f"announce_m {mine}); it has {theirs.hash!r}, {theirs.task!r}, "
-                f"{observation_shape(theirs)}, {theirs.env.announce_m}"
+                f"announce_m {sees(config)}); it has {theirs}"
             )
     model = load_model(run_dir, Path(checkpoint) if checkpoint else None)
     actor = _policy_module(model)
