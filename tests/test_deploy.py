@@ -213,12 +213,21 @@ NETWORK = {"scene": {**SMALL["scene"], "track": {"network": "chord"}}}
 
 @pytest.fixture(scope="module")
 def network_runs(tmp_path_factory) -> list[Path]:
-    """Two tiny road-network policies (seeds 0 and 1), told commands 0.8 m before a junction."""
+    """Two tiny road-network policies (seeds 0 and 1), told commands 0.8 m before a junction;
+    seed 1 reads the hash's cells with one shared network (``features="cells"``), so the
+    ensemble's export covers both kinds of network."""
     folder = tmp_path_factory.mktemp("network")
     env = {**NETWORK, "announce_m": 0.8}
     return [
-        small_run(folder / f"run{seed}", task="network", algo="dagger", env=env, seed=seed)
-        for seed in (0, 1)
+        small_run(
+            folder / f"run{seed}",
+            task="network",
+            algo="dagger",
+            env=env,
+            seed=seed,
+            features=features,
+        )
+        for seed, features in ((0, "nature"), (1, "cells"))
     ]
 
 

@@ -8,6 +8,11 @@
   neighbours are the next bins, not the next pixels), stride 2 from 32 bins up, many channels
   read together in the first layer, and an adaptive max-pool to 4×4 that keeps where in the
   histogram the mass is for any side from 4 to 64.
+* ``cells``: for a hash on a grid of cells (``grid_rows × grid_cols``), a CNN that reads every
+  cell with the same small network and then convolves across the grid, as a CNN on a frame
+  shares its weights across pixels: a lane's tape in one column looks to it as it does in the
+  next. The others fuse every cell's channels in their first layer, so each cell is learned on
+  its own.
 
 The action parameterisation (``PPOConfig.action``): SB3's ``CnnPolicy`` puts its Gaussian on the
 env's own units and clips samples to the bounds ([-1, 1] steering, [0, 1] throttle: a mean of 0
@@ -98,18 +103,91 @@ class HistogramCNN(BaseFeaturesExtractor):
         return self.head(self.cnn(observations))
 
 
+class CellGridCNN(BaseFeaturesExtractor):
+    """A feature extractor for a hash on a grid of cells (256 features): one network shared by
+    every cell, then convolutions across the grid.
+
+    Each cell's histograms (its colour planes and feature kinds, ``L × L`` bins each, flattened)
+    go through the same two layers, 64 and ``cell_dim`` wide (1×1 convolutions over the grid);
+    the cells' features, on their ``rows × cols`` grid, through conv 3×3 ×32 twice (padded, so
+    the grid keeps its size) and fc 256 on the whole grid, which keeps where each cell is. It
+    costs about what ``cifar`` does (one thread, minibatches of 64, the colour hash's 3 × 7 grid:
+    a forward and backward pass in ~0.9x cifar's time).
+
+    Args:
+        observation_space: a channel-first ``Box`` ``(C, L, L)``, channel
+            ``((plane * rows + row) * cols + col) * kinds + kind`` (a grid hash's order,
+            :func:`privnav.hashes.symmetry.cell_layout`; frames stacked along the channels count
+            as more planes).
+        layout: ``(planes, rows, cols, kinds)``; their product must be ``C``.
+        features_dim: width of the last layer.
+        cell_dim: features per cell.
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Box,
+        layout: tuple[int, int, int, int],
+        features_dim: int = 256,
+        cell_dim: int = 32,
+    ) -> None:
+        super().__init__(observation_space, features_dim)
+        channels, height, width = observation_space.shape
+        planes, rows, cols, kinds = (int(n) for n in layout)
+        if min(planes, rows, cols, kinds) < 1 or planes * rows * cols * kinds != channels:
+            raise ValueError(
+                f"CellGridCNN: layout (planes, rows, cols, kinds) must multiply to the "
+                f"observation's {channels} channels; got layout={tuple(layout)!r}"
+            )
+        self.layout = (planes, rows, cols, kinds)
+        self.cell = nn.Sequential(
+            nn.Conv2d(planes * kinds * height * width, 64, 1),
+            nn.ReLU(),
+            nn.Conv2d(64, cell_dim, 1),
+            nn.ReLU(),
+        )
+        self.grid = nn.Sequential(
+            nn.Conv2d(cell_dim, 32, 3, padding=1),
+            nn.ReLU(),
+            nn.Conv2d(32, 32, 3, padding=1),
+            nn.ReLU(),
+            nn.Flatten(),
+        )
+        self.head = nn.Sequential(nn.Linear(32 * rows * cols, features_dim), nn.ReLU())
+
+    def cell_inputs(self, observations: torch.Tensor) -> torch.Tensor:
+        """``(B, C, L, L)`` observations on the grid of cells: ``(B, planes * kinds * L * L,
+        rows, cols)``, each cell's histograms along the channels at its place."""
+        planes, rows, cols, kinds = self.layout
+        batch, _, height, width = observations.shape
+        cells = observations.reshape(batch, planes, rows, cols, kinds, height, width)
+        return cells.permute(0, 1, 4, 5, 6, 2, 3).reshape(batch, -1, rows, cols)
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        return self.head(self.grid(self.cell(self.cell_inputs(observations))))
+
+
 FEATURE_EXTRACTORS: dict[str, type[BaseFeaturesExtractor]] = {
     "nature": NatureCNN,
     "cifar": CifarCNN,
     "hist": HistogramCNN,
+    "cells": CellGridCNN,
 }
 
 
-def policy_kwargs(features: str, observation_space: spaces.Space[Any]) -> dict[str, Any]:
+def policy_kwargs(
+    features: str,
+    observation_space: spaces.Space[Any],
+    layout: tuple[int, int, int, int] | None = None,
+) -> dict[str, Any]:
     """``policy_kwargs`` for SB3's ``CnnPolicy`` with the named feature extractor.
 
+    ``layout`` is the hash's ``(planes, rows, cols, kinds)``, which ``cells`` needs (and the
+    others ignore).
+
     Raises:
-        ValueError: an unknown name (lists the valid ones), or NatureCNN on inputs under 36×36.
+        ValueError: an unknown name (lists the valid ones), NatureCNN on inputs under 36×36, or
+            ``cells`` without a layout.
     """
     if features not in FEATURE_EXTRACTORS:
         raise ValueError(
@@ -121,6 +199,16 @@ def policy_kwargs(features: str, observation_space: spaces.Space[Any]) -> dict[s
             f"features='nature' (NatureCNN) needs inputs of at least {NATURE_MIN_SIZE}x{NATURE_MIN_SIZE}; "
             f"the observation is {shape[1]}x{shape[2]}: use features='cifar'"
         )
+    if features == "cells":
+        if layout is None:
+            raise ValueError(
+                "features='cells' (CellGridCNN) needs a hash on a grid of cells (patch, hline, "
+                "vline, hvline); got layout=None"
+            )
+        return {
+            "features_extractor_class": CellGridCNN,
+            "features_extractor_kwargs": {"layout": tuple(int(n) for n in layout)},
+        }
     return {"features_extractor_class": FEATURE_EXTRACTORS[features]}
 
 
@@ -171,6 +259,7 @@ class CommandCNN(BaseFeaturesExtractor):
         cnn: the hash's feature extractor, a name of :data:`FEATURE_EXTRACTORS`.
         features_dim: width of the two layers.
         branched: one pair of layers per command (else one pair, the command an input).
+        cnn_kwargs: keyword arguments of the hash's feature extractor (``cells``' layout).
     """
 
     def __init__(
@@ -179,9 +268,10 @@ class CommandCNN(BaseFeaturesExtractor):
         cnn: str = "nature",
         features_dim: int = 256,
         branched: bool = False,
+        cnn_kwargs: dict[str, Any] | None = None,
     ) -> None:
         super().__init__(observation_space, features_dim)
-        self.cnn = FEATURE_EXTRACTORS[cnn](observation_space["hash"])
+        self.cnn = FEATURE_EXTRACTORS[cnn](observation_space["hash"], **(cnn_kwargs or {}))
         n_commands = int(observation_space["command"].n)  # type: ignore[attr-defined]
         self.branched = branched
 

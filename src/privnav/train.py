@@ -88,7 +88,7 @@ def policy_kwargs_for(config: TrainConfig) -> dict[str, Any]:
 
     space = spaces.Box(0, 255, observation_shape(config), dtype=np.uint8)
     try:
-        kwargs = policy_kwargs(config.features, space)
+        kwargs = policy_kwargs(config.features, space, _cell_layout(config))
     except ValueError as error:
         raise ValueError(f"TrainConfig: {error}") from None
     if config.task == "network":
@@ -100,10 +100,26 @@ def policy_kwargs_for(config: TrainConfig) -> dict[str, Any]:
             "features_extractor_kwargs": {
                 "cnn": config.features,
                 "branched": config.command_head == "branched",
+                **(
+                    {"cnn_kwargs": kwargs["features_extractor_kwargs"]}
+                    if "features_extractor_kwargs" in kwargs
+                    else {}
+                ),
             },
             "net_arch": [],
         }
     return kwargs
+
+
+def _cell_layout(config: TrainConfig) -> tuple[int, int, int, int] | None:
+    """The hash's ``(planes, rows, cols, kinds)`` for ``features="cells"`` (stacked frames as
+    more planes); None for other features."""
+    if config.features != "cells":
+        return None
+    from privnav.hashes.symmetry import cell_layout
+
+    planes, rows, cols, kinds = cell_layout(config.hash)
+    return planes * config.env.frame_stack, rows, cols, kinds
 
 
 def _ppo_schedules(ppo: PPOConfig) -> dict[str, Any]:

@@ -17,7 +17,7 @@ from privnav.envs.config import ROOM_LOOP_ID, RoomLoopConfig
 from privnav.hashes import make_hash
 
 VecEnvKind = Literal["subproc", "dummy"]
-FeaturesName = Literal["nature", "cifar", "hist"]
+FeaturesName = Literal["nature", "cifar", "hist", "cells"]
 AlgoName = Literal["ppo", "dagger", "sac"]
 ALGOS = ("ppo", "dagger", "sac")
 ActionName = Literal["clip", "symmetric"]
@@ -237,8 +237,9 @@ class TrainConfig:
     vec_env: VecEnvKind = "subproc"
     """"subproc" (one process per env) or "dummy" (all in this process)."""
     features: FeaturesName = "nature"
-    """CNN feature extractor: "nature" (NatureCNN, inputs >= 36x36), "cifar" (the thesis's) or
-    "hist" (for histograms and small grids of them, any side from 4)."""
+    """CNN feature extractor: "nature" (NatureCNN, inputs >= 36x36), "cifar" (the thesis's),
+    "hist" (for histograms and small grids of them, any side from 4) or "cells" (a hash on a
+    grid of cells: one network shared by every cell, then convolutions across the grid)."""
     torch_threads: int = 1
     """Threads for the PPO update."""
     checkpoint_every: int = 10_000
@@ -351,6 +352,12 @@ class TrainConfig:
                     mirror_channels(self.hash)
                 except ValueError as error:
                     raise ValueError(f"TrainConfig: dagger.mirror: {error}") from None
+        if self.features == "cells":
+            from privnav.hashes.symmetry import cell_layout
+
+            cell_layout(
+                self.hash, "TrainConfig: features='cells' (one network shared by every cell)"
+            )
         if self.room_distribution:
             if not self.rooms:
                 raise ValueError(

@@ -247,6 +247,45 @@ def test_cifar_cnn_takes_16x16_hashes_that_nature_cnn_cannot():
         policy_kwargs("vit", space)
 
 
+def test_the_cell_grid_cnn_reads_each_cell_on_its_own_and_every_cell_the_same_way():
+    from privnav.hashes.symmetry import cell_layout
+    from privnav.policies import CellGridCNN
+
+    spec = "hvline:bin=8,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1,segment=4"
+    layout = cell_layout(spec)
+    assert layout == (3, 3, 7, 2)
+    space = spaces.Box(0, 255, (126, 8, 8), dtype=np.uint8)
+    net = CellGridCNN(space, layout)
+    torch.manual_seed(0)
+    x = torch.rand(2, 126, 8, 8)
+    assert net(x).shape == (2, 256)
+    index = np.arange(126).reshape(
+        layout
+    )  # channel ((plane * rows + row) * cols + col) * kinds + kind
+    cell = torch.as_tensor(index[:, 1, 3].ravel())
+    changed = x.clone()
+    changed[:, cell] += 1.0
+    # only the one cell's features move (before the convolutions across the grid) ...
+    moved = (
+        (net.cell(net.cell_inputs(changed)) - net.cell(net.cell_inputs(x))).abs().sum(dim=(0, 1))
+    )
+    assert moved[1, 3] > 0 and torch.count_nonzero(moved) == 1
+    # ... and the same histograms in another cell give the same features there
+    other = torch.as_tensor(index[:, 2, 0].ravel())
+    swapped = x.clone()
+    swapped[:, other] = x[:, cell]
+    assert torch.allclose(
+        net.cell(net.cell_inputs(swapped))[:, :, 2, 0], net.cell(net.cell_inputs(x))[:, :, 1, 3]
+    )
+    with pytest.raises(ValueError, match=r"layout.*126 channels.*\(3, 3, 6, 2\)"):
+        CellGridCNN(space, (3, 3, 6, 2))
+    with pytest.raises(ValueError, match=r"features='cells'.*grid of cells.*layout=None"):
+        policy_kwargs("cells", space)
+    assert policy_kwargs("cells", space, layout)["features_extractor_kwargs"] == {"layout": layout}
+    with pytest.raises(ValueError, match=r"features='cells'.*grid of cells.*RawImage"):
+        from_mapping(TrainConfig, {"hash": "none", "features": "cells"})
+
+
 def test_ppo_defaults_are_the_thesis_settings():
     config = TrainConfig()
     assert config.total_steps == 75_000 and config.ppo.n_steps == 2048

@@ -56,19 +56,35 @@ def mirror_channels(image_hash: ImageHash | str | Mapping[str, Any] | None) -> N
     >>> mirror_channels("hvline:regions=2").tolist()  # (left h, left v, right h, right v)
     [2, 3, 0, 1]
     """
+    planes, rows, cols, kinds = cell_layout(image_hash, "mirror_channels")
+    plane, row, col, kind = np.meshgrid(
+        np.arange(planes), np.arange(rows), np.arange(cols), np.arange(kinds), indexing="ij"
+    )
+    mirrored = ((plane * rows + row) * cols + (cols - 1 - col)) * kinds + kind
+    return mirrored.ravel().astype(np.intp)
+
+
+def cell_layout(
+    image_hash: ImageHash | str | Mapping[str, Any] | None, caller: str = "cell_layout"
+) -> tuple[int, int, int, int]:
+    """How a grid hash's channels are laid out: ``(planes, rows, cols, kinds)``, channel
+    ``((plane * rows + row) * cols + col) * kinds + kind`` (colour planes outermost, then the
+    cells row by row, then the feature kinds, e.g. h and v, of each cell).
+
+    Raises:
+        ValueError: the hash has no grid of cells (``caller`` names who asked).
+
+    >>> cell_layout("hvline:grid_rows=3,grid_cols=7,band_top_pct=40,colour=1")
+    (3, 3, 7, 2)
+    """
     from privnav.hashes import make_hash
     from privnav.hashes.tiled import TiledHash
 
     h = make_hash(image_hash)
     if not isinstance(h, TiledHash):
         raise ValueError(
-            f"mirror_channels: needs a hash of line segments or patches on a grid of cells "
+            f"{caller}: needs a hash of line segments or patches on a grid of cells "
             f"(patch, hline, vline, hvline); got {type(h).__name__}"
         )
     rows, cols = h.grid
-    kinds = len(h.directions)
-    plane, row, col, kind = np.meshgrid(
-        np.arange(h.n_planes), np.arange(rows), np.arange(cols), np.arange(kinds), indexing="ij"
-    )
-    mirrored = ((plane * rows + row) * cols + (cols - 1 - col)) * kinds + kind
-    return mirrored.ravel().astype(np.intp)
+    return h.n_planes, rows, cols, len(h.directions)
