@@ -27,7 +27,8 @@ drives each run 4 m along the middle of every edge of the same rooms, away from 
 lane lost there, the control for the junction trials' lane losses); ``--untape-other-branch``
 repeats ``--junctions`` with the other branch's tape left off the floor (the masking
 ablation); ``--routes 0`` drives no routes, ``--train-rooms 0`` (or ``--test-rooms 0``) none in
-that split; ``--test-skip 8`` drives the test rooms after the first 8.
+that split; ``--test-skip 8`` drives the test rooms after the first 8 (``--val-skip``: the
+validation rooms).
 
 Writes ``routes.jsonl`` (one line per route; the run resumes from it), ``navigation.json`` and
 ``navigation.md`` (success with a 95 % bootstrap CI clustered by room, junction decisions,
@@ -379,6 +380,12 @@ def main() -> None:
         default=0,
         help="skip the test split's first N rooms for routes (default: %(default)s)",
     )
+    parser.add_argument(
+        "--val-skip",
+        type=int,
+        default=0,
+        help="skip the validation split's first N rooms for routes (default: %(default)s)",
+    )
     parser.add_argument("--routes", type=int, default=4, help="routes per room")
     parser.add_argument(
         "--odometry",
@@ -461,7 +468,15 @@ def main() -> None:
         "rooms, away from junctions: the lane lost there, beside the junction trials' rate",
     )
     args = parser.parse_args()
-    for name in ("train_rooms", "val_rooms", "test_rooms", "test_skip", "routes", "junction_skip"):
+    for name in (
+        "train_rooms",
+        "val_rooms",
+        "test_rooms",
+        "test_skip",
+        "val_skip",
+        "routes",
+        "junction_skip",
+    ):
         if getattr(args, name) < 0:
             parser.error(f"--{name.replace('_', '-')} must be >= 0; got {getattr(args, name)}")
     if not args.steer_gain > 0:
@@ -519,7 +534,7 @@ def main() -> None:
     start_time = time.time()
     with done_file.open("a") as log:
         for driver, label, hash, split, condition in jobs:
-            skip = args.test_skip if split == "test" else 0
+            skip = {"test": args.test_skip, "val": args.val_skip}.get(split, 0)
             for room_id in room_ids(split, n_rooms_of[split], skip):
                 room = {**base, "room": room_id}
                 network_map = _map(hash, room, Path(args.maps))
