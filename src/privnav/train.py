@@ -100,11 +100,7 @@ def policy_kwargs_for(config: TrainConfig) -> dict[str, Any]:
             "features_extractor_kwargs": {
                 "cnn": config.features,
                 "branched": config.command_head == "branched",
-                **(
-                    {"cnn_kwargs": kwargs["features_extractor_kwargs"]}
-                    if "features_extractor_kwargs" in kwargs
-                    else {}
-                ),
+                "cnn_kwargs": kwargs.get("features_extractor_kwargs", {}),
             },
             "net_arch": [],
         }
