@@ -348,6 +348,15 @@ class Navigator:
         relocalised)."""
         self._held: str = "follow"
         self._last_said: str | None = None
+        self._previous_s = 0.0
+        self._siblings = {
+            frozenset((a, b))
+            for spec in network_map.edges.values()
+            for a in spec["successors"]
+            for b in spec["successors"]
+            if a != b
+        }
+        """Pairs of edges that leave one junction (the branches of a decision)."""
 
     def _scores(self, hash: NDArray[np.uint8]) -> NDArray[np.float32]:
         return self.features.similarity(hash)
@@ -432,7 +441,7 @@ class Navigator:
     def step(self, hash: NDArray[np.uint8], advance: float = 1.0) -> Decision:
         """The decision for this frame's hash (``advance``: map frames the car is expected to
         have moved since the last one: its throttle over the mapping drive's)."""
-        previous_edge = self.edge
+        previous_edge, self._previous_s = self.edge, self.s_m
         edge, s = self.localise(hash, advance)
         goal = self.goal
         if self.moved_on:  # onto another edge, or round a loop onto its own start
@@ -440,9 +449,16 @@ class Navigator:
             onward = (
                 previous_edge is not None and edge in self.map.edges[previous_edge]["successors"]
             )
+            # from one branch of a junction to the other, just past it: the branches look alike
+            # there, so the estimate may jump between them (the junction is the same one)
+            across = (
+                previous_edge is not None
+                and frozenset((previous_edge, edge)) in self._siblings
+                and self._previous_s < HOLD_M
+            )
             # through the junction, keep saying what was decided before it: the branches look
             # alike there, and re-deciding from the branch it seems to be on would fulfil itself
-            self._held = self._command if onward else "follow"
+            self._held = self._command if onward or across else "follow"
         # just past a junction (onto the goal's edge or a dead end too) its branches are not yet
         # a lane apart: the command decided before it still holds
         held = self._held if s < HOLD_M else "follow"
@@ -462,10 +478,10 @@ class Navigator:
             route = self.map.path(edge, goal.edge)
         except ValueError:  # it believes the car is in a dead end: nothing to choose
             return self._decide(held, False, f"no way to {goal.name} from {edge}")
-        command = held
         length = self.map.edges[edge]["length_m"]
-        if length - s <= self.announce_m:
-            command = self.map.edges[edge]["commands"].get(route[1], "follow")
+        if length - s > self.announce_m:  # nothing to say; a command held from behind holds
+            return self._decide(held, False, None)
+        command = self.map.edges[edge]["commands"].get(route[1], "follow")
         said = f"{command} at the junction ahead, then {' -> '.join(route[1:])}"
         return self._decide(command, False, said if command != "follow" else None)
 

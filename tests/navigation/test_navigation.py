@@ -17,7 +17,7 @@ from privnav.navigation import (
     make_network_env,
     save_network_map,
 )
-from privnav.sim.network import COMMANDS
+from privnav.sim.network import COMMANDS, HOLD_M
 
 SMALL = {"camera": {"height_px": 48, "width_px": 64}}
 CHORD = {"scene": {**SMALL, "track": {"network": "chord"}}}
@@ -150,6 +150,38 @@ def test_the_turn_is_held_past_the_junction_onto_the_goals_edge(chord_map) -> No
     env.close()
     assert result["success"], result
     assert given and set(given) == {"left"}, given
+
+
+def test_the_turn_is_held_when_the_estimate_jumps_to_the_other_branch(chord_map) -> None:
+    """Just past a junction the branches look alike, and the estimate may move from the branch
+    it chose to the other one. The junction's command still holds there for HOLD_M: it once
+    fell to 'follow' 0.15 m past the junction, and a policy that needed 'right' for a few more
+    frames kept to the loop, lap after lap (7 of v17's 16 failed validation routes)."""
+    names = chord_map.edge_names
+
+    def frames(edge, lo, hi):
+        on = np.flatnonzero(
+            (chord_map.edge_index == names.index(edge))
+            & (chord_map.s_m >= lo)
+            & (chord_map.s_m < hi)
+        )
+        return on[np.argsort(chord_map.s_m[on])]
+
+    end = chord_map.edges["loop-a"]["length_m"]
+    place = next(p for p in chord_map.places if p.edge == "chord" and p.s_m > 1.5)
+    turn = chord_map.edges["loop-a"]["commands"]["chord"]
+    # the map's own hashes: up to the junction, onto the chord, then on the other branch
+    shown = [*frames("loop-a", end - 2.0, end + 1.0), *frames("chord", 0.0, 0.15)]
+    shown += [*frames("loop-b", 0.2, 1.5)]
+    navigator = Navigator(chord_map, place.name)
+    said = {}  # (edge, s) the navigator believes -> its command
+    for frame in shown:
+        decision = navigator.step(chord_map.hashes[frame])
+        said[(decision.edge, round(decision.s_m, 2))] = decision.command
+    on_the_other = {s: c for (edge, s), c in said.items() if edge == "loop-b"}
+    assert on_the_other, said  # the estimate did move to the other branch
+    assert {c for s, c in on_the_other.items() if s < HOLD_M - 0.05} == {turn}, on_the_other
+    assert {c for s, c in on_the_other.items() if s > HOLD_M + 0.05} == {"follow"}, on_the_other
 
 
 def test_the_command_is_held_into_a_dead_end_as_far_as_onto_any_edge() -> None:
