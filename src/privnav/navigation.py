@@ -459,6 +459,8 @@ class Navigator:
             # through the junction, keep saying what was decided before it: the branches look
             # alike there, and re-deciding from the branch it seems to be on would fulfil itself
             self._held = self._command if onward or across else "follow"
+        else:  # an estimate that jumps back along its edge came onto it no later than that
+            self._entered_s = min(self._entered_s, s)
         # just past a junction (onto the goal's edge or a dead end too) its branches are not yet
         # a lane apart: the command decided before it still holds
         held = self._held if s < HOLD_M else "follow"

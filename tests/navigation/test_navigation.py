@@ -306,7 +306,8 @@ def test_arrival_waits_for_the_estimate_to_reach_the_goal_not_leap_past_it(chord
     """The map's own hashes walked along the chord through its place, then a leap 2 m past it:
     the rule before ``arrive_past_m`` announced arrival at the leap's first confident frame; the
     default does not (it plans on as past the goal), and ``arrive_frames`` waits that many
-    frames in a row."""
+    frames in a row. A start whose first estimates lie past the goal, then jump back before it,
+    has the goal ahead (v17 drove round the figure-of-eight for a goal 1.8 m ahead)."""
     place = next(p for p in chord_map.places if p.edge == "chord" and 1.5 < p.s_m)
     on_chord = np.flatnonzero(chord_map.edge_index == chord_map.edge_names.index("chord"))
     on_chord = on_chord[np.argsort(chord_map.s_m[on_chord])]
@@ -330,6 +331,10 @@ def test_arrival_waits_for_the_estimate_to_reach_the_goal_not_leap_past_it(chord
     k1, _ = first_arrival(walk)
     k3, s3 = first_arrival(walk, arrive_frames=3)
     assert k1 is not None and k3 == k1 + 2 and 0 <= s3 - place.s_m <= 0.5
+    # first frames that match a place past the goal (a start's first estimate may), then the
+    # walk: the estimate jumps back before the goal, and the goal is ahead again
+    k_back, s_back = first_arrival([*[leap] * 3, *walk])
+    assert k_back is not None and -0.05 <= s_back - place.s_m <= 0.5, (k_back, s_back)
     with pytest.raises(ValueError, match="arrive_frames must be an int >= 1"):
         Navigator(chord_map, place.name, arrive_frames=0)
     with pytest.raises(ValueError, match="arrive_past_m must be > 0"):
