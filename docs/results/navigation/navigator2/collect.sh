@@ -1,0 +1,41 @@
+#!/bin/bash
+# Collect navigator 2's routes (runs/nav2-{val,test}-NAME-gainG-K, by runs/evalnav2.sh: the ensemble of
+# runs/nav/NAME-s0..2, mirror-averaged, gain G) into docs/results/navigation/navigator2/ (v18's into
+# ../v18/), and compare them, paired, with the drivers under navigator 1 and with each other (PLAN.md,
+# ../v18/PLAN.md).
+cd /work/main && source .venv/bin/activate
+V=docs/results/navigation; N=$V/navigator2; W=$V/v18; C=$V/cells; E=$V/ensemble
+P="python $E/paired.py"; F=$V/colour-v6/routefail.py
+gather() {  # gather OUT PREFIX PARTS...: concatenate the parts' routes into OUT, if all exist
+  local out=$1 prefix=$2; shift 2
+  for k in "$@"; do [ -f $prefix-$k/navigation.md ] || return 1; done
+  mkdir -p $out; : > $out/routes.jsonl
+  for k in "$@"; do cat $prefix-$k/routes.jsonl >> $out/routes.jsonl; cp $prefix-$k/navigation.md $out/navigation-rooms$k.md; done
+}
+gather $N/v17-val runs/nav2-val-colour-v17-gain0.998 0 8
+gather $N/v17-test runs/nav2-test-colour-v17-gain0.998 0 8 16
+gather $N/rgb-test runs/nav2-test-rgb-v15-gain0.926 0 8 16
+for R in runs/nav2-val-colour-v18-gain*-0; do g=${R#runs/nav2-val-colour-v18-gain}; g=${g%-0}; gather $W/val-gain$g runs/nav2-val-colour-v18-gain$g 0 8; done
+for R in runs/nav2-test-colour-v18-gain*-0; do g=${R#runs/nav2-test-colour-v18-gain}; g=${g%-0}; gather $W/test-gain$g runs/nav2-test-colour-v18-gain$g 0 8 16; done
+{ echo "# navigator 2 (PLAN.md) and colour v18 (../v18/PLAN.md): ensembles of 3 seeds, mirror-averaged, each its own gain"; echo
+  echo "## validation routes (rooms 0-15, 4 pairs a room)"
+  [ -d $N/v17-val ] && { echo "v17's driver, navigator 2 against navigator 1 (the choice):"; $P --split val --any $N/v17-val $C/v17-val-gain0.998; }
+  for d in $W/val-gain*; do [ -d $d ] && { echo "v18's driver against v17's, both navigator 2 (the choice):"; $P --split val --any $d $N/v17-val; }; done
+  echo; echo "## test routes (rooms 0-23, the same 96 pairs): the report"
+  [ -d $N/v17-test ] && { echo "v17's driver, navigator 2 against navigator 1:"; $P --any $N/v17-test $C/v17-test-gain0.998; }
+  [ -d $N/rgb-test ] && { echo "raw RGB v15's driver, navigator 2 against navigator 1:"; $P --any $N/rgb-test $E/test-rgb012-gain0.926; }
+  [ -d $N/v17-test ] && [ -d $N/rgb-test ] && { echo "v17's driver against raw RGB v15's, both navigator 2:"; $P --any $N/v17-test $N/rgb-test; }
+  for d in $W/test-gain*; do
+    [ -d $d ] || continue
+    echo "v18's driver against v17's, both navigator 2:"; $P --any $d $N/v17-test
+    [ -d $N/rgb-test ] && { echo "v18's driver against raw RGB v15's, both navigator 2:"; $P --any $d $N/rgb-test; }
+  done
+  echo; echo "## decisions on the routes: every junction reached, and the decision junctions alone"
+  python $E/decisions.py $C/v17-val-gain0.998 $N/v17-val $W/val-gain* $C/v17-test-gain0.998 $E/test-rgb012-gain0.926 $N/v17-test $N/rgb-test $W/test-gain*
+  echo; echo "## first failure reasons"
+  for d in $C/v17-val-gain0.998 $N/v17-val $W/val-gain*; do
+    [ -d $d ] && { cat $d/routes*.jsonl > /tmp/nav2-reasons.jsonl; python $F --split val /tmp/nav2-reasons.jsonl | sed "s|/tmp/nav2-reasons.jsonl|$d|"; }
+  done
+  for d in $C/v17-test-gain0.998 $E/test-rgb012-gain0.926 $N/v17-test $N/rgb-test $W/test-gain*; do [ -d $d ] && python $F $d/routes.jsonl; done
+} > $N/routes.txt 2>&1
+cat $N/routes.txt
