@@ -39,3 +39,7 @@ for R in runs/nav2-test-colour-v18-gain*-0; do g=${R#runs/nav2-test-colour-v18-g
   for d in $C/v17-test-gain0.998 $E/test-rgb012-gain0.926 $N/v17-test $N/rgb-test $W/test-gain*; do [ -d $d ] && python $F $d/routes.jsonl; done
 } > $N/routes.txt 2>&1
 cat $N/routes.txt
+{ echo; echo "## pooled: success with its 95 % CI clustered by room"
+  python $N/summary.py $N/v17-val $N/v17-test $N/rgb-test $W/val-gain* $W/test-gain* 2>/dev/null
+} >> $N/routes.txt
+tail -n +$(grep -n "^## pooled" $N/routes.txt | cut -d: -f1) $N/routes.txt
