@@ -8,7 +8,7 @@ by=collections.defaultdict(list)
 for r in rows: by[r['condition']].append(r)
 rng=np.random.default_rng(0)
 normal={(r['room'],r['pair']):r['success'] for r in by['normal']}
-label=" and ".join(sorted({r['driver'].rsplit('/',1)[-1] for r in rows}))
+label=" and ".join(sorted({'+'.join(d.rsplit('/',1)[-1] for d in r['driver'].split('+')) for r in rows}))
 print(f"| condition ({label}, test rooms {min(r['room'] for r in rows)-2000000}-{max(r['room'] for r in rows)-2000000}) | routes | succeeded [95 % CI, rooms resampled] | paired with normal light |")
 print("|---|---:|---|---|")
 for cond in ['normal','dim','bright','people']:
