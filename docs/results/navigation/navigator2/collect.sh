@@ -15,6 +15,7 @@ gather() {  # gather OUT PREFIX PARTS...: concatenate the parts' routes into OUT
 gather $N/v17-val runs/nav2-val-colour-v17-gain0.998 0 8
 gather $N/v17-test runs/nav2-test-colour-v17-gain0.998 0 8 16
 gather $N/rgb-test runs/nav2-test-rgb-v15-gain0.926 0 8 16
+gather $N/expert-test runs/nav2-test-expert 0 8 16  # runs/expertnav2.sh K: --expert-only
 for R in runs/nav2-val-colour-v18-gain*-0; do g=${R#runs/nav2-val-colour-v18-gain}; g=${g%-0}; gather $W/val-gain$g runs/nav2-val-colour-v18-gain$g 0 8; done
 for R in runs/nav2-test-colour-v18-gain*-0; do g=${R#runs/nav2-test-colour-v18-gain}; g=${g%-0}; gather $W/test-gain$g runs/nav2-test-colour-v18-gain$g 0 8 16; done
 { echo "# navigator 2 (PLAN.md) and colour v18 (../v18/PLAN.md): ensembles of 3 seeds, mirror-averaged, each its own gain"; echo
@@ -24,6 +25,7 @@ for R in runs/nav2-test-colour-v18-gain*-0; do g=${R#runs/nav2-test-colour-v18-g
   echo; echo "## test routes (rooms 0-23, the same 96 pairs): the report"
   [ -d $N/v17-test ] && { echo "v17's driver, navigator 2 against navigator 1:"; $P --any $N/v17-test $C/v17-test-gain0.998; }
   [ -d $N/rgb-test ] && { echo "raw RGB v15's driver, navigator 2 against navigator 1:"; $P --any $N/rgb-test $E/test-rgb012-gain0.926; }
+  [ -d $N/expert-test ] && { echo "the command-obeying expert, navigator 2 against navigator 1:"; $P --any $N/expert-test $V/arrival/window/expert; }
   [ -d $N/v17-test ] && [ -d $N/rgb-test ] && { echo "v17's driver against raw RGB v15's, both navigator 2:"; $P --any $N/v17-test $N/rgb-test; }
   for d in $W/test-gain*; do
     [ -d $d ] || continue
@@ -40,6 +42,6 @@ for R in runs/nav2-test-colour-v18-gain*-0; do g=${R#runs/nav2-test-colour-v18-g
 } > $N/routes.txt 2>&1
 cat $N/routes.txt
 { echo; echo "## pooled: success with its 95 % CI clustered by room"
-  python $N/summary.py $N/v17-val $N/v17-test $N/rgb-test $W/val-gain* $W/test-gain* 2>/dev/null
+  python $N/summary.py $N/v17-val $N/v17-test $N/rgb-test $N/expert-test $W/val-gain* $W/test-gain* 2>/dev/null
 } >> $N/routes.txt
 tail -n +$(grep -n "^## pooled" $N/routes.txt | cut -d: -f1) $N/routes.txt
