@@ -348,7 +348,6 @@ class Navigator:
         relocalised)."""
         self._held: str = "follow"
         self._last_said: str | None = None
-        self._previous_s = 0.0
         self._siblings = {
             frozenset((a, b))
             for spec in network_map.edges.values()
@@ -441,7 +440,7 @@ class Navigator:
     def step(self, hash: NDArray[np.uint8], advance: float = 1.0) -> Decision:
         """The decision for this frame's hash (``advance``: map frames the car is expected to
         have moved since the last one: its throttle over the mapping drive's)."""
-        previous_edge, self._previous_s = self.edge, self.s_m
+        previous_edge, previous_s = self.edge, self.s_m
         edge, s = self.localise(hash, advance)
         goal = self.goal
         if self.moved_on:  # onto another edge, or round a loop onto its own start
@@ -454,7 +453,7 @@ class Navigator:
             across = (
                 previous_edge is not None
                 and frozenset((previous_edge, edge)) in self._siblings
-                and self._previous_s < HOLD_M
+                and previous_s < HOLD_M
             )
             # through the junction, keep saying what was decided before it: the branches look
             # alike there, and re-deciding from the branch it seems to be on would fulfil itself
