@@ -318,11 +318,12 @@ class TrainConfig:
                 f"lap validation (val_rooms=0); got env_id={self.env_id!r}, "
                 f"val_rooms={self.val_rooms!r}, algo={self.algo!r}"
             )
-        if self.task != "network" and self.env.junction_starts > 0:
-            raise ValueError(
-                "TrainConfig: env.junction_starts places starts before road-network "
-                f"junctions; it needs task='network'; got task={self.task!r}"
-            )
+        for key in ("junction_starts", "merge_starts"):
+            if self.task != "network" and getattr(self.env, key) > 0:
+                raise ValueError(
+                    f"TrainConfig: env.{key} places starts before road-network "
+                    f"junctions; it needs task='network'; got task={self.task!r}"
+                )
         if self.task != "network" and self.env.off_loop_share is not None:
             raise ValueError(
                 "TrainConfig: env.off_loop_share chooses random routes at road-network "

@@ -151,6 +151,24 @@ def test_junction_starts_put_random_starts_before_a_decision() -> None:
         make("chord", bend_starts=0.5)
 
 
+def test_merge_starts_put_random_starts_before_a_merge() -> None:
+    env = make("chord", merge_starts=1.0)
+    edges = env.unwrapped.network.edges
+    seen = set()
+    for seed in range(8):
+        _, info = env.reset(seed=seed)
+        end = edges[info["edge"]].length_m
+        assert info["edge"] in ("chord", "loop-b") and end - 4.05 <= info["edge_s"] <= end - 1.45
+        seen.add(info["edge"])
+    assert seen == {"chord", "loop-b"}  # both edges that join loop-a
+    env.close()
+    env = make("dock", merge_starts=1.0)  # no merge: anywhere, by length
+    assert {env.reset(seed=seed)[1]["edge"] for seed in range(12)} == {"loop", "dock"}
+    env.close()
+    with pytest.raises(ValueError, match=r"merge_starts must be in \[0, 1 - junction_starts\]"):
+        make("chord", junction_starts=0.5, merge_starts=0.6)
+
+
 def test_the_command_is_given_announce_m_before_the_junction() -> None:
     def first_told(announce_m: float) -> float:
         """Metres before the junction at which the command is first given (and its

@@ -268,6 +268,7 @@ def test_raw_frames_never_reach_obs_info_or_render(spec):
         ({"frame_stack": 0}, ValueError, ["frame_stack", ">= 1", "0"]),
         ({"bend_starts": 1.5}, ValueError, ["bend_starts", "[0, 1]", "1.5"]),
         ({"junction_starts": 0.5}, ValueError, ["road networks", "junction_starts=0.5"]),
+        ({"merge_starts": 0.25}, ValueError, ["road networks", "merge_starts=0.25"]),
         ({"off_loop_share": 0.75}, ValueError, ["the loop would ignore", "off_loop_share=0.75"]),
         ({"untaped_share": 0.25}, ValueError, ["road networks", "untaped_share=0.25"]),
         ({"hash": "hline:bin=3"}, ValueError, ["bin", "bin=3"]),

@@ -58,6 +58,12 @@ class RoomLoopConfig:
     """Road networks: the share of random starts placed 1.5-5 m before a decision junction (a
     lap passes one such junction in ~450 steps, so training sees few branch choices otherwise);
     0: anywhere, by length."""
+    merge_starts: float = 0.0
+    """Road networks: the share of random starts placed 1.5-4 m before a merge (a junction
+    with one way on, onto another edge: the chord's and the loop's joins, a figure-of-eight's
+    crossing), where the chord's last arc turns onto the loop; drawn with ``junction_starts``'s
+    one draw (the two shares add up to at most 1). 0: none (earlier runs' starts unchanged);
+    a network without merges starts anywhere instead."""
     off_loop_share: float | None = None
     """Road networks: the probability that a random route takes the way off the loop (the
     chord, the dock's spur) at a junction between it and the loop's continuation; None: either
@@ -107,6 +113,11 @@ class RoomLoopConfig:
         if not 0.0 <= self.junction_starts <= 1.0:
             raise ValueError(
                 f"RoomLoopEnv: junction_starts must be in [0, 1]; got {self.junction_starts!r}"
+            )
+        if not 0.0 <= self.merge_starts <= 1.0 - self.junction_starts:
+            raise ValueError(
+                "RoomLoopEnv: merge_starts must be in [0, 1 - junction_starts] = "
+                f"[0, {1.0 - self.junction_starts:g}]; got {self.merge_starts!r}"
             )
         if self.off_loop_share is not None and not 0.0 <= self.off_loop_share <= 1.0:
             raise ValueError(

@@ -238,14 +238,25 @@ class _NetworkTask(_Room):
                 raise ValueError(f"reset: route {route}: no way from {a!r} onto {b!r}")
         config = self.config
         decisions = [n for n, j in self.network.junctions.items() if j.is_decision]
-        near_junction = (
-            edge_name is None
-            and s_m is None
-            and decisions
-            and config.junction_starts > 0  # (no draw otherwise: earlier runs' starts unchanged)
-            and self.np_random.random() < config.junction_starts
+        merges = [
+            n
+            for n, j in self.network.junctions.items()
+            if not j.is_decision and any(other != n for other in j.commands)
+        ]
+        placed = (bool(decisions) and config.junction_starts > 0) or (
+            bool(merges) and config.merge_starts > 0
         )
-        if near_junction:
+        # one draw for both shares (none otherwise: earlier runs' starts unchanged)
+        draw = self.np_random.random() if edge_name is None and s_m is None and placed else 1.0
+        near_junction = bool(decisions) and draw < config.junction_starts
+        near_merge = (
+            not near_junction
+            and bool(merges)
+            and draw < config.junction_starts + config.merge_starts
+        )
+        if near_merge:
+            edge_name = merges[int(self.np_random.integers(len(merges)))]
+        elif near_junction:
             edge_name = decisions[int(self.np_random.integers(len(decisions)))]
             off_loop = self.network.junctions[edge_name].off_loop
             if (
@@ -266,6 +277,8 @@ class _NetworkTask(_Room):
         if random_start:
             if near_junction:
                 s_m = max(0.0, edge.length_m - float(self.np_random.uniform(1.5, 5.0)))
+            elif near_merge:
+                s_m = max(0.0, edge.length_m - float(self.np_random.uniform(1.5, 4.0)))
             else:
                 s_m = float(self.np_random.uniform(0.0, max(usable, 0.1)))
             lateral_m = float(self.np_random.uniform(-1, 1)) * config.start_lateral_noise_m

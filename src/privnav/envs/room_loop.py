@@ -21,7 +21,7 @@ from privnav.sim.car import BicycleModel, CarState
 from privnav.sim.scene import SceneConfig
 from privnav.sim.world import RoomSim
 
-NETWORK_ONLY = ("junction_starts", "off_loop_share", "untaped_share")
+NETWORK_ONLY = ("junction_starts", "merge_starts", "off_loop_share", "untaped_share")
 """The :class:`RoomLoopConfig` fields only a road network reads (the loop refuses them)."""
 
 
