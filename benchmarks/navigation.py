@@ -2,7 +2,8 @@
 
     python benchmarks/navigation.py RUN [RUN ...] --out DIR [--train-rooms 4] [--val-rooms 0]
         [--test-rooms 6]
-        [--routes 4] [--symmetric] [--ensemble] [--steer-gain 1.0] [--expert | --expert-only]
+        [--routes 4] [--symmetric] [--ensemble] [--steer-gain 1.0] [--throttle-scale 1.0]
+        [--expert | --expert-only]
         [--conditions]
         [--junctions [--junction-split val] [--lane-control]]
 
@@ -14,7 +15,8 @@ the same (start, goal) pairs, seeded by the room (no start within 1 m of its goa
 by every run: the navigator
 localises, plans and commands, the policy drives (:func:`privnav.navigation.navigate`;
 ``--symmetric``: averaged with its own mirror image; ``--ensemble``: the RUNs drive as one
-driver, their actions averaged each frame; ``--steer-gain``: the steering scaled). A route
+driver, their actions averaged each frame; ``--steer-gain``: the steering scaled;
+``--throttle-scale``: the throttle scaled, the car slower than it was trained). A route
 succeeds when the car stops within 0.5 m of the goal, by the intended route, within 0.2 m of the
 lane on every edge and without a collision. ``--expert`` adds the command-obeying expert driven
 by the same navigator (the navigator's upper bound, per hash; ``--expert-only``: it alone);
@@ -100,6 +102,7 @@ def _drive(
     navigator_options: dict[str, Any] | None = None,
     symmetric: bool = False,
     steer_gain: float = 1.0,
+    throttle_scale: float = 1.0,
 ) -> dict[str, Any]:
     from privnav.navigation import command_expert, drive_to, make_network_env, navigate
 
@@ -133,6 +136,7 @@ def _drive(
         navigator_options=navigator_options,
         symmetric=symmetric,
         steer_gain=steer_gain,
+        throttle_scale=throttle_scale,
     )
 
 
@@ -426,6 +430,13 @@ def main() -> None:
         help="the driver's steering multiplied by this and clipped to [-1, 1] (default: "
         "%(default)s; ensemble/calibrate.py fits one on validation frames)",
     )
+    parser.add_argument(
+        "--throttle-scale",
+        type=float,
+        default=1.0,
+        help="the driver's throttle multiplied by this, in (0, 1]: the car slower than it was "
+        "trained to drive (default: %(default)s)",
+    )
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument(
         "--expert-only",
@@ -481,6 +492,8 @@ def main() -> None:
             parser.error(f"--{name.replace('_', '-')} must be >= 0; got {getattr(args, name)}")
     if not args.steer_gain > 0:
         parser.error(f"--steer-gain must be > 0; got {args.steer_gain}")
+    if not 0 < args.throttle_scale <= 1:
+        parser.error(f"--throttle-scale must be in (0, 1]; got {args.throttle_scale}")
     if args.arrive_frames < 1 or not args.arrive_past_m > 0:
         parser.error(
             "--arrive-frames must be >= 1 and --arrive-past-m > 0; got "
@@ -554,6 +567,7 @@ def main() -> None:
                         {"arrive_frames": args.arrive_frames, "arrive_past_m": args.arrive_past_m},
                         args.symmetric,
                         args.steer_gain,
+                        args.throttle_scale,
                     )
                     result.pop("trail")
                     row = {

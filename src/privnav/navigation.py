@@ -510,6 +510,7 @@ def navigate(
     navigator_options: Mapping[str, Any] | None = None,
     symmetric: bool = False,
     steer_gain: float = 1.0,
+    throttle_scale: float = 1.0,
 ) -> dict[str, Any]:
     """Drive ``run_dir``'s policy to ``goal`` from ``start`` (edge, metres; else a seeded random
     point), the navigator commanding it, in the map's room (``room``: the env fields and room id
@@ -522,7 +523,8 @@ def navigate(
     list) drive as one ensemble: each frame their actions are averaged
     (:func:`ensemble_predict`; with ``symmetric``, each policy's and its mirror's, one batch
     of two a policy). ``steer_gain``: the driver's steering is multiplied by it and clipped to
-    [-1, 1] (:func:`with_steer_gain`).
+    [-1, 1] (:func:`with_steer_gain`). ``throttle_scale``: its throttle multiplied by it
+    (:func:`with_throttle_scale`; below 1 the car drives slower than it was trained to).
 
     Returns the outcome: ``success`` (stopped within :data:`GOAL_M` of the goal, by the
     intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
@@ -554,6 +556,8 @@ def navigate(
             )
     if not steer_gain > 0:
         raise ValueError(f"steer_gain must be > 0; got {steer_gain!r}")
+    if not 0 < throttle_scale <= 1:
+        raise ValueError(f"throttle_scale must be in (0, 1]; got {throttle_scale!r}")
     models = [load_model(run) for run in runs]
     room = dict(room if room is not None else network_map.room)
     network_map.check_room(room)
@@ -572,6 +576,8 @@ def navigate(
         act = mirror_averaged(predict, Mirror(config))
     if steer_gain != 1.0:
         act = with_steer_gain(act, steer_gain)
+    if throttle_scale != 1.0:
+        act = with_throttle_scale(act, throttle_scale)
     try:
         return drive_to(
             env,
@@ -631,6 +637,19 @@ def with_steer_gain(act: Any, gain: float) -> Any:
         return action
 
     return steered
+
+
+def with_throttle_scale(act: Any, scale: float) -> Any:
+    """``act(obs, info)`` with its throttle multiplied by ``scale``: the car drives slower (its
+    speed follows the throttle), so a policy that turns late into a tight arc has run less far
+    off the lane by the time it turns. The steering is the policy's own."""
+
+    def slowed(obs: dict[str, Any], info: dict[str, Any]) -> NDArray[np.float32]:
+        action = np.array(act(obs, info), np.float32, copy=True)
+        action[1] = scale * action[1]
+        return action
+
+    return slowed
 
 
 def drive_to(

@@ -447,6 +447,33 @@ def test_a_steering_gain_scales_and_clips_the_steering_and_leaves_the_throttle()
     np.testing.assert_allclose(act({}, {}), [-1.0, 0.5], atol=1e-6)  # clipped to the range
 
 
+def test_a_throttle_scale_slows_the_car_and_leaves_the_steering():
+    import gymnasium as gym
+
+    import privnav.envs  # noqa: F401  (registers the envs)
+    from privnav.navigation import with_throttle_scale
+
+    action = np.array([0.3, 0.6], np.float32)
+    act = with_throttle_scale(lambda obs, info: action, 0.5)
+    np.testing.assert_allclose(act({}, {}), [0.3, 0.3], atol=1e-6)
+    assert action.tolist() == pytest.approx([0.3, 0.6])  # the driver's own action is kept
+
+    def driven(scale: float) -> float:
+        """Metres the car covers in 30 steps at the scaled throttle, steering straight."""
+        env = gym.make(
+            "privnav/RoadNetwork-v0", hash="hline", scene={"track": {"network": "chord"}}
+        )
+        slow = with_throttle_scale(lambda obs, info: np.array([0.0, 0.6], np.float32), scale)
+        obs, info = env.reset(seed=0)
+        start = np.array(info["pos"])
+        for _ in range(30):
+            obs, _, _, _, info = env.step(slow(obs, info))
+        env.close()
+        return float(np.linalg.norm(np.array(info["pos"]) - start))
+
+    assert driven(0.5) == pytest.approx(0.5 * driven(1.0), rel=0.15)
+
+
 def test_mirror_is_refused_for_a_hash_without_cells_and_outside_dagger():
     with pytest.raises(ConfigError, match=r"dagger.mirror.*RandomLines"):
         from_mapping(

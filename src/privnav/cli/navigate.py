@@ -61,6 +61,7 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         room=room,
         symmetric=args.symmetric,
         steer_gain=args.steer_gain,
+        throttle_scale=args.throttle_scale,
     )
     verdict = "reached" if result["success"] else "NOT reached"
     print(
@@ -77,6 +78,7 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         + (f"-ensemble{len(runs)}" if len(runs) > 1 else "")
         + ("-symmetric" if args.symmetric else "")
         + (f"-gain{args.steer_gain:g}" if args.steer_gain != 1.0 else "")
+        + (f"-throttle{args.throttle_scale:g}" if args.throttle_scale != 1.0 else "")
     )
     picture = draw_route(network_map, result, out / f"{stem}.png")
     (out / f"{stem}.json").write_text(json.dumps(result, indent=2) + "\n")
@@ -132,6 +134,13 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         type=float,
         default=1.0,
         help="multiply the driver's steering by this, clipped to [-1, 1] (default: %(default)s)",
+    )
+    p.add_argument(
+        "--throttle-scale",
+        type=float,
+        default=1.0,
+        help="multiply the driver's throttle by this, in (0, 1]: the car slower than it was "
+        "trained to drive (default: %(default)s)",
     )
     p.add_argument("--out", default=None, help="folder for the route's picture and JSON")
     p.set_defaults(func=cmd_navigate)
