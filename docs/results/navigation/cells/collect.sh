@@ -4,12 +4,7 @@
 # paired, with the committed drivers (PLAN.md and its amendment).
 cd /work/main && source .venv/bin/activate
 V=docs/results/navigation; C=$V/cells; E=$V/ensemble; P="python $E/paired.py"; F=$V/colour-v6/routefail.py
-gather() {  # gather OUT PREFIX PARTS...: concatenate the parts' routes into OUT, if all exist
-  local out=$1 prefix=$2; shift 2
-  for k in "$@"; do [ -f $prefix-$k/navigation.md ] || return 1; done
-  mkdir -p $out; : > $out/routes.jsonl
-  for k in "$@"; do cat $prefix-$k/routes.jsonl >> $out/routes.jsonl; cp $prefix-$k/navigation.md $out/navigation-rooms$k.md; done
-}
+source docs/results/navigation/gather.sh  # gather OUT PREFIX PARTS...
 for R in runs/valroutes-v16ens-gain*-0; do g=${R#runs/valroutes-v16ens-gain}; g=${g%-0}; gather $C/val-gain$g runs/valroutes-v16ens-gain$g 0 8; done
 for R in runs/testroutes-v16ens-gain*-0; do g=${R#runs/testroutes-v16ens-gain}; g=${g%-0}; gather $C/test-gain$g runs/testroutes-v16ens-gain$g 0 8 16; done
 for R in runs/valroutes-v17ens-gain*-0; do g=${R#runs/valroutes-v17ens-gain}; g=${g%-0}; gather $C/v17-val-gain$g runs/valroutes-v17ens-gain$g 0 8; done

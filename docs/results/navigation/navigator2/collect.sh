@@ -6,12 +6,7 @@
 cd /work/main && source .venv/bin/activate
 V=docs/results/navigation; N=$V/navigator2; W=$V/v18; C=$V/cells; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
-gather() {  # gather OUT PREFIX PARTS...: concatenate the parts' routes into OUT, if all exist
-  local out=$1 prefix=$2; shift 2
-  for k in "$@"; do [ -f $prefix-$k/navigation.md ] || return 1; done
-  mkdir -p $out; : > $out/routes.jsonl
-  for k in "$@"; do cat $prefix-$k/routes.jsonl >> $out/routes.jsonl; cp $prefix-$k/navigation.md $out/navigation-rooms$k.md; done
-}
+source docs/results/navigation/gather.sh  # gather OUT PREFIX PARTS...
 gather $N/v17-val runs/nav2-val-colour-v17-gain0.998 0 8
 gather $N/v17-test runs/nav2-test-colour-v17-gain0.998 0 8 16
 gather $N/rgb-test runs/nav2-test-rgb-v15-gain0.926 0 8 16

@@ -4,12 +4,7 @@
 cd /work/main && source .venv/bin/activate
 V=docs/results/navigation; S=$V/v18-gain; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
-gather() {  # gather OUT PREFIX PARTS...: concatenate the parts' routes into OUT, if all exist
-  local out=$1 prefix=$2; shift 2
-  for k in "$@"; do [ -f $prefix-$k/navigation.md ] || return 1; done
-  mkdir -p $out; : > $out/routes.jsonl
-  for k in "$@"; do cat $prefix-$k/routes.jsonl >> $out/routes.jsonl; cp $prefix-$k/navigation.md $out/navigation-rooms$k.md; done
-}
+source docs/results/navigation/gather.sh  # gather OUT PREFIX PARTS...
 for t in 1.15 1.3; do
   gather $S/val-gain$t runs/nav2-val-colour-v18-gain$t 0 8 16 24
   gather $S/test-gain$t runs/nav2-test-colour-v18-gain$t 0 8 16

@@ -4,12 +4,7 @@
 cd /work/main && source .venv/bin/activate
 V=docs/results/navigation; W=$V/v19; O=$V/v18; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
-gather() {  # gather OUT PREFIX PARTS...: concatenate the parts' routes into OUT, if all exist
-  local out=$1 prefix=$2; shift 2
-  for k in "$@"; do [ -f $prefix-$k/navigation.md ] || return 1; done
-  mkdir -p $out; : > $out/routes.jsonl
-  for k in "$@"; do cat $prefix-$k/routes.jsonl >> $out/routes.jsonl; cp $prefix-$k/navigation.md $out/navigation-rooms$k.md; done
-}
+source docs/results/navigation/gather.sh  # gather OUT PREFIX PARTS...
 gather $W/v18-val32 runs/nav2-val-colour-v18-gain0.994 0 8 16 24
 for R in runs/nav2-val-colour-v19-gain*-0; do g=${R#runs/nav2-val-colour-v19-gain}; g=${g%-0}; gather $W/val-gain$g runs/nav2-val-colour-v19-gain$g 0 8 16 24; done
 for R in runs/nav2-test-colour-v19-gain*-0; do g=${R#runs/nav2-test-colour-v19-gain}; g=${g%-0}; gather $W/test-gain$g runs/nav2-test-colour-v19-gain$g 0 8 16; done
