@@ -238,11 +238,7 @@ class _NetworkTask(_Room):
                 raise ValueError(f"reset: route {route}: no way from {a!r} onto {b!r}")
         config = self.config
         decisions = [n for n, j in self.network.junctions.items() if j.is_decision]
-        merges = [
-            n
-            for n, j in self.network.junctions.items()
-            if not j.is_decision and any(other != n for other in j.commands)
-        ]
+        merges = [n for n, j in self.network.junctions.items() if j.is_merge]
         placed = (bool(decisions) and config.junction_starts > 0) or (
             bool(merges) and config.merge_starts > 0
         )

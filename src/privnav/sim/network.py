@@ -141,6 +141,12 @@ class Junction:
         return len(self.commands) > 1
 
     @property
+    def is_merge(self) -> bool:
+        """One way on, onto another edge (the chord's and the loop's joins, a figure-of-eight's
+        crossing); not a loop's end onto its own start."""
+        return not self.is_decision and any(name != self.incoming for name in self.commands)
+
+    @property
     def off_loop(self) -> str | None:
         """The way on that leaves the loop (the chord, the dock's spur) at a decision junction
         between it and the loop's own continuation; None elsewhere."""
