@@ -10,6 +10,7 @@ ends when the car is 0.4 m off the lane), read from the room's cached map under
 
 from __future__ import annotations
 
+import functools
 import glob
 import json
 import sys
@@ -20,6 +21,7 @@ import numpy as np
 HASH_DIR = "hvline_bin-8_regions-1_agc-1_grid_rows-3_grid_cols-7_band_top_pct-40_colour-1_segment-4"
 
 
+@functools.cache  # a room's map, read once
 def chord_length(room: int) -> float:
     maps = glob.glob(f"runs/nav-maps/*/{room}.npz")
     with np.load(sorted(maps, key=lambda m: HASH_DIR not in m)[0], allow_pickle=False) as f:
