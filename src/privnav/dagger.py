@@ -246,13 +246,21 @@ class Dataset:
         self.add(obs if self._keys != [""] else obs[""], saved["actions"])
 
 
-def _draw_weights(data: Dataset, command_weight: float) -> NDArray[np.float64] | None:
-    """Minibatch probabilities with the states under a command other than ``follow`` (index
-    0) ``command_weight`` times as likely; None: uniform."""
+def _draw_weights(
+    data: Dataset, command_weight: float, steer_weight: float = 0.0
+) -> NDArray[np.float64] | None:
+    """Minibatch probabilities: the states under a command other than ``follow`` (index 0)
+    ``command_weight`` times as likely, and each state's odds times ``1 + steer_weight *
+    |steering label|``; None: uniform."""
     obs = data.obs
-    if command_weight == 1.0 or not isinstance(obs, dict) or "command" not in obs:
+    commanded = command_weight != 1.0 and isinstance(obs, dict) and "command" in obs
+    if not commanded and steer_weight == 0.0:
         return None
-    weights = np.where(obs["command"][: data.size] != 0, command_weight, 1.0)
+    weights = np.ones(data.size)
+    if commanded:
+        weights = np.where(obs["command"][: data.size] != 0, command_weight, 1.0)
+    if steer_weight:
+        weights = weights * (1.0 + steer_weight * np.abs(data.actions[: data.size, 0]))
     return weights / weights.sum()
 
 
@@ -546,7 +554,7 @@ def train_dagger(
         losses = []
         update_start = time.time()
         policy.set_training_mode(True)
-        draw = _draw_weights(data, dagger.command_weight)
+        draw = _draw_weights(data, dagger.command_weight, dagger.steer_weight)
         new_rows = (data.size - start) // (2 if mirror else 1)  # mirrors add no steps
         for _ in range(math.ceil(dagger.epochs * new_rows / dagger.batch_size)):
             if draw is None:

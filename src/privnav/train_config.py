@@ -122,6 +122,11 @@ class DaggerConfig:
     """Road networks (``task: network``): how much more often a minibatch draws a state whose
     command is not ``follow`` (the few states near a junction that decide the branch); 1:
     uniformly, as on the loop."""
+    steer_weight: float = 0.0
+    """A minibatch draws a state with odds ``1 + steer_weight * |steering label|`` (times
+    ``command_weight`` where that applies): ``steer_weight=3`` draws full-lock states four times
+    as often as straight ones, so that the tightest arcs, where the expert holds full lock and a
+    policy regressed to the mean steers short, weigh more. 0: uniformly."""
     counterfactual: bool = False
     """Road networks: at a decision junction, while its command is announced and until the
     branch taken is known, also learn the same observation under every other command, labelled
@@ -161,6 +166,8 @@ class DaggerConfig:
             raise ValueError(
                 f"DaggerConfig: command_weight must be > 0; got {self.command_weight!r}"
             )
+        if not self.steer_weight >= 0:
+            raise ValueError(f"DaggerConfig: steer_weight must be >= 0; got {self.steer_weight!r}")
         if not 0.0 <= self.expert_throttle <= 1.0:
             raise ValueError(
                 f"DaggerConfig: expert_throttle must be in [0, 1]; got {self.expert_throttle!r}"

@@ -250,6 +250,8 @@ def test_dagger_and_room_settings_are_checked_by_name():
         from_mapping(TrainConfig, {"rooms": -1})
     with pytest.raises(ConfigError, match="beta"):
         from_mapping(TrainConfig, {"dagger": {"beta": 1.5}})
+    with pytest.raises(ConfigError, match=r"steer_weight must be >= 0; got -1"):
+        from_mapping(TrainConfig, {"dagger": {"steer_weight": -1}})
     with pytest.raises(ConfigError, match="probe_steps"):
         from_mapping(TrainConfig, {"dagger": {"probe_steps": -1}})
     with pytest.raises(ConfigError, match="env_id"):
@@ -276,6 +278,24 @@ def test_junction_commands_can_be_drawn_more_often():
     assert _draw_weights(data, 1.0) is None
     weights = _draw_weights(data, 4.0)
     np.testing.assert_allclose(weights, [0.1, 0.1, 0.4, 0.4])
+
+
+def test_full_lock_states_can_be_drawn_more_often():
+    from privnav.dagger import Dataset, _draw_weights
+
+    data = Dataset(8, (1, 4, 4))
+    steering = np.array([0.0, -1.0, 0.5, 1.0], np.float32)
+    data.add(np.zeros((4, 1, 4, 4), np.uint8), np.stack([steering, np.full(4, 0.6)], 1))
+    assert _draw_weights(data, 4.0, 0.0) is None  # no command to weigh, no steering weight
+    weights = _draw_weights(data, 1.0, 2.0)  # odds 1, 3, 2, 3: by |steering|, not its sign
+    np.testing.assert_allclose(weights, [1 / 9, 3 / 9, 2 / 9, 3 / 9])
+    with_commands = Dataset(8, {"hash": (1, 4, 4), "command": ()})
+    with_commands.add(
+        {"hash": np.zeros((4, 1, 4, 4), np.uint8), "command": np.array([0, 0, 1, 3])},
+        np.stack([steering, np.full(4, 0.6)], 1),
+    )
+    weights = _draw_weights(with_commands, 4.0, 2.0)  # odds 1, 3, 8, 12: the two multiply
+    np.testing.assert_allclose(weights, np.array([1, 3, 8, 12]) / 24)
 
 
 @pytest.mark.parametrize("sparse", [False, True])
