@@ -1,6 +1,7 @@
 """Where routes lose the lane (the car 0.4 m off it, which ends a route): for each such route,
 the edge and arc length it ended at, and the tightest radius and the turn of the centreline over
-the 1.5 m before that point (from the room's network; the loop's tightest radius beside it).
+the 1.5 m before that point (from the room's network; the loop's tightest radius beside it);
+last, how many of them end within 1.5 m of an arc of radius <= 1.05 m (the tightest the rooms draw).
 
     python docs/results/navigation/v19/lane_spots.py ROUTES.jsonl [...]
 """
@@ -18,11 +19,14 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from privnav.navigation import make_network_env
 
+TIGHT_M = 1.05
+
 
 def main() -> None:
     rows = [json.loads(line) for path in sys.argv[1:] for line in open(path)]
     lost = [r for r in rows if not r["success"] and r["max_abs_cte_m"] >= 0.4]
     print(f"{len(lost)} of {len(rows)} routes lost the lane (|cte| >= 0.4 m)")
+    tight = 0
     for r in lost:
         env = make_network_env(None, {"room": r["room"]})
         try:
@@ -42,6 +46,7 @@ def main() -> None:
                 math.degrees(heading[before][-1] - heading[before][0]) if before.sum() > 1 else 0.0
             )
             loop_radius = 1.0 / float(np.max(np.abs(track.curvature)))
+            tight += tightest <= TIGHT_M
             print(
                 f"room {r['room']} {r['network']} pair {r['pair']}: {edge_name} at {s:.2f} of "
                 f"{edge.length_m:.2f} m; the 1.5 m before: tightest radius {tightest:.2f} m, "
@@ -49,6 +54,7 @@ def main() -> None:
             )
         finally:
             env.close()
+    print(f"{tight} of {len(lost)} end within 1.5 m of an arc of radius <= {TIGHT_M} m")
 
 
 if __name__ == "__main__":
