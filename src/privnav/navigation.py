@@ -243,10 +243,12 @@ def named_places(env: Any) -> tuple[Place, ...]:
 def build_network_map(
     hash: str | None, room: Mapping[str, Any], lookahead_m: float = 0.35, throttle: float = 0.6
 ) -> NetworkMap:
-    """Drive every edge of ``room``'s network once with the expert, keeping hashes only."""
+    """Drive every edge of ``room``'s network once with the expert, keeping hashes only (one a
+    frame, whatever ``frame_stack`` the room's fields ask for: a map is of places, not of the
+    policy's input)."""
     from privnav.hashes import make_hash
 
-    env = make_network_env(hash, room, max_steps=5000)
+    env = make_network_env(hash, room, max_steps=5000, frame_stack=1)
     try:
         network = env.unwrapped.network
         names = list(network.edges)
@@ -524,7 +526,9 @@ def navigate(
     (:func:`ensemble_predict`; with ``symmetric``, each policy's and its mirror's, one batch
     of two a policy). ``steer_gain``: the driver's steering is multiplied by it and clipped to
     [-1, 1] (:func:`with_steer_gain`). ``throttle_scale``: its throttle multiplied by it
-    (:func:`with_throttle_scale`; below 1 the car drives slower than it was trained to).
+    (:func:`with_throttle_scale`; below 1 the car drives slower than it was trained to). A
+    policy trained with ``env.frame_stack`` > 1 sees that many hashes a frame, as in training;
+    the navigator localises the newest.
 
     Returns the outcome: ``success`` (stopped within :data:`GOAL_M` of the goal, by the
     intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
@@ -554,6 +558,11 @@ def navigate(
                 f"an ensemble's runs must be told commands as far before a junction: {run} at "
                 f"{other.env.announce_m} m, {runs[0]} at {config.env.announce_m} m"
             )
+        if other.env.frame_stack != config.env.frame_stack:
+            raise ValueError(
+                f"an ensemble's runs must see as many hashes a frame: {run} "
+                f"{other.env.frame_stack} (frame_stack), {runs[0]} {config.env.frame_stack}"
+            )
     if not steer_gain > 0:
         raise ValueError(f"steer_gain must be > 0; got {steer_gain!r}")
     if not 0 < throttle_scale <= 1:
@@ -565,7 +574,13 @@ def navigate(
         room["scene"] = _merge(room.get("scene") or {}, scene_overrides)
     if distribution:  # a split room drawn with other light (the same room otherwise)
         room["distribution"] = dict(distribution)
-    env = make_network_env(config.hash, room, max_steps=max_steps, announce_m=config.env.announce_m)
+    env = make_network_env(
+        config.hash,
+        room,
+        max_steps=max_steps,
+        announce_m=config.env.announce_m,
+        frame_stack=config.env.frame_stack,
+    )
     torch.set_num_threads(1)
 
     predict = ensemble_predict(models)
@@ -691,7 +706,8 @@ def drive_to(
     for steps in range(1, max_steps + 1):
         # the mapping drive's pace, or the car's own up to the motion kernel's reach (4 frames)
         advance = min(4.0, max(0.0, info["forward_vel"]) * pace) if odometry else 1.0
-        decision = navigator.step(obs["hash"], advance)
+        # the newest hash (a policy trained with frame_stack > 1 sees the last few, oldest first)
+        decision = navigator.step(obs["hash"][-len(network_map.hashes[0]) :], advance)
         if decision.announcement:
             said.append((steps, decision.announcement))
             if on_decision is not None:

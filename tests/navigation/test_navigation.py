@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -300,6 +301,41 @@ def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
     )
     assert refused != 0
     assert "this map was made in another room" in capsys.readouterr().err
+
+
+def test_a_policy_that_sees_two_hashes_a_frame_navigates_on_a_map_of_one(tmp_path) -> None:
+    from privnav.config import to_mapping
+    from privnav.navigation import navigate
+    from privnav.runs import load_run_config
+    from privnav.train import train
+    from privnav.train_config import load_train_config
+
+    def trained(name: str, frame_stack: int) -> Path:
+        config = load_train_config(
+            None,
+            hash="hline",
+            task="network",
+            algo="dagger",
+            total_steps=128,
+            n_envs=1,
+            vec_env="dummy",
+            checkpoint_every=128,
+            env={**CHORD, "frame_stack": frame_stack},
+            dagger={"steps_per_round": 128, "mirror": True},
+        )
+        return train(config, tmp_path / name)
+
+    run = trained("stacked", 2)
+    room = to_mapping(load_run_config(run).env)
+    network_map = build_network_map("hline", room)  # the run's own fields: frame_stack 2
+    one = make_network_env("hline", CHORD).observation_space["hash"].shape
+    assert network_map.hashes.shape[1:] == one  # the map holds one hash a frame
+    goal = network_map.places[0].name
+    # the policy gets its two hashes (a wrong shape would fail its CNN), the navigator the newest
+    result = navigate(run, network_map, goal, max_steps=20, symmetric=True)
+    assert result["steps"] >= 1 and len(result["trail"]) == result["steps"] + 1
+    with pytest.raises(ValueError, match=r"as many hashes a frame.*1 \(frame_stack\).*2"):
+        navigate([run, trained("single", 1)], network_map, goal, max_steps=5)
 
 
 def test_arrival_waits_for_the_estimate_to_reach_the_goal_not_leap_past_it(chord_map) -> None:
