@@ -18,6 +18,7 @@ import logging
 import math
 import re
 import shutil
+import sys
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -364,6 +365,13 @@ def _saved_rounds(run_dir: Path, up_to_step: int) -> list[tuple[int, int, Path]]
     return sorted(found)
 
 
+def saved_round_steps(run_dir: Path) -> set[int]:
+    """The env steps at which a round's data was saved: where a run resumes with its dataset
+    whole (a checkpoint written between two of them, as the training callback may mid-round,
+    has no data for the steps since the last)."""
+    return {step for _, step, _ in _saved_rounds(run_dir, sys.maxsize)}
+
+
 def _action_mean(policy: Any, obs: Any) -> Any:
     """The policy's Gaussian mean (before clipping to the action bounds) for a batch."""
     return policy.get_distribution(obs).distribution.mean
@@ -628,5 +636,6 @@ __all__ = [
     "expert_states",
     "probe_loss",
     "remove_dataset",
+    "saved_round_steps",
     "train_dagger",
 ]

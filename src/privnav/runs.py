@@ -23,7 +23,7 @@ import re
 import subprocess
 import sys
 import time
-from collections.abc import Iterable, Mapping
+from collections.abc import Collection, Iterable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -187,9 +187,13 @@ def checkpoints(run_dir: str | Path) -> list[tuple[int, Path]]:
     return sorted(found)
 
 
-def latest_checkpoint(run_dir: str | Path) -> tuple[Path, int] | None:
-    """The newest complete checkpoint ``checkpoints/model_<steps>_steps.zip`` and its step."""
-    found = checkpoints(run_dir)
+def latest_checkpoint(
+    run_dir: str | Path, steps: Collection[int] | None = None
+) -> tuple[Path, int] | None:
+    """The newest complete checkpoint ``checkpoints/model_<steps>_steps.zip`` and its step;
+    with ``steps``, the newest at one of them (DAgger resumes only where a round's data was
+    saved too)."""
+    found = [(step, path) for step, path in checkpoints(run_dir) if steps is None or step in steps]
     if not found:
         return None
     step, path = found[-1]

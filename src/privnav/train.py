@@ -338,7 +338,11 @@ def train(
         from stable_baselines3.common.vec_env import VecNormalize
 
         venv = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=config.ppo.gamma)
-    checkpoint = latest_checkpoint(run_dir) if resume else None
+    checkpoint = None
+    if resume:  # DAgger: only where its dataset was saved up to the same step
+        from privnav.dagger import saved_round_steps
+
+        checkpoint = latest_checkpoint(run_dir, saved_round_steps(run_dir) if dagger else None)
     if checkpoint is None:
         for name in ("episodes.csv", "positions.csv"):
             (run_dir / name).unlink(missing_ok=True)

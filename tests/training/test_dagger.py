@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -127,6 +128,10 @@ def test_an_interrupted_dagger_run_resumes_with_its_dataset(tmp_path: Path, monk
         "round_0001_512_steps.npz",
     ]
     monkeypatch.setattr(dagger_module, "append_rows", real_append)
+    # a checkpoint past the last saved round (the training callback saves mid-round; a kill
+    # during that round's update leaves it without the round's data): resumed from before it
+    checkpoints = tmp_path / "run" / "checkpoints"
+    shutil.copy(checkpoints / "model_512_steps.zip", checkpoints / "model_768_steps.zip")
     run = train(config, tmp_path / "run", resume=True)
     rows = list(csv.DictReader((run / "dagger.csv").open()))
     assert [int(r["round"]) for r in rows] == [0, 1, 2, 3]
