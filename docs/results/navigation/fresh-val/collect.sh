@@ -9,6 +9,8 @@ for d in colour-v18-gain1.15 colour-v19-gain1.016 colour-v20-gain1.187; do
   gather $W/val-$d runs/nav2-val-$d 32 40 48 56
   gather $W/test-$d runs/nav2-test-$d 24 32 40
 done
+mkdir -p $W/test48-colour-v18-gain1.15  # the chosen driver on all 48 test rooms: rooms 0-23 (v18-gain/) and 24-47
+cat $V/v18-gain/test-gain1.15/routes.jsonl $W/test-colour-v18-gain1.15/routes.jsonl > $W/test48-colour-v18-gain1.15/routes.jsonl
 { echo "# three drivers on fresh validation rooms 32-63 (and fresh test rooms 24-47): ensembles of 3 seeds, mirror-averaged, navigator 2 (PLAN.md)"; echo
   echo "## fresh validation routes (rooms 32-63, 4 pairs a room): the choice, against v18 at 1.15"
   for d in $W/val-colour-v19-* $W/val-colour-v20-*; do [ -d $d ] && { echo "${d##*/}:"; $P --split val --any $d $W/val-colour-v18-gain1.15; }; done
