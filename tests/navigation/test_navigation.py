@@ -233,10 +233,8 @@ def test_the_navigator_commands_as_far_ahead_as_the_policy_was_trained(chord_map
         Navigator(chord_map, chord_place.name, announce_m=0.0)
 
 
-def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
-    import json
-
-    from privnav.cli import main
+def _dagger_run(out: Path, steps: int, env: dict, mirror: bool = False) -> Path:
+    """A tiny command-conditioned DAgger run on ``env``'s network, one round a 128 steps."""
     from privnav.train import train
     from privnav.train_config import load_train_config
 
@@ -245,14 +243,22 @@ def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
         hash="hline",
         task="network",
         algo="dagger",
-        total_steps=256,
+        total_steps=steps,
         n_envs=1,
         vec_env="dummy",
-        checkpoint_every=256,
-        env=CHORD,
-        dagger={"steps_per_round": 128},
+        checkpoint_every=steps,
+        env=env,
+        dagger={"steps_per_round": 128, "mirror": mirror},
     )
-    run = train(config, tmp_path / "run")
+    return train(config, out)
+
+
+def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
+    import json
+
+    from privnav.cli import main
+
+    run = _dagger_run(tmp_path / "run", 256, CHORD)
     assert main(["navmap", str(run), "--out", str(tmp_path / "map.npz")]) == 0
     assert "places:" in capsys.readouterr().out
     place = load_network_map(tmp_path / "map.npz").places[0].name
@@ -307,25 +313,8 @@ def test_a_policy_that_sees_two_hashes_a_frame_navigates_on_a_map_of_one(tmp_pat
     from privnav.config import to_mapping
     from privnav.navigation import navigate
     from privnav.runs import load_run_config
-    from privnav.train import train
-    from privnav.train_config import load_train_config
 
-    def trained(name: str, frame_stack: int) -> Path:
-        config = load_train_config(
-            None,
-            hash="hline",
-            task="network",
-            algo="dagger",
-            total_steps=128,
-            n_envs=1,
-            vec_env="dummy",
-            checkpoint_every=128,
-            env={**CHORD, "frame_stack": frame_stack},
-            dagger={"steps_per_round": 128, "mirror": True},
-        )
-        return train(config, tmp_path / name)
-
-    run = trained("stacked", 2)
+    run = _dagger_run(tmp_path / "stacked", 128, {**CHORD, "frame_stack": 2}, mirror=True)
     room = to_mapping(load_run_config(run).env)
     network_map = build_network_map("hline", room)  # the run's own fields: frame_stack 2
     one = make_network_env("hline", CHORD).observation_space["hash"].shape
@@ -335,7 +324,9 @@ def test_a_policy_that_sees_two_hashes_a_frame_navigates_on_a_map_of_one(tmp_pat
     result = navigate(run, network_map, goal, max_steps=20, symmetric=True)
     assert result["steps"] >= 1 and len(result["trail"]) == result["steps"] + 1
     with pytest.raises(ValueError, match=r"as many hashes a frame.*1 \(frame_stack\).*2"):
-        navigate([run, trained("single", 1)], network_map, goal, max_steps=5)
+        navigate(
+            [run, _dagger_run(tmp_path / "single", 128, CHORD)], network_map, goal, max_steps=5
+        )
 
 
 def test_arrival_waits_for_the_estimate_to_reach_the_goal_not_leap_past_it(chord_map) -> None:
