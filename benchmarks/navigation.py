@@ -3,6 +3,7 @@
     python benchmarks/navigation.py RUN [RUN ...] --out DIR [--train-rooms 4] [--val-rooms 0]
         [--test-rooms 6]
         [--routes 4] [--symmetric] [--ensemble] [--steer-gain 1.0] [--throttle-scale 1.0]
+        [--map-steer 0.0]
         [--expert | --expert-only]
         [--conditions]
         [--junctions [--junction-split val] [--lane-control]]
@@ -16,7 +17,9 @@ by every run: the navigator
 localises, plans and commands, the policy drives (:func:`privnav.navigation.navigate`;
 ``--symmetric``: averaged with its own mirror image; ``--ensemble``: the RUNs drive as one
 driver, their actions averaged each frame; ``--steer-gain``: the steering scaled;
-``--throttle-scale``: the throttle scaled, the car slower than it was trained). A route
+``--throttle-scale``: the throttle scaled, the car slower than it was trained;
+``--map-steer W``: the steering blended with the mapping expert's where the navigator believes
+the car is, ``(1 - W) * driver + W * map``, on maps that hold steering). A route
 succeeds when the car stops within 0.5 m of the goal, by the intended route, within 0.2 m of the
 lane on every edge and without a collision. ``--expert`` adds the command-obeying expert driven
 by the same navigator (the navigator's upper bound, per hash; ``--expert-only``: it alone);
@@ -103,6 +106,7 @@ def _drive(
     symmetric: bool = False,
     steer_gain: float = 1.0,
     throttle_scale: float = 1.0,
+    map_steer: float = 0.0,
 ) -> dict[str, Any]:
     from privnav.navigation import command_expert, drive_to, make_network_env, navigate
 
@@ -137,6 +141,7 @@ def _drive(
         symmetric=symmetric,
         steer_gain=steer_gain,
         throttle_scale=throttle_scale,
+        map_steer=map_steer,
     )
 
 
@@ -437,6 +442,15 @@ def main() -> None:
         help="the driver's throttle multiplied by this, in (0, 1]: the car slower than it was "
         "trained to drive (default: %(default)s)",
     )
+    parser.add_argument(
+        "--map-steer",
+        type=float,
+        default=0.0,
+        metavar="W",
+        help="the driver's steering blended with the mapping expert's where the navigator "
+        "believes the car is: (1 - W) * driver + W * map, W in [0, 1]; needs maps that hold "
+        "steering (made from stop 48 on: use a fresh --maps) (default: %(default)s)",
+    )
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument(
         "--expert-only",
@@ -494,6 +508,10 @@ def main() -> None:
         parser.error(f"--steer-gain must be > 0; got {args.steer_gain}")
     if not 0 < args.throttle_scale <= 1:
         parser.error(f"--throttle-scale must be in (0, 1]; got {args.throttle_scale}")
+    if not 0 <= args.map_steer <= 1:
+        parser.error(f"--map-steer must be in [0, 1]; got {args.map_steer}")
+    if args.map_steer and (args.expert or args.expert_only):
+        parser.error("--map-steer blends a policy's steering; got --expert or --expert-only")
     if args.arrive_frames < 1 or not args.arrive_past_m > 0:
         parser.error(
             "--arrive-frames must be >= 1 and --arrive-past-m > 0; got "
@@ -568,6 +586,7 @@ def main() -> None:
                         args.symmetric,
                         args.steer_gain,
                         args.throttle_scale,
+                        args.map_steer,
                     )
                     result.pop("trail")
                     row = {
@@ -578,6 +597,7 @@ def main() -> None:
                         "room": room_id,
                         "network": network_map.network,
                         "pair": k,
+                        **({"map_steer": args.map_steer} if args.map_steer else {}),
                         **result,
                     }
                     rows.append(row)

@@ -80,6 +80,9 @@ class NetworkMap:
     """The env fields (and room id) of the room it was made in."""
     network: str = ""
     """The kind of network (chord, dock, eight)."""
+    steering: NDArray[np.float32] | None = None
+    """The mapping expert's steering at each map frame (a number a frame, no pixel: the
+    topological memory's stored action); ``None`` in maps made before it was kept."""
 
     @property
     def edge_names(self) -> list[str]:
@@ -161,12 +164,14 @@ def save_network_map(network_map: NetworkMap, path: str | Path) -> Path:
         "room": dict(network_map.room),
         "network": network_map.network,
     }
+    steering = {} if network_map.steering is None else {"steering": network_map.steering}
     return write_map_file(
         path,
         header,
         hashes=network_map.hashes,
         edge_index=network_map.edge_index,
         s_m=network_map.s_m,
+        **steering,
     )
 
 
@@ -184,6 +189,7 @@ def load_network_map(path: str | Path) -> NetworkMap:
         places=tuple(Place(**p) for p in header["places"]),
         room=header["room"],
         network=header.get("network", ""),
+        steering=arrays.get("steering"),
     )
 
 
@@ -245,24 +251,26 @@ def build_network_map(
 ) -> NetworkMap:
     """Drive every edge of ``room``'s network once with the expert, keeping hashes only (one a
     frame, whatever ``frame_stack`` the room's fields ask for: a map is of places, not of the
-    policy's input)."""
+    policy's input) and the expert's steering at each."""
     from privnav.hashes import make_hash
 
     env = make_network_env(hash, room, max_steps=5000, frame_stack=1)
     try:
         network = env.unwrapped.network
         names = list(network.edges)
-        hashes, edge_index, s_m = [], [], []
+        hashes, edge_index, s_m, steering = [], [], [], []
         for k, name in enumerate(names):
             edge = network.edges[name]
             route = [name, edge.successors[0]] if edge.successors else [name]
             obs, info = env.reset(seed=k, options=reset_options(room, route=route, s_m=0.0))
             expert = env.unwrapped.route_expert(lookahead_m, throttle)
             while True:
+                action = expert.act(info["pos"], info["yaw"])
                 hashes.append(obs["hash"])
                 edge_index.append(k)
                 s_m.append(info["edge_s"])
-                obs, _, terminated, truncated, info = env.step(expert.act(info["pos"], info["yaw"]))
+                steering.append(action[0])
+                obs, _, terminated, truncated, info = env.step(action)
                 if terminated or truncated or env.unwrapped.tracker.junctions_passed:
                     break
         edges = {
@@ -284,6 +292,7 @@ def build_network_map(
             places=named_places(env),
             room=dict(room),
             network=network.name,
+            steering=np.asarray(steering, np.float32),
         )
     finally:
         env.close()
@@ -439,6 +448,19 @@ class Navigator:
         self.edge, self.s_m = edge, s
         return edge, s
 
+    def prior_steering(self) -> float:
+        """The mapping expert's steering where the car is believed to be: its steering at each
+        map frame averaged under the belief (an uncertain belief averages several places and
+        steers less). Needs a map with steering, and a hash localised first."""
+        if self.map.steering is None:
+            raise ValueError(
+                "this map holds no steering (made before maps kept it): make it again "
+                "(privnav navmap) to drive with a map prior"
+            )
+        if self._belief is None:
+            raise ValueError("prior_steering: localise a hash first (step or localise)")
+        return float(self._belief @ self.map.steering)
+
     def step(self, hash: NDArray[np.uint8], advance: float = 1.0) -> Decision:
         """The decision for this frame's hash (``advance``: map frames the car is expected to
         have moved since the last one: its throttle over the mapping drive's)."""
@@ -513,6 +535,7 @@ def navigate(
     symmetric: bool = False,
     steer_gain: float = 1.0,
     throttle_scale: float = 1.0,
+    map_steer: float = 0.0,
 ) -> dict[str, Any]:
     """Drive ``run_dir``'s policy to ``goal`` from ``start`` (edge, metres; else a seeded random
     point), the navigator commanding it, in the map's room (``room``: the env fields and room id
@@ -526,7 +549,10 @@ def navigate(
     (:func:`ensemble_predict`; with ``symmetric``, each policy's and its mirror's, one batch
     of two a policy). ``steer_gain``: the driver's steering is multiplied by it and clipped to
     [-1, 1] (:func:`with_steer_gain`). ``throttle_scale``: its throttle multiplied by it
-    (:func:`with_throttle_scale`; below 1 the car drives slower than it was trained to). A
+    (:func:`with_throttle_scale`; below 1 the car drives slower than it was trained to).
+    ``map_steer``: the steering (after those) becomes ``(1 - map_steer) * steering +
+    map_steer * prior``, the prior being the mapping expert's steering where the navigator
+    believes the car is (:meth:`Navigator.prior_steering`; the map must hold steering). A
     policy trained with ``env.frame_stack`` > 1 sees that many hashes a frame, as in training;
     the navigator localises the newest.
 
@@ -567,6 +593,7 @@ def navigate(
         raise ValueError(f"steer_gain must be > 0; got {steer_gain!r}")
     if not 0 < throttle_scale <= 1:
         raise ValueError(f"throttle_scale must be in (0, 1]; got {throttle_scale!r}")
+    _check_map_steer(map_steer, network_map)
     models = [load_model(run) for run in runs]
     room = dict(room if room is not None else network_map.room)
     network_map.check_room(room)
@@ -606,9 +633,20 @@ def navigate(
             on_decision,
             odometry,
             navigator_options,
+            map_steer,
         )
     finally:
         env.close()
+
+
+def _check_map_steer(map_steer: float, network_map: NetworkMap) -> None:
+    if not 0.0 <= map_steer <= 1.0:
+        raise ValueError(f"map_steer must be in [0, 1]; got {map_steer!r}")
+    if map_steer > 0 and network_map.steering is None:
+        raise ValueError(
+            "map_steer > 0 needs a map that holds the expert's steering; this map was made "
+            "before maps kept it: make it again (privnav navmap)"
+        )
 
 
 def ensemble_predict(models: Sequence[Any]) -> Any:
@@ -679,11 +717,14 @@ def drive_to(
     on_decision: Any = None,
     odometry: bool = False,
     navigator_options: Mapping[str, Any] | None = None,
+    map_steer: float = 0.0,
 ) -> dict[str, Any]:
     """:func:`navigate`'s drive with any driver ``act(obs, info) -> action`` (``obs`` carries
-    the navigator's command) in a road-network ``env`` of ``room``."""
+    the navigator's command) in a road-network ``env`` of ``room`` (``map_steer``: as in
+    :func:`navigate`)."""
     from privnav.evaluate import SUCCESS_CTE_M
 
+    _check_map_steer(map_steer, network_map)
     env.reset(options=reset_options(room))  # into the map's room (a split env may be elsewhere)
     network = env.unwrapped.network
     goal_place = network_map.place(goal)
@@ -724,7 +765,12 @@ def drive_to(
             arrived = True
             break
         obs = {**obs, "command": COMMANDS.index(decision.command)}
-        obs, _, terminated, truncated, info = env.step(act(obs, info))
+        action = act(obs, info)
+        if map_steer > 0:  # toward the expert's steering where the navigator believes it is
+            action = np.array(action, np.float32, copy=True)
+            prior = navigator.prior_steering()
+            action[0] = np.clip((1.0 - map_steer) * action[0] + map_steer * prior, -1.0, 1.0)
+        obs, _, terminated, truncated, info = env.step(action)
         trail.append(info["pos"])
         max_cte = max(max_cte, abs(info["cte"]))
         if info["hit"] != "none":

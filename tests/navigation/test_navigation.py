@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -103,6 +104,45 @@ def test_a_wrong_command_takes_the_other_branch(chord_map) -> None:
         taken[command] = info["edges_driven"]
     assert taken["left"] == ["loop-a", "chord"]
     assert taken["straight"] == ["loop-a", "loop-b"]
+    env.close()
+
+
+def test_the_maps_steering_drives_a_car_that_does_not_steer(chord_map, tmp_path) -> None:
+    """The map keeps the expert's steering at each frame; with ``map_steer=1`` a driver that
+    never steers follows the lane by it alone, from hashes (teach and repeat), and without it
+    leaves the lane within seconds."""
+    assert chord_map.steering.shape == chord_map.s_m.shape
+    assert chord_map.steering.max() > 0.3 and chord_map.steering.min() < -0.3  # both ways round
+    loaded = load_network_map(save_network_map(chord_map, tmp_path / "chord.npz"))
+    np.testing.assert_array_equal(loaded.steering, chord_map.steering)
+    navigator = Navigator(chord_map, "cabinet")
+    for i in range(290, 301):  # the map's own hashes: the belief settles on frame 300
+        navigator.step(chord_map.hashes[i])
+    assert navigator.prior_steering() == pytest.approx(chord_map.steering[300], abs=0.02)
+    env = make_network_env("hline", CHORD, max_steps=600)
+
+    def blind(obs, info):
+        return np.array([0.0, 0.6], np.float32)
+
+    start = ("loop-b", 1.0)
+    alone = drive_to(env, CHORD, chord_map, "cabinet", blind, start=start)
+    led = drive_to(env, CHORD, chord_map, "cabinet", blind, start=start, map_steer=1.0)
+    assert not alone["success"] and alone["max_abs_cte_m"] > 0.4, alone
+    assert led["success"] and led["max_abs_cte_m"] < 0.2, led
+    env.close()
+
+
+def test_the_maps_steering_is_refused_out_of_range_or_from_a_map_without_it(chord_map) -> None:
+    env = make_network_env("hline", CHORD, max_steps=10)
+    act = command_expert(env)
+    with pytest.raises(ValueError, match=r"map_steer must be in \[0, 1\]; got 1.5"):
+        drive_to(env, CHORD, chord_map, "cabinet", act, map_steer=1.5)
+    old = dataclasses.replace(chord_map, steering=None)  # a map made before maps kept it
+    with pytest.raises(ValueError, match="map_steer > 0 needs a map that holds"):
+        drive_to(env, CHORD, old, "cabinet", act, map_steer=0.5)
+    assert drive_to(env, CHORD, old, "cabinet", act, max_steps=5)["steps"] == 5  # without: fine
+    with pytest.raises(ValueError, match="this map holds no steering"):
+        Navigator(old, "cabinet").prior_steering()
     env.close()
 
 
@@ -293,6 +333,10 @@ def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
     assert main([*argv, "--out", str(out), "--symmetric", "--ensemble", str(run)]) == 0
     twice = json.loads((out / f"to-{place}-seed0-ensemble2-symmetric.json").read_text())
     assert twice["trail"] == mirrored["trail"] and twice["driven"] == mirrored["driven"]
+    # steered by the map's steering alone (the map made now holds it): another drive
+    assert main([*argv, "--out", str(out), "--map-steer", "1"]) == 0
+    led = json.loads((out / f"to-{place}-seed0-mapsteer1.json").read_text())
+    assert led["start"] == result["start"] and led["trail"] != result["trail"]
     refused = main(
         [
             "navigate",

@@ -62,6 +62,7 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         symmetric=args.symmetric,
         steer_gain=args.steer_gain,
         throttle_scale=args.throttle_scale,
+        map_steer=args.map_steer,
     )
     verdict = "reached" if result["success"] else "NOT reached"
     print(
@@ -79,6 +80,7 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         + ("-symmetric" if args.symmetric else "")
         + (f"-gain{args.steer_gain:g}" if args.steer_gain != 1.0 else "")
         + (f"-throttle{args.throttle_scale:g}" if args.throttle_scale != 1.0 else "")
+        + (f"-mapsteer{args.map_steer:g}" if args.map_steer else "")
     )
     picture = draw_route(network_map, result, out / f"{stem}.png")
     (out / f"{stem}.json").write_text(json.dumps(result, indent=2) + "\n")
@@ -141,6 +143,15 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         default=1.0,
         help="multiply the driver's throttle by this, in (0, 1]: the car slower than it was "
         "trained to drive (default: %(default)s)",
+    )
+    p.add_argument(
+        "--map-steer",
+        type=float,
+        default=0.0,
+        metavar="W",
+        help="blend the driver's steering with the mapping expert's where the navigator "
+        "believes the car is: (1 - W) * driver + W * map, W in [0, 1]; the map must hold "
+        "steering (maps made from stop 48 on) (default: %(default)s)",
     )
     p.add_argument("--out", default=None, help="folder for the route's picture and JSON")
     p.set_defaults(func=cmd_navigate)
