@@ -118,6 +118,14 @@ def test_the_map_file_holds_hashes_and_arc_lengths_only_and_is_never_overwritten
     thumbnail = dataclasses.replace(hline_map, hash="none:height=16,width=16")
     with np.load(save_map(thumbnail, tmp_path / "thumb.npz")) as data:
         assert json.loads(str(data["header"]))["contains_raw_frames"] is True  # said, not hidden
+    # a map appears whole or not at all: a write that fails half-way leaves nothing behind (a
+    # benchmark that wants the same map meanwhile would have opened half a file, stop 48)
+    from privnav.waypoints.mapping import write_map_file
+
+    header = {"format": "x", "hash": hline_map.hash}
+    with pytest.raises(ValueError, match="allow_pickle"):
+        write_map_file(tmp_path / "half.npz", header, hashes=hline_map.hashes, bad=np.array([{}]))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["map.npz", "thumb.npz"]
 
 
 def test_the_recogniser_announces_waypoints_in_info_while_driving(hline_map: PlaceMap):

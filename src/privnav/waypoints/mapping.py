@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import os
+import tempfile
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -144,15 +146,24 @@ def save_map(place_map: PlaceMap, path: str | Path) -> Path:
 
 def write_map_file(path: str | Path, header: dict[str, Any], **arrays: NDArray[Any]) -> Path:
     """A map file: ``arrays`` and a JSON ``header`` (plus ``contains_raw_frames``, from its
-    ``hash``) in one compressed ``.npz``; never overwrites."""
+    ``hash``) in one compressed ``.npz``; never overwrites. The file appears whole or not at
+    all: it is written beside ``path`` and linked into place, so a reader (another benchmark
+    that wants the same map) never opens half a map, and a failed write leaves nothing."""
     path = Path(path)
     if path.exists():
         raise FileExistsError(f"{path} exists; maps are never overwritten, choose another path")
     # a hash map holds no frame; the raw baseline's (``none:...``) holds thumbnails
     header = {**header, "contains_raw_frames": not make_hash(header["hash"]).is_private}
     path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("xb") as f:
+    with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.name}.", suffix=".part") as f:
         np.savez_compressed(f, allow_pickle=False, header=np.array(json.dumps(header)), **arrays)
+        f.flush()
+        try:
+            os.link(f.name, path)  # fails if another writer got there first: never overwrites
+        except FileExistsError:
+            raise FileExistsError(
+                f"{path} exists; maps are never overwritten, choose another path"
+            ) from None
     return path
 
 
