@@ -107,6 +107,7 @@ def _drive(
     steer_gain: float = 1.0,
     throttle_scale: float = 1.0,
     map_steer: float = 0.0,
+    map_steer_follow_only: bool = False,
 ) -> dict[str, Any]:
     from privnav.navigation import command_expert, drive_to, make_network_env, navigate
 
@@ -142,6 +143,7 @@ def _drive(
         steer_gain=steer_gain,
         throttle_scale=throttle_scale,
         map_steer=map_steer,
+        map_steer_follow_only=map_steer_follow_only,
     )
 
 
@@ -451,6 +453,12 @@ def main() -> None:
         "believes the car is: (1 - W) * driver + W * map, W in [0, 1]; needs maps that hold "
         "steering (made from stop 48 on: use a fresh --maps) (default: %(default)s)",
     )
+    parser.add_argument(
+        "--map-steer-follow-only",
+        action="store_true",
+        help="--map-steer only while the navigator's command is follow (the policy alone at a "
+        "commanded junction)",
+    )
     parser.add_argument("--expert", action="store_true", help="add the command-obeying expert")
     parser.add_argument(
         "--expert-only",
@@ -510,6 +518,8 @@ def main() -> None:
         parser.error(f"--throttle-scale must be in (0, 1]; got {args.throttle_scale}")
     if not 0 <= args.map_steer <= 1:
         parser.error(f"--map-steer must be in [0, 1]; got {args.map_steer}")
+    if args.map_steer_follow_only and not args.map_steer:
+        parser.error("--map-steer-follow-only needs --map-steer W > 0")
     if args.map_steer and (args.expert or args.expert_only):
         parser.error("--map-steer blends a policy's steering; got --expert or --expert-only")
     if args.arrive_frames < 1 or not args.arrive_past_m > 0:
@@ -587,6 +597,7 @@ def main() -> None:
                         args.steer_gain,
                         args.throttle_scale,
                         args.map_steer,
+                        args.map_steer_follow_only,
                     )
                     result.pop("trail")
                     row = {
@@ -598,6 +609,7 @@ def main() -> None:
                         "network": network_map.network,
                         "pair": k,
                         **({"map_steer": args.map_steer} if args.map_steer else {}),
+                        **({"map_steer_follow_only": True} if args.map_steer_follow_only else {}),
                         **result,
                     }
                     rows.append(row)

@@ -536,6 +536,7 @@ def navigate(
     steer_gain: float = 1.0,
     throttle_scale: float = 1.0,
     map_steer: float = 0.0,
+    map_steer_follow_only: bool = False,
 ) -> dict[str, Any]:
     """Drive ``run_dir``'s policy to ``goal`` from ``start`` (edge, metres; else a seeded random
     point), the navigator commanding it, in the map's room (``room``: the env fields and room id
@@ -552,7 +553,9 @@ def navigate(
     (:func:`with_throttle_scale`; below 1 the car drives slower than it was trained to).
     ``map_steer``: the steering (after those) becomes ``(1 - map_steer) * steering +
     map_steer * prior``, the prior being the mapping expert's steering where the navigator
-    believes the car is (:meth:`Navigator.prior_steering`; the map must hold steering). A
+    believes the car is (:meth:`Navigator.prior_steering`; the map must hold steering);
+    ``map_steer_follow_only``: only while the command is ``follow`` (at a decision the map's
+    steering leads onto the branch the mapping drive took, whatever the command). A
     policy trained with ``env.frame_stack`` > 1 sees that many hashes a frame, as in training;
     the navigator localises the newest.
 
@@ -634,6 +637,7 @@ def navigate(
             odometry,
             navigator_options,
             map_steer,
+            map_steer_follow_only,
         )
     finally:
         env.close()
@@ -718,10 +722,11 @@ def drive_to(
     odometry: bool = False,
     navigator_options: Mapping[str, Any] | None = None,
     map_steer: float = 0.0,
+    map_steer_follow_only: bool = False,
 ) -> dict[str, Any]:
     """:func:`navigate`'s drive with any driver ``act(obs, info) -> action`` (``obs`` carries
     the navigator's command) in a road-network ``env`` of ``room`` (``map_steer``: as in
-    :func:`navigate`)."""
+    :func:`navigate`, and ``map_steer_follow_only``)."""
     from privnav.evaluate import SUCCESS_CTE_M
 
     _check_map_steer(map_steer, network_map)
@@ -766,7 +771,8 @@ def drive_to(
             break
         obs = {**obs, "command": COMMANDS.index(decision.command)}
         action = act(obs, info)
-        if map_steer > 0:  # toward the expert's steering where the navigator believes it is
+        prior_on = not map_steer_follow_only or decision.command == "follow"
+        if map_steer > 0 and prior_on:  # toward the expert's steering where it is believed to be
             action = np.array(action, np.float32, copy=True)
             prior = navigator.prior_steering()
             action[0] = np.clip((1.0 - map_steer) * action[0] + map_steer * prior, -1.0, 1.0)

@@ -132,6 +132,26 @@ def test_the_maps_steering_drives_a_car_that_does_not_steer(chord_map, tmp_path)
     env.close()
 
 
+def test_the_maps_steering_can_be_left_to_the_driver_at_a_commanded_junction(chord_map) -> None:
+    """``map_steer_follow_only``: the prior steers while the command is ``follow`` and not
+    while a junction's branch is commanded, so a driver that never steers, led by the map up to
+    the junction, leaves the lane there; led all the way, it takes the chord."""
+    env = make_network_env("hline", CHORD, max_steps=400)
+
+    def blind(obs, info):
+        return np.array([0.0, 0.6], np.float32)
+
+    start = ("loop-a", chord_map.edges["loop-a"]["length_m"] - 3.0)
+    led = drive_to(env, CHORD, chord_map, "desk", blind, start=start, map_steer=1.0)
+    assert led["success"] and led["driven"] == ["loop-a", "chord"], led
+    left = drive_to(
+        env, CHORD, chord_map, "desk", blind, start=start, map_steer=1.0, map_steer_follow_only=True
+    )
+    assert not left["success"] and left["max_abs_cte_m"] > 0.4 and left["driven"] == ["loop-a"]
+    assert left["announcements"][0][1].startswith("left at the junction ahead")
+    env.close()
+
+
 def test_the_maps_steering_is_refused_out_of_range_or_from_a_map_without_it(chord_map) -> None:
     env = make_network_env("hline", CHORD, max_steps=10)
     act = command_expert(env)

@@ -63,6 +63,7 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         steer_gain=args.steer_gain,
         throttle_scale=args.throttle_scale,
         map_steer=args.map_steer,
+        map_steer_follow_only=args.map_steer_follow_only,
     )
     verdict = "reached" if result["success"] else "NOT reached"
     print(
@@ -81,6 +82,7 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         + (f"-gain{args.steer_gain:g}" if args.steer_gain != 1.0 else "")
         + (f"-throttle{args.throttle_scale:g}" if args.throttle_scale != 1.0 else "")
         + (f"-mapsteer{args.map_steer:g}" if args.map_steer else "")
+        + ("-followonly" if args.map_steer and args.map_steer_follow_only else "")
     )
     picture = draw_route(network_map, result, out / f"{stem}.png")
     (out / f"{stem}.json").write_text(json.dumps(result, indent=2) + "\n")
@@ -152,6 +154,13 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         help="blend the driver's steering with the mapping expert's where the navigator "
         "believes the car is: (1 - W) * driver + W * map, W in [0, 1]; the map must hold "
         "steering (maps made from stop 48 on) (default: %(default)s)",
+    )
+    p.add_argument(
+        "--map-steer-follow-only",
+        action="store_true",
+        help="the map's steering only while the command is follow: at a junction whose branch "
+        "is commanded the policy steers alone (the map's steering there leads onto the branch "
+        "the mapping drive took)",
     )
     p.add_argument("--out", default=None, help="folder for the route's picture and JSON")
     p.set_defaults(func=cmd_navigate)
