@@ -554,8 +554,8 @@ def navigate(
     ``map_steer``: the steering (after those) becomes ``(1 - map_steer) * steering +
     map_steer * prior``, the prior being the mapping expert's steering where the navigator
     believes the car is (:meth:`Navigator.prior_steering`; the map must hold steering);
-    ``map_steer_follow_only``: only while the command is ``follow`` (at a decision the map's
-    steering leads onto the branch the mapping drive took, whatever the command). A
+    ``map_steer_follow_only``: only while the command is ``follow`` (before a decision the
+    map's steering is the mapping drive's, which went on into the edge's first branch). A
     policy trained with ``env.frame_stack`` > 1 sees that many hashes a frame, as in training;
     the navigator localises the newest.
 

@@ -159,8 +159,8 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         "--map-steer-follow-only",
         action="store_true",
         help="the map's steering only while the command is follow: at a junction whose branch "
-        "is commanded the policy steers alone (the map's steering there leads onto the branch "
-        "the mapping drive took)",
+        "is commanded the policy steers alone (the map's steering before it is the mapping "
+        "drive's, which went on into the edge's first branch)",
     )
     p.add_argument("--out", default=None, help="folder for the route's picture and JSON")
     p.set_defaults(func=cmd_navigate)
