@@ -150,8 +150,9 @@ def write_map_file(path: str | Path, header: dict[str, Any], **arrays: NDArray[A
     all: it is written beside ``path`` and linked into place, so a reader (another benchmark
     that wants the same map) never opens half a map, and a failed write leaves nothing."""
     path = Path(path)
-    if path.exists():
-        raise FileExistsError(f"{path} exists; maps are never overwritten, choose another path")
+    taken = f"{path} exists; maps are never overwritten, choose another path"
+    if path.exists():  # before the work of writing it
+        raise FileExistsError(taken)
     # a hash map holds no frame; the raw baseline's (``none:...``) holds thumbnails
     header = {**header, "contains_raw_frames": not make_hash(header["hash"]).is_private}
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -161,9 +162,7 @@ def write_map_file(path: str | Path, header: dict[str, Any], **arrays: NDArray[A
         try:
             os.link(f.name, path)  # fails if another writer got there first: never overwrites
         except FileExistsError:
-            raise FileExistsError(
-                f"{path} exists; maps are never overwritten, choose another path"
-            ) from None
+            raise FileExistsError(taken) from None
     return path
 
 
