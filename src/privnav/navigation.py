@@ -54,6 +54,13 @@ WRAP_M = 1.5
 its last this-many metres to its first (a jump back elsewhere is a correction, not a lap)."""
 FLOOR = 1e-3
 """Belief spread evenly over the map each frame (a lost navigator can find itself again)."""
+TAIL_M = 2.0
+"""A map keeps the expert's steering toward every branch of a decision over this much of the
+edge before it [m] (more than :data:`~privnav.sim.network.ANNOUNCE_M`: the whole approach a
+command is given in)."""
+SETTLE_M = 1.5
+"""... driving it from this much further back: a car set down on the centreline steers less
+than the mapping drive's at the same place for its first ~0.5 m."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -83,6 +90,13 @@ class NetworkMap:
     steering: NDArray[np.float32] | None = None
     """The mapping expert's steering at each map frame (a number a frame, no pixel: the
     topological memory's stored action); ``None`` in maps made before it was kept."""
+    branch_steering: NDArray[np.float32] | None = None
+    """``(frames, len(COMMANDS))``: the expert's steering at each map frame toward the branch
+    each command names at a decision: over the last :data:`TAIL_M` of the edge before it, and
+    over the first :data:`~privnav.sim.network.HOLD_M` of each branch (the commanded branch's
+    steering at the same metres, wherever on the branches the car is believed to be); elsewhere,
+    and for a command that names no branch there, ``steering``. ``None`` in maps made before
+    stop 49, whose prior steers toward the mapping drive's branch (the edge's first)."""
 
     @property
     def edge_names(self) -> list[str]:
@@ -164,7 +178,14 @@ def save_network_map(network_map: NetworkMap, path: str | Path) -> Path:
         "room": dict(network_map.room),
         "network": network_map.network,
     }
-    steering = {} if network_map.steering is None else {"steering": network_map.steering}
+    steering = {
+        name: array
+        for name, array in (
+            ("steering", network_map.steering),
+            ("branch_steering", network_map.branch_steering),
+        )
+        if array is not None
+    }
     return write_map_file(
         path,
         header,
@@ -190,6 +211,7 @@ def load_network_map(path: str | Path) -> NetworkMap:
         room=header["room"],
         network=header.get("network", ""),
         steering=arrays.get("steering"),
+        branch_steering=arrays.get("branch_steering"),
     )
 
 
@@ -251,28 +273,65 @@ def build_network_map(
 ) -> NetworkMap:
     """Drive every edge of ``room``'s network once with the expert, keeping hashes only (one a
     frame, whatever ``frame_stack`` the room's fields ask for: a map is of places, not of the
-    policy's input) and the expert's steering at each."""
+    policy's input) and the expert's steering at each; then the last :data:`TAIL_M` of every
+    decision edge again toward each other branch, keeping only the steering, and the steering
+    of each branch's first metre for the command that names it
+    (:attr:`NetworkMap.branch_steering`)."""
     from privnav.hashes import make_hash
 
     env = make_network_env(hash, room, max_steps=5000, frame_stack=1)
     try:
         network = env.unwrapped.network
         names = list(network.edges)
-        hashes, edge_index, s_m, steering = [], [], [], []
-        for k, name in enumerate(names):
-            edge = network.edges[name]
-            route = [name, edge.successors[0]] if edge.successors else [name]
-            obs, info = env.reset(seed=k, options=reset_options(room, route=route, s_m=0.0))
+
+        def drive(k: int, route: list[str], start_m: float) -> tuple[list[Any], ...]:
+            """The expert along ``route`` from ``start_m`` on its first edge until past its
+            junction: each frame's hash, metres along the edge and steering."""
+            obs, info = env.reset(seed=k, options=reset_options(room, route=route, s_m=start_m))
             expert = env.unwrapped.route_expert(lookahead_m, throttle)
+            hashes, s_m, steering = [], [], []
             while True:
                 action = expert.act(info["pos"], info["yaw"])
                 hashes.append(obs["hash"])
-                edge_index.append(k)
                 s_m.append(info["edge_s"])
                 steering.append(action[0])
                 obs, _, terminated, truncated, info = env.step(action)
                 if terminated or truncated or env.unwrapped.tracker.junctions_passed:
-                    break
+                    return hashes, s_m, steering
+
+        hashes, edge_index, s_m, steering, columns = [], [], [], [], []
+        for k, name in enumerate(names):
+            edge = network.edges[name]
+            route = [name, edge.successors[0]] if edge.successors else [name]
+            edge_hashes, edge_s, edge_steering = drive(k, route, 0.0)
+            hashes += edge_hashes
+            edge_index += [k] * len(edge_hashes)
+            s_m += edge_s
+            steering += edge_steering
+            columns.append(
+                np.repeat(np.asarray(edge_steering, np.float32)[:, None], len(COMMANDS), 1)
+            )
+        s_all, steer_all = np.asarray(s_m), np.asarray(steering, np.float32)
+        frames = {name: np.flatnonzero(np.asarray(edge_index) == k) for k, name in enumerate(names)}
+        for k, name in enumerate(names):
+            junction = network.junctions.get(name)
+            if junction is None or not junction.is_decision:
+                continue
+            edge = network.edges[name]
+            on = frames[name]
+            tail = s_all[on] >= edge.length_m - TAIL_M
+            for successor, command in junction.commands.items():
+                column = COMMANDS.index(command)
+                if successor != edge.successors[0]:  # the drive above went the first way
+                    start_m = max(0.0, edge.length_m - TAIL_M - SETTLE_M)
+                    _, branch_s, branch_steer = drive(k, [name, successor], start_m)
+                    columns[k][tail, column] = np.interp(s_all[on][tail], branch_s, branch_steer)
+                target = frames[successor]
+                for sibling in junction.commands:  # just past it, on either branch
+                    head = frames[sibling][s_all[frames[sibling]] < HOLD_M]
+                    columns[names.index(sibling)][
+                        np.searchsorted(frames[sibling], head), column
+                    ] = np.interp(s_all[head], s_all[target], steer_all[target])
         edges = {
             name: {
                 "length_m": round(network.edges[name].length_m, 4),
@@ -292,7 +351,8 @@ def build_network_map(
             places=named_places(env),
             room=dict(room),
             network=network.name,
-            steering=np.asarray(steering, np.float32),
+            steering=steer_all,
+            branch_steering=np.concatenate(columns),
         )
     finally:
         env.close()
@@ -451,7 +511,9 @@ class Navigator:
     def prior_steering(self) -> float:
         """The mapping expert's steering where the car is believed to be: its steering at each
         map frame averaged under the belief (an uncertain belief averages several places and
-        steers less). Needs a map with steering, and a hash localised first."""
+        steers less), toward the branch of the command last decided where the map holds
+        :attr:`~NetworkMap.branch_steering`. Needs a map with steering, and a hash localised
+        first."""
         if self.map.steering is None:
             raise ValueError(
                 "this map holds no steering (made before maps kept it): make it again "
@@ -459,6 +521,8 @@ class Navigator:
             )
         if self._belief is None:
             raise ValueError("prior_steering: localise a hash first (step or localise)")
+        if self.map.branch_steering is not None:
+            return float(self._belief @ self.map.branch_steering[:, COMMANDS.index(self._command)])
         return float(self._belief @ self.map.steering)
 
     def step(self, hash: NDArray[np.uint8], advance: float = 1.0) -> Decision:
@@ -553,9 +617,10 @@ def navigate(
     (:func:`with_throttle_scale`; below 1 the car drives slower than it was trained to).
     ``map_steer``: the steering (after those) becomes ``(1 - map_steer) * steering +
     map_steer * prior``, the prior being the mapping expert's steering where the navigator
-    believes the car is (:meth:`Navigator.prior_steering`; the map must hold steering);
-    ``map_steer_follow_only``: only while the command is ``follow`` (before a decision the
-    map's steering is the mapping drive's, which went on into the edge's first branch). A
+    believes the car is (:meth:`Navigator.prior_steering`; the map must hold steering),
+    toward the commanded branch before a decision on maps made from stop 49 on (older maps
+    steer toward the edge's first branch, the one the mapping drive took);
+    ``map_steer_follow_only``: only while the command is ``follow``. A
     policy trained with ``env.frame_stack`` > 1 sees that many hashes a frame, as in training;
     the navigator localises the newest.
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from privnav.navigation import (
+    TAIL_M,
     WRAP_M,
     Navigator,
     build_network_map,
@@ -149,6 +150,45 @@ def test_the_maps_steering_can_be_left_to_the_driver_at_a_commanded_junction(cho
     )
     assert not left["success"] and left["max_abs_cte_m"] > 0.4 and left["driven"] == ["loop-a"]
     assert left["announcements"][0][1].startswith("left at the junction ahead")
+    env.close()
+
+
+def test_the_maps_steering_leads_toward_the_commanded_branch(chord_map, tmp_path) -> None:
+    """A map keeps the expert's steering toward each branch of a decision, before the junction
+    and just past it on either branch; led by it, a driver that holds to the loop takes the
+    commanded chord, and led by a map without it (the mapping drive's branch) it does not."""
+    bs = chord_map.branch_steering
+    assert bs.shape == (len(chord_map.s_m), len(COMMANDS))
+    names = chord_map.edge_names
+    loop_b = (chord_map.edge_index == names.index("loop-b")) & (chord_map.s_m < HOLD_M)
+    chord = (chord_map.edge_index == names.index("chord")) & (chord_map.s_m < HOLD_M)
+    left, straight = COMMANDS.index("left"), COMMANDS.index("straight")
+    np.testing.assert_array_equal(bs[loop_b, straight], chord_map.steering[loop_b])
+    # told left but believed on loop-b's first metre: the chord's steering at the same metres
+    assert np.abs(bs[loop_b, left] - chord_map.steering[loop_b]).max() > 0.2
+    np.testing.assert_allclose(bs[chord, left], chord_map.steering[chord])
+    lengths = np.array([chord_map.edges[n]["length_m"] for n in names])[chord_map.edge_index]
+    far = (chord_map.s_m >= HOLD_M) & (chord_map.s_m < lengths - TAIL_M)  # as it always was
+    np.testing.assert_array_equal(bs[far], np.repeat(chord_map.steering[far, None], 4, 1))
+    loaded = load_network_map(save_network_map(chord_map, tmp_path / "chord.npz"))
+    np.testing.assert_array_equal(loaded.branch_steering, bs)
+
+    env = make_network_env("hline", CHORD, max_steps=400)
+    expert = command_expert(env)
+
+    def stubborn(obs, info):  # the expert, told straight on whatever the navigator says
+        return expert({**obs, "command": straight}, info)
+
+    start = ("loop-a", chord_map.edges["loop-a"]["length_m"] - 3.0)
+    old = dataclasses.replace(chord_map, branch_steering=None)
+    drives = {
+        which: drive_to(env, CHORD, m, "desk", stubborn, start=start, map_steer=0.8)["driven"]
+        for which, m in (("branches", chord_map), ("first branch", old))
+    }
+    assert drives == {
+        "branches": ["loop-a", "chord"],
+        "first branch": ["loop-a", "loop-b", "loop-a"],
+    }
     env.close()
 
 

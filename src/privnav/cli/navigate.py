@@ -153,14 +153,14 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         metavar="W",
         help="blend the driver's steering with the mapping expert's where the navigator "
         "believes the car is: (1 - W) * driver + W * map, W in [0, 1]; the map must hold "
-        "steering (maps made from stop 48 on) (default: %(default)s)",
+        "steering (maps made from stop 48 on; from stop 49 on they also steer toward the "
+        "commanded branch before a junction) (default: %(default)s)",
     )
     p.add_argument(
         "--map-steer-follow-only",
         action="store_true",
         help="the map's steering only while the command is follow: at a junction whose branch "
-        "is commanded the policy steers alone (the map's steering before it is the mapping "
-        "drive's, which went on into the edge's first branch)",
+        "is commanded the policy steers alone",
     )
     p.add_argument("--out", default=None, help="folder for the route's picture and JSON")
     p.set_defaults(func=cmd_navigate)
