@@ -3,7 +3,7 @@
     python benchmarks/navigation.py RUN [RUN ...] --out DIR [--train-rooms 4] [--val-rooms 0]
         [--test-rooms 6]
         [--routes 4] [--symmetric] [--ensemble] [--steer-gain 1.0] [--throttle-scale 1.0]
-        [--map-steer 0.0]
+        [--map-steer 0.0] [--map-side-m 0.0]
         [--expert | --expert-only]
         [--conditions]
         [--junctions [--junction-split val] [--lane-control]]
@@ -19,7 +19,9 @@ localises, plans and commands, the policy drives (:func:`privnav.navigation.navi
 driver, their actions averaged each frame; ``--steer-gain``: the steering scaled;
 ``--throttle-scale``: the throttle scaled, the car slower than it was trained;
 ``--map-steer W``: the steering blended with the mapping expert's where the navigator believes
-the car is, ``(1 - W) * driver + W * map``, on maps that hold steering). A route
+the car is, ``(1 - W) * driver + W * map``, on maps that hold steering; ``--map-side-m M``:
+maps with side passes M m left and right of the centreline, matched at each place's mean over
+them). A route
 succeeds when the car stops within 0.5 m of the goal, by the intended route, within 0.2 m of the
 lane on every edge and without a collision. ``--expert`` adds the command-obeying expert driven
 by the same navigator (the navigator's upper bound, per hash; ``--expert-only``: it alone);
@@ -64,13 +66,22 @@ CONDITIONS: dict[str, dict[str, Any]] = {
 """Query conditions (the map is always made in the room's own light, without people)."""
 
 
-def _map(hash: str, room: dict[str, Any], maps: Path) -> Any:
+def _map(hash: str, room: dict[str, Any], maps: Path, side_m: float = 0.0) -> Any:
+    """The room's map from the cache ``maps`` (made there first if missing; ``side_m`` > 0: with
+    side passes that far left and right of the centreline)."""
     from privnav.navigation import build_network_map, load_network_map, save_network_map
 
     path = maps / hash.replace(":", "_").replace(",", "_").replace("=", "-") / f"{room['room']}.npz"
+    sides = (-side_m, side_m) if side_m else ()
     if path.is_file():
-        return load_network_map(path)
-    network_map = build_network_map(hash, room)
+        network_map = load_network_map(path)
+        if network_map.side_m != sides:
+            raise ValueError(
+                f"{path} was made with side passes at {list(network_map.side_m)} m; asked for "
+                f"{list(sides)} (--map-side-m {side_m}): give another --maps"
+            )
+        return network_map
+    network_map = build_network_map(hash, room, side_m=sides)
     try:
         save_network_map(network_map, path)
     except FileExistsError:  # another benchmark made the same map meanwhile: the same drive
@@ -454,6 +465,16 @@ def main() -> None:
         "steering (made from stop 48 on: use a fresh --maps) (default: %(default)s)",
     )
     parser.add_argument(
+        "--map-side-m",
+        type=float,
+        default=0.0,
+        metavar="M",
+        help="make the maps with side passes M m left and right of the centreline (the "
+        "navigator matches each place's mean over its passes); a --maps cache holds maps of one "
+        "kind "
+        "(default: %(default)s, the centreline alone)",
+    )
+    parser.add_argument(
         "--map-steer-follow-only",
         action="store_true",
         help="--map-steer only while the navigator's command is follow (the policy alone at a "
@@ -518,6 +539,8 @@ def main() -> None:
         parser.error(f"--throttle-scale must be in (0, 1]; got {args.throttle_scale}")
     if not 0 <= args.map_steer <= 1:
         parser.error(f"--map-steer must be in [0, 1]; got {args.map_steer}")
+    if not args.map_side_m >= 0:
+        parser.error(f"--map-side-m must be >= 0 m; got {args.map_side_m}")
     if args.map_steer_follow_only and not args.map_steer:
         parser.error("--map-steer-follow-only needs --map-steer W > 0")
     if args.map_steer and (args.expert or args.expert_only):
@@ -578,7 +601,7 @@ def main() -> None:
             skip = {"test": args.test_skip, "val": args.val_skip}.get(split, 0)
             for room_id in room_ids(split, n_rooms_of[split], skip):
                 room = {**base, "room": room_id}
-                network_map = _map(hash, room, Path(args.maps))
+                network_map = _map(hash, room, Path(args.maps), args.map_side_m)
                 if len(costs) < 3:
                     costs.append(_navigator_cost(network_map, network_map.places[0].name))
                 for k, (start, goal) in enumerate(_pairs(network_map, room_id, args.routes)):
@@ -610,6 +633,7 @@ def main() -> None:
                         "pair": k,
                         **({"map_steer": args.map_steer} if args.map_steer else {}),
                         **({"map_steer_follow_only": True} if args.map_steer_follow_only else {}),
+                        **({"map_side_m": args.map_side_m} if args.map_side_m else {}),
                         **result,
                     }
                     rows.append(row)
@@ -636,7 +660,7 @@ def main() -> None:
                     if done(run, room_id):
                         continue
                     room = {**base, "room": room_id}
-                    network_map = _map(config.hash, room, Path(args.maps))
+                    network_map = _map(config.hash, room, Path(args.maps), args.map_side_m)
                     for trial in trials_of(run, room, network_map, config.env.announce_m):
                         row = {"driver": run, "label": _label(run, config) + tag, "split": split}
                         rows.append({**row, "room": room_id, **trial})

@@ -97,6 +97,13 @@ class NetworkMap:
     steering at the same metres, wherever on the branches the car is believed to be); elsewhere,
     and for a command that names no branch there, ``steering``. ``None`` in maps made before
     stop 49, whose prior steers toward the mapping drive's branch (the edge's first)."""
+    side_m: tuple[float, ...] = ()
+    """Lateral offsets of the map's side passes [m, left of the centreline; negative right]."""
+    side_hashes: NDArray[np.uint8] | None = None
+    """``(len(side_m), frames, *hash)``: the camera's hash at each map frame's metres along its
+    edge on a drive ``side_m[i]`` beside the centreline (:func:`build_network_map`'s
+    ``side_m``); the navigator matches a hash against each place's mean over its passes, a
+    template blurred across the lane. ``None``: the centreline only."""
 
     @property
     def edge_names(self) -> list[str]:
@@ -177,12 +184,14 @@ def save_network_map(network_map: NetworkMap, path: str | Path) -> Path:
         "places": [dataclasses.asdict(p) for p in network_map.places],
         "room": dict(network_map.room),
         "network": network_map.network,
+        "side_m": list(network_map.side_m),
     }
     steering = {
         name: array
         for name, array in (
             ("steering", network_map.steering),
             ("branch_steering", network_map.branch_steering),
+            ("side_hashes", network_map.side_hashes),
         )
         if array is not None
     }
@@ -212,6 +221,8 @@ def load_network_map(path: str | Path) -> NetworkMap:
         network=header.get("network", ""),
         steering=arrays.get("steering"),
         branch_steering=arrays.get("branch_steering"),
+        side_m=tuple(header.get("side_m", ())),
+        side_hashes=arrays.get("side_hashes"),
     )
 
 
@@ -269,26 +280,42 @@ def named_places(env: Any) -> tuple[Place, ...]:
 
 
 def build_network_map(
-    hash: str | None, room: Mapping[str, Any], lookahead_m: float = 0.35, throttle: float = 0.6
+    hash: str | None,
+    room: Mapping[str, Any],
+    lookahead_m: float = 0.35,
+    throttle: float = 0.6,
+    side_m: Sequence[float] = (),
 ) -> NetworkMap:
     """Drive every edge of ``room``'s network once with the expert, keeping hashes only (one a
     frame, whatever ``frame_stack`` the room's fields ask for: a map is of places, not of the
     policy's input) and the expert's steering at each; then the last :data:`TAIL_M` of every
     decision edge again toward each other branch, keeping only the steering, and the steering
     of each branch's first metre for the command that names it
-    (:attr:`NetworkMap.branch_steering`)."""
+    (:attr:`NetworkMap.branch_steering`). ``side_m``: every edge driven again that far beside
+    the centreline (left positive), keeping the hash at each map frame's metres
+    (:attr:`NetworkMap.side_hashes`): a grid hash sees the lane move between its cells when the
+    car is a few centimetres off the centreline, and a map of the centreline alone stops
+    recognising the place."""
     from privnav.hashes import make_hash
+
+    side_m = tuple(float(m) for m in side_m)
+    if any(not (math.isfinite(m) and m != 0.0) for m in side_m):
+        raise ValueError(f"side_m: expected non-zero offsets in metres; got {side_m!r}")
 
     env = make_network_env(hash, room, max_steps=5000, frame_stack=1)
     try:
         network = env.unwrapped.network
         names = list(network.edges)
 
-        def drive(k: int, route: list[str], start_m: float) -> tuple[list[Any], ...]:
-            """The expert along ``route`` from ``start_m`` on its first edge until past its
-            junction: each frame's hash, metres along the edge and steering."""
-            obs, info = env.reset(seed=k, options=reset_options(room, route=route, s_m=start_m))
-            expert = env.unwrapped.route_expert(lookahead_m, throttle)
+        def drive(
+            k: int, route: list[str], start_m: float, offset_m: float = 0.0
+        ) -> tuple[list[Any], ...]:
+            """The expert along ``route`` from ``start_m`` on its first edge (``offset_m`` beside
+            the centreline) until past its junction: each frame's hash, metres along the edge
+            and steering."""
+            options = reset_options(room, route=route, s_m=start_m, lateral_m=offset_m)
+            obs, info = env.reset(seed=k, options=options)
+            expert = env.unwrapped.route_expert(lookahead_m, throttle, offset_m)
             hashes, s_m, steering = [], [], []
             while True:
                 action = expert.act(info["pos"], info["yaw"])
@@ -332,6 +359,15 @@ def build_network_map(
                     columns[names.index(sibling)][
                         np.searchsorted(frames[sibling], head), column
                     ] = np.interp(s_all[head], s_all[target], steer_all[target])
+        side_hashes = np.empty((len(side_m), len(hashes), *np.shape(hashes[0])), np.uint8)
+        for i, offset in enumerate(side_m):
+            for k, name in enumerate(names):
+                edge = network.edges[name]
+                route = [name, edge.successors[0]] if edge.successors else [name]
+                pass_hashes, pass_s, _ = drive(k, route, 0.0, offset)
+                # each map frame takes the pass's frame nearest to it along the edge
+                nearest = np.abs(np.asarray(pass_s)[None] - s_all[frames[name], None]).argmin(1)
+                side_hashes[i, frames[name]] = np.stack(pass_hashes)[nearest]
         edges = {
             name: {
                 "length_m": round(network.edges[name].length_m, 4),
@@ -353,6 +389,8 @@ def build_network_map(
             network=network.name,
             steering=steer_all,
             branch_steering=np.concatenate(columns),
+            side_m=side_m,
+            side_hashes=side_hashes if side_m else None,
         )
     finally:
         env.close()
@@ -403,7 +441,11 @@ class Navigator:
         """Frames in a row the estimate has been at the goal, confident."""
         self.map = network_map
         self.goal = network_map.place(goal)
-        self.features = Features(network_map.hashes)
+        templates: NDArray[Any] = network_map.hashes
+        if network_map.side_hashes is not None:  # each place: the mean of its passes' hashes
+            passes = np.stack([templates, *network_map.side_hashes]).astype(np.float32)
+            templates = passes.mean(axis=0)
+        self.features = Features(templates)
         self.names = network_map.edge_names
         self._edge_of = np.asarray(network_map.edge_index)
         self.edge: str | None = None

@@ -192,6 +192,37 @@ def test_the_maps_steering_leads_toward_the_commanded_branch(chord_map, tmp_path
     env.close()
 
 
+def test_side_passes_find_a_car_off_the_centreline(tmp_path) -> None:
+    """A grid hash sees the lane move between its cells when the car drives 8 cm beside the
+    centreline: a map of the centreline loses it (and never announces arrival), a map with
+    side passes 10 cm left and right keeps it."""
+    grid = "hvline:bin=8,grid_rows=2,grid_cols=5,band_top_pct=40,segment=4"
+    plain = build_network_map(grid, CHORD)
+    sided = build_network_map(grid, CHORD, side_m=(-0.1, 0.1))
+    np.testing.assert_array_equal(sided.hashes, plain.hashes)  # the centreline as before
+    assert sided.side_hashes.shape == (2, *plain.hashes.shape) and plain.side_hashes is None
+    loaded = load_network_map(save_network_map(sided, tmp_path / "sided.npz"))
+    assert loaded.side_m == (-0.1, 0.1)
+    np.testing.assert_array_equal(loaded.side_hashes, sided.side_hashes)
+    env = make_network_env(grid, CHORD, max_steps=400)
+    expert = env.unwrapped.route_expert(offset_m=-0.08)  # 8 cm right of the centreline
+
+    def beside(obs, info):
+        return expert.act(info["pos"], info["yaw"])
+
+    drives = {
+        name: drive_to(env, CHORD, m, "cabinet", beside, start=("loop-b", 0.5))
+        for name, m in (("plain", plain), ("sided", sided))
+    }
+    for drive in drives.values():
+        assert 0.06 < drive["max_abs_cte_m"] < 0.12  # beside the centreline, as asked
+    assert drives["sided"]["arrived"] and drives["sided"]["localisation_within_0.5m"] > 0.95
+    assert not drives["plain"]["arrived"] and drives["plain"]["localisation_within_0.5m"] < 0.6
+    with pytest.raises(ValueError, match="side_m: expected non-zero offsets"):
+        build_network_map(grid, CHORD, side_m=(0.0,))
+    env.close()
+
+
 def test_the_maps_steering_is_refused_out_of_range_or_from_a_map_without_it(chord_map) -> None:
     env = make_network_env("hline", CHORD, max_steps=10)
     act = command_expert(env)

@@ -26,7 +26,10 @@ def cmd_navmap(args: argparse.Namespace) -> None:
 
     config = load_run_config(args.run)
     room = _room(args, to_mapping(config.env))
-    network_map = build_network_map(config.hash, room)
+    if not args.side_m >= 0:
+        raise SystemExit(f"navmap: --side-m must be >= 0 m; got {args.side_m}")
+    sides = (-args.side_m, args.side_m) if args.side_m else ()
+    network_map = build_network_map(config.hash, room, side_m=sides)
     path = save_network_map(network_map, args.out)
     print(
         f"wrote {path}: {len(network_map.s_m)} frames of {config.hash} hashes (no frames), edges "
@@ -98,6 +101,15 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
     )
     p.add_argument("run", help="a run trained with task: network (its hash and room settings)")
     p.add_argument("--out", required=True, help="map file (.npz; never overwritten)")
+    p.add_argument(
+        "--side-m",
+        type=float,
+        default=0.0,
+        metavar="M",
+        help="drive every edge again M m left and right of the centreline and keep those "
+        "hashes too: the navigator matches each place's mean over its passes, and finds a car off "
+        "the centreline (default: %(default)s, the centreline alone)",
+    )
     where = p.add_mutually_exclusive_group()
     where.add_argument("--room", type=int, default=None, help="a room id of a split (e.g. 2000000)")
     where.add_argument(

@@ -40,10 +40,13 @@ END_MARGIN_M = 1.2
 class _RouteAdapter:
     """The env's :class:`RouteExpert` behind the ``act(pos, yaw)`` of the loop's expert."""
 
-    def __init__(self, env: _NetworkTask, lookahead_m: float, throttle: float) -> None:
+    def __init__(
+        self, env: _NetworkTask, lookahead_m: float, throttle: float, offset_m: float = 0.0
+    ) -> None:
         self.env = env
         self.lookahead_m = lookahead_m
         self.throttle = throttle
+        self.offset_m = offset_m
         self._expert: RouteExpert | None = None
 
     def _route_expert(self) -> RouteExpert:
@@ -52,7 +55,12 @@ class _RouteAdapter:
         if expert is None or expert.network is not env.network:  # a new room since the last
             car = env.scene_config.car
             expert = self._expert = RouteExpert(
-                env.network, car.wheelbase_m, car.max_steer_deg, self.lookahead_m, self.throttle
+                env.network,
+                car.wheelbase_m,
+                car.max_steer_deg,
+                self.lookahead_m,
+                self.throttle,
+                self.offset_m,
             )
         return expert
 
@@ -151,9 +159,12 @@ class _NetworkTask(_Room):
         the env's routes never take them."""
         return tuple(self.sim.track.config.untaped_edges)
 
-    def route_expert(self, lookahead_m: float = 0.35, throttle: float = 0.6) -> _RouteAdapter:
-        """The privileged driver of the env's route, ``act(pos, yaw)`` as the loop's expert."""
-        return _RouteAdapter(self, lookahead_m, throttle)
+    def route_expert(
+        self, lookahead_m: float = 0.35, throttle: float = 0.6, offset_m: float = 0.0
+    ) -> _RouteAdapter:
+        """The privileged driver of the env's route, ``act(pos, yaw)`` as the loop's expert
+        (``offset_m``: that far left of the centreline, negative right)."""
+        return _RouteAdapter(self, lookahead_m, throttle, offset_m)
 
     # -- the route and its commands ----------------------------------------------------------
     def _plan(self) -> None:

@@ -547,6 +547,7 @@ class RouteExpert:
         wheelbase_m, max_steer_deg: the car's geometry.
         lookahead_m: distance to the target point [m].
         throttle: constant throttle in [0, 1].
+        offset_m: drive this far left of the centreline (negative: right) [m].
     """
 
     def __init__(
@@ -556,26 +557,28 @@ class RouteExpert:
         max_steer_deg: float,
         lookahead_m: float = 0.35,
         throttle: float = 0.6,
+        offset_m: float = 0.0,
     ) -> None:
         self.network = network
         self.wheelbase_m = wheelbase_m
         self.max_steer_rad = math.radians(max_steer_deg)
         self.lookahead_m = lookahead_m
         self.throttle = throttle
+        self.offset_m = offset_m
 
     def act(
         self, pos: tuple[float, float], yaw_rad: float, edge: str, s_m: float, next_edge: str | None
     ) -> NDArray[np.float32]:
         """Action ``[steering, throttle]`` (+1 steers right) toward the point ``lookahead_m``
-        ahead of the rear axle along ``edge`` and then ``next_edge``."""
+        ahead of the rear axle along ``edge`` and then ``next_edge`` (``offset_m`` beside it)."""
         half = 0.5 * self.wheelbase_m
         rear_x, rear_y = pos[0] - half * math.cos(yaw_rad), pos[1] - half * math.sin(yaw_rad)
         current = self.network.edges[edge]
         s = current.project(rear_x, rear_y, near_s_m=s_m, window_m=0.6).s_m + self.lookahead_m
         if s > current.length_m and next_edge is not None:
-            tx, ty, _ = self.network.edges[next_edge].pose_at(s - current.length_m)
+            tx, ty, _ = self.network.edges[next_edge].pose_at(s - current.length_m, self.offset_m)
         else:
-            tx, ty, _ = current.pose_at(s)
+            tx, ty, _ = current.pose_at(s, self.offset_m)
             if s > current.length_m:  # a dead end: aim straight on
                 tx, ty = (
                     tx + (s - current.length_m) * math.cos(current.headings[-1]),

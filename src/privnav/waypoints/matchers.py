@@ -53,7 +53,7 @@ class Features:
     ``(N, D)``) and a call from a batch of observations to unit vectors (see :class:`OrbBow`).
     """
 
-    def __init__(self, map_hashes: NDArray[np.uint8]) -> None:
+    def __init__(self, map_hashes: NDArray[np.uint8] | NDArray[np.float32]) -> None:
         flat = map_hashes.reshape(len(map_hashes), -1).astype(np.float32)
         std = flat.std(axis=0)
         self.keep = np.flatnonzero(std > 0)
@@ -94,7 +94,7 @@ class Features:
         out: NDArray[np.float32] = (dots / max(np.sqrt(max(norm_sq, 0.0)), 1e-6)).astype(np.float32)
         return out
 
-    def __call__(self, hashes: NDArray[np.uint8]) -> NDArray[np.float32]:
+    def __call__(self, hashes: NDArray[np.uint8] | NDArray[np.float32]) -> NDArray[np.float32]:
         flat = hashes.reshape(len(hashes), -1)[:, self.keep]
         x = (flat.astype(np.float32) - self.mean) * self.scale
         norm = np.linalg.norm(x, axis=1, keepdims=True)
