@@ -393,6 +393,10 @@ def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
     assert main(["navmap", str(run), "--out", str(tmp_path / "map.npz")]) == 0
     assert "places:" in capsys.readouterr().out
     place = load_network_map(tmp_path / "map.npz").places[0].name
+    assert main(["navmap", str(run), "--out", str(tmp_path / "sided.npz"), "--side-m", "0.1"]) == 0
+    assert load_network_map(tmp_path / "sided.npz").side_m == (-0.1, 0.1)
+    assert main(["navmap", str(run), "--out", str(tmp_path / "bad.npz"), "--side-m", "-1"]) == 2
+    assert "--side-m must be >= 0 m; got -1.0" in capsys.readouterr().err
     out = tmp_path / "nav"
     assert (
         main(

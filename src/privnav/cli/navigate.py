@@ -27,7 +27,7 @@ def cmd_navmap(args: argparse.Namespace) -> None:
     config = load_run_config(args.run)
     room = _room(args, to_mapping(config.env))
     if not args.side_m >= 0:
-        raise SystemExit(f"navmap: --side-m must be >= 0 m; got {args.side_m}")
+        raise ValueError(f"--side-m must be >= 0 m; got {args.side_m}")
     sides = (-args.side_m, args.side_m) if args.side_m else ()
     network_map = build_network_map(config.hash, room, side_m=sides)
     path = save_network_map(network_map, args.out)
