@@ -32,7 +32,8 @@ def cmd_navmap(args: argparse.Namespace) -> None:
     network_map = build_network_map(config.hash, room, side_m=sides)
     path = save_network_map(network_map, args.out)
     print(
-        f"wrote {path}: {len(network_map.s_m)} frames of {config.hash} hashes (no frames), edges "
+        f"wrote {path}: {len(network_map.s_m)} frames of {config.hash} hashes (no frames"
+        f"{f'; side passes at {list(sides)} m' if sides else ''}), edges "
         f"{', '.join(network_map.edge_names)}; places: "
         f"{', '.join(p.name for p in network_map.places)}"
     )
