@@ -326,11 +326,11 @@ def build_network_map(
                 if terminated or truncated or env.unwrapped.tracker.junctions_passed:
                     return hashes, s_m, steering
 
+        # each edge is mapped on into its first successor (the loop's continuation)
+        routes = {n: [n, *network.edges[n].successors[:1]] for n in names}
         hashes, edge_index, s_m, steering, columns = [], [], [], [], []
         for k, name in enumerate(names):
-            edge = network.edges[name]
-            route = [name, edge.successors[0]] if edge.successors else [name]
-            edge_hashes, edge_s, edge_steering = drive(k, route, 0.0)
+            edge_hashes, edge_s, edge_steering = drive(k, routes[name], 0.0)
             hashes += edge_hashes
             edge_index += [k] * len(edge_hashes)
             s_m += edge_s
@@ -355,16 +355,15 @@ def build_network_map(
                     columns[k][tail, column] = np.interp(s_all[on][tail], branch_s, branch_steer)
                 target = frames[successor]
                 for sibling in junction.commands:  # just past it, on either branch
-                    head = frames[sibling][s_all[frames[sibling]] < HOLD_M]
-                    columns[names.index(sibling)][
-                        np.searchsorted(frames[sibling], head), column
-                    ] = np.interp(s_all[head], s_all[target], steer_all[target])
+                    sibling_s = s_all[frames[sibling]]
+                    head = sibling_s < HOLD_M
+                    columns[names.index(sibling)][head, column] = np.interp(
+                        sibling_s[head], s_all[target], steer_all[target]
+                    )
         side_hashes = np.empty((len(side_m), len(hashes), *np.shape(hashes[0])), np.uint8)
         for i, offset in enumerate(side_m):
             for k, name in enumerate(names):
-                edge = network.edges[name]
-                route = [name, edge.successors[0]] if edge.successors else [name]
-                pass_hashes, pass_s, _ = drive(k, route, 0.0, offset)
+                pass_hashes, pass_s, _ = drive(k, routes[name], 0.0, offset)
                 # each map frame takes the pass's frame nearest to it along the edge
                 nearest = np.abs(np.asarray(pass_s)[None] - s_all[frames[name], None]).argmin(1)
                 side_hashes[i, frames[name]] = np.stack(pass_hashes)[nearest]
@@ -382,7 +381,7 @@ def build_network_map(
             hash=make_hash(hash).spec,
             hashes=np.stack(hashes),
             edge_index=np.asarray(edge_index, np.int64),
-            s_m=np.asarray(s_m, np.float64),
+            s_m=s_all.astype(np.float64),
             edges=edges,
             places=named_places(env),
             room=dict(room),
