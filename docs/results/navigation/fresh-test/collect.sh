@@ -1,0 +1,21 @@
+#!/bin/bash
+# Collect fresh-test/PLAN.md's routes (runs/nav2-fresh-{sides0.6,v18}-K, by eval.sh here, run as runs/evalfresh.sh) into
+# docs/results/navigation/fresh-test/ and compare them, paired route for route.
+cd /work/main && source .venv/bin/activate
+V=docs/results/navigation; W=$V/fresh-test; E=$V/ensemble
+source $V/gather.sh  # gather OUT PREFIX PARTS...
+gather $W/fresh-sides0.6 runs/nav2-fresh-sides0.6 48 56 64 72 80 88
+gather $W/fresh-v18 runs/nav2-fresh-v18 48 56 64 72 80 88
+{ echo "# stop 49's recipe on fresh test rooms 2000048-95 (PLAN.md), against v18's recipe without the map levers"; echo
+  echo "## routes, paired (the recipe minus v18's recipe without the levers)"
+  [ -d $W/fresh-sides0.6 ] && [ -d $W/fresh-v18 ] && python $E/paired.py --any $W/fresh-sides0.6 $W/fresh-v18
+  echo; echo "## decisions on the routes: every junction reached, and the decision junctions alone"
+  python $E/decisions.py $W/fresh-v18 $W/fresh-sides0.6
+  echo; echo "## first failure reasons"
+  for d in $W/fresh-v18 $W/fresh-sides0.6; do [ -d $d ] && python $V/colour-v6/routefail.py $d/routes.jsonl; done
+  echo; echo "## where the lane was lost (within 1.5 m of a tight arc or not)"
+  for d in $W/fresh-v18 $W/fresh-sides0.6; do [ -d $d ] && { echo "${d#$V/}:"; python $V/v19/lane_spots.py $d/routes.jsonl | sed -n '1p;$p'; }; done
+  echo; echo "## pooled: success with its 95 % CI clustered by room, time to goal"
+  python $V/navigator2/summary.py $W/fresh-v18 $W/fresh-sides0.6 2>/dev/null
+} > $W/routes.txt 2>&1
+cat $W/routes.txt

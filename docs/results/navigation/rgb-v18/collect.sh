@@ -1,0 +1,19 @@
+#!/bin/bash
+# Collect rgb-v18/PLAN.md's routes (runs/nav2-test-rgb18-sides0.6-K, by eval.sh here, run as runs/evalrgb18.sh; trained by train.sh) into
+# docs/results/navigation/rgb-v18/ and compare them, paired, with the colour hash's (../map-sides).
+cd /work/main && source .venv/bin/activate
+V=docs/results/navigation; W=$V/rgb-v18; E=$V/ensemble; H=$V/map-sides/test-sides0.6
+source $V/gather.sh  # gather OUT PREFIX PARTS...
+gather $W/test-rgb18-sides0.6 runs/nav2-test-rgb18-sides0.6 0 8 16
+for s in 0 1 2; do [ -f runs/nav/rgb-v18-s$s/training.json ] && { mkdir -p $W/s$s; cp runs/nav/rgb-v18-s$s/{config.yaml,dagger.csv,training.json} $W/s$s/; }; done
+{ echo "# raw RGB frames by stop 49's recipe (PLAN.md), test rooms 0-23, against the colour hash on the same routes"; echo
+  echo "## routes, paired (raw frames minus the colour hash; the hash's routes outside rooms 0-23 are left out)"
+  [ -d $W/test-rgb18-sides0.6 ] && python $E/paired.py --any $W/test-rgb18-sides0.6 $H
+  echo; echo "## decisions on the routes: every junction reached, and the decision junctions alone"
+  python $E/decisions.py $W/test-rgb18-sides0.6
+  echo; echo "## first failure reasons"
+  [ -d $W/test-rgb18-sides0.6 ] && python $V/colour-v6/routefail.py $W/test-rgb18-sides0.6/routes.jsonl
+  echo; echo "## pooled: success with its 95 % CI clustered by room, time to goal"
+  python $V/navigator2/summary.py $W/test-rgb18-sides0.6 2>/dev/null
+} > $W/routes.txt 2>&1
+cat $W/routes.txt
