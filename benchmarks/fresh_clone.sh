@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# benchmarks/fresh_clone.sh LOG COMMAND...: time COMMAND in a fresh clone of this checkout's HEAD
+# (nothing installed: the README's commands set up .venv from nothing), its output to LOG, then
+# delete the clone whatever happened. A clone with its two environments is ~3 GB: kept clones
+# filled this machine's disk once, and the next CI run failed installing (stop 49).
+#   benchmarks/fresh_clone.sh /tmp/ci.log env CI=true bash .ci/run
+#   benchmarks/fresh_clone.sh /tmp/demo.log make demo
+set -uo pipefail
+[ $# -ge 2 ] || { echo "usage: $0 LOG COMMAND..." >&2; exit 2; }
+log=$(realpath -m "$1"); shift
+repo=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
+clone=$(mktemp -d)
+trap 'rm -rf "$clone"' EXIT
+git clone -q "$repo" "$clone"
+cd "$clone"
+export MUJOCO_GL=${MUJOCO_GL:-egl}
+echo "$(git rev-parse --short HEAD) in $clone: $*" > "$log"
+start=$(date +%s)
+"$@" >> "$log" 2>&1
+status=$?
+echo "exit $status after $(( $(date +%s) - start )) s" | tee -a "$log"
+exit $status
