@@ -29,8 +29,8 @@ PY
   python $E/decisions.py $W/fresh-v18 $W/fresh-sides0.6 $W/fresh-seeds
   echo; echo "## first failure reasons"
   for d in $W/fresh-v18 $W/fresh-sides0.6 $W/fresh-seeds; do [ -d $d ] && python $V/colour-v6/routefail.py $d/routes.jsonl; done
-  echo; echo "## where the lane was lost (within 1.5 m of a tight arc or not)"
-  for d in $W/fresh-v18 $W/fresh-sides0.6; do [ -d $d ] && { echo "${d#$V/}:"; python $V/v19/lane_spots.py $d/routes.jsonl | sed -n '1p;$p'; }; done
+  echo; echo "## where the lane was lost (within 1.5 m of a tight arc or not, the 1.5 m reaching back onto the edge before: --across)"
+  for d in $W/fresh-v18 $W/fresh-sides0.6; do [ -d $d ] && { echo "${d#$V/}:"; python $V/v19/lane_spots.py --across $d/routes.jsonl | sed -n '1p;$p'; }; done
   echo; echo "## pooled: success with its 95 % CI clustered by room, time to goal"
   python $V/navigator2/summary.py $W/fresh-v18 $W/fresh-sides0.6 $W/fresh-seeds 2>/dev/null
 } > $W/routes.txt 2>&1

@@ -2,8 +2,11 @@
 the edge and arc length it ended at, and the tightest radius and the turn of the centreline over
 the 1.5 m before that point (from the room's network; the loop's tightest radius beside it);
 last, how many of them end within 1.5 m of an arc of radius <= 1.05 m (the tightest the rooms draw).
+``--across`` (stop 50): where the car ended less than 1.5 m into an edge, the 1.5 m also reach
+back along the edge it drove before (a chord's last turn onto the loop, say); without it, as
+written at stop 47, only the edge it ended on.
 
-    python docs/results/navigation/v19/lane_spots.py ROUTES.jsonl [...]
+    python docs/results/navigation/v19/lane_spots.py [--across] ROUTES.jsonl [...]
 """
 
 from __future__ import annotations
@@ -22,8 +25,18 @@ from privnav.navigation import make_network_env
 TIGHT_M = 1.05
 
 
+def _shape(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """An edge's heading, arc length and curvature at each point."""
+    heading = np.unwrap(np.arctan2(np.diff(points[:, 1]), np.diff(points[:, 0])))
+    step = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(step)])[:-1]
+    return heading, arc, np.abs(np.gradient(heading, arc))
+
+
 def main() -> None:
-    rows = [json.loads(line) for path in sys.argv[1:] for line in open(path)]
+    args = sys.argv[1:]
+    across = "--across" in args
+    rows = [json.loads(line) for path in args if path != "--across" for line in open(path)]
     lost = [r for r in rows if not r["success"] and r["max_abs_cte_m"] >= 0.4]
     print(f"{len(lost)} of {len(rows)} routes lost the lane (|cte| >= 0.4 m)")
     tight = 0
@@ -33,17 +46,26 @@ def main() -> None:
             network, track = env.unwrapped.network, env.unwrapped.track
             edge_name, s = r["ended_on"]
             edge = network.edges[edge_name]
-            points = edge.points
-            heading = np.unwrap(np.arctan2(np.diff(points[:, 1]), np.diff(points[:, 0])))
-            step = np.linalg.norm(np.diff(points, axis=0), axis=1)
-            arc = np.concatenate([[0.0], np.cumsum(step)])[:-1]
-            curvature = np.abs(np.gradient(heading, arc))
+            heading, arc, curvature = _shape(edge.points)
             before = (arc > s - 1.5) & (arc <= s)
+            headings, curvatures = [heading[before]], [curvature[before]]
+            driven = r.get("driven", [])
+            if across and s < 1.5 and len(driven) > 1:  # the rest of the 1.5 m on the edge before
+                h0, a0, k0 = _shape(network.edges[driven[-2]].points)
+                back = a0 > a0[-1] - (1.5 - s)
+                headings.insert(0, h0[back])
+                curvatures.insert(0, k0[back])
+            curvature_before = np.concatenate(curvatures)
+            heading_before = np.concatenate(headings)
             tightest = (
-                1.0 / max(float(np.max(curvature[before])), 1e-6) if before.any() else math.inf
+                1.0 / max(float(np.max(curvature_before)), 1e-6)
+                if curvature_before.size
+                else math.inf
             )
-            turn = (
-                math.degrees(heading[before][-1] - heading[before][0]) if before.sum() > 1 else 0.0
+            turn = (  # the edges' headings may differ by whole turns where they meet
+                math.degrees(float(np.sum([h[-1] - h[0] for h in headings if len(h) > 1])))
+                if heading_before.size > 1
+                else 0.0
             )
             loop_radius = 1.0 / float(np.max(np.abs(track.curvature)))
             tight += tightest <= TIGHT_M
