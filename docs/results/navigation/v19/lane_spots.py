@@ -56,17 +56,13 @@ def main() -> None:
                 headings.insert(0, h0[back])
                 curvatures.insert(0, k0[back])
             curvature_before = np.concatenate(curvatures)
-            heading_before = np.concatenate(headings)
             tightest = (
                 1.0 / max(float(np.max(curvature_before)), 1e-6)
                 if curvature_before.size
                 else math.inf
             )
-            turn = (  # the edges' headings may differ by whole turns where they meet
-                math.degrees(float(np.sum([h[-1] - h[0] for h in headings if len(h) > 1])))
-                if heading_before.size > 1
-                else 0.0
-            )
+            # each edge's own turn, summed: their unwrapped headings may differ by whole turns
+            turn = math.degrees(sum(float(h[-1] - h[0]) for h in headings if len(h) > 1))
             loop_radius = 1.0 / float(np.max(np.abs(track.curvature)))
             tight += tightest <= TIGHT_M
             print(
