@@ -49,7 +49,6 @@ import functools
 import json
 import os
 import time
-from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
@@ -58,51 +57,17 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
 
+from privnav.routes import read_rows as _jsonl
+from privnav.routes import room_map as _map
+from privnav.routes import route_pairs as _pairs
+from privnav.routes import summarise, table
+
 CONDITIONS: dict[str, dict[str, Any]] = {
     "dim": {"distribution": {"ambient": [0.3, 0.3], "diffuse": [0.1, 0.1], "sun": [0.0, 0.0]}},
     "bright": {"distribution": {"ambient": [1.0, 1.0], "diffuse": [0.5, 0.5], "sun": [0.3, 0.3]}},
     "people": {"scene": {"walkers": 2}},
 }
 """Query conditions (the map is always made in the room's own light, without people)."""
-
-
-def _map(hash: str, room: dict[str, Any], maps: Path, side_m: float = 0.0) -> Any:
-    """The room's map from the cache ``maps`` (made there first if missing; ``side_m`` > 0: with
-    side passes that far left and right of the centreline)."""
-    from privnav.navigation import build_network_map, load_network_map, save_network_map
-
-    path = maps / hash.replace(":", "_").replace(",", "_").replace("=", "-") / f"{room['room']}.npz"
-    sides = (-side_m, side_m) if side_m else ()
-    if path.is_file():
-        network_map = load_network_map(path)
-        if network_map.side_m != sides:
-            raise ValueError(
-                f"{path} was made with side passes at {list(network_map.side_m)} m; asked for "
-                f"{list(sides)} (--map-side-m {side_m}): give another --maps"
-            )
-        return network_map
-    network_map = build_network_map(hash, room, side_m=sides)
-    try:
-        save_network_map(network_map, path)
-    except FileExistsError:  # another benchmark made the same map meanwhile: the same drive
-        pass
-    return network_map
-
-
-def _pairs(network_map: Any, room_id: int, n: int) -> list[tuple[tuple[str, float], str]]:
-    """``n`` (start, goal) pairs of a room, the same for every hash and run."""
-    rng = np.random.default_rng([room_id, 20])
-    edges = network_map.edges
-    starts = [name for name, edge in edges.items() if edge["successors"]]
-    pairs = []
-    while len(pairs) < n:
-        edge = starts[int(rng.integers(len(starts)))]
-        start = (edge, round(float(rng.uniform(0.0, edges[edge]["length_m"] - 0.5)), 3))
-        goal = network_map.places[int(rng.integers(len(network_map.places)))]
-        if goal.edge == edge and abs(goal.s_m - start[1]) < 1.0:
-            continue  # a start at the goal is no route
-        pairs.append((start, goal.name))
-    return pairs
 
 
 def _drive(
@@ -156,11 +121,6 @@ def _drive(
         map_steer=map_steer,
         map_steer_follow_only=map_steer_follow_only,
     )
-
-
-def _jsonl(path: Path) -> list[dict[str, Any]]:
-    """The rows of a JSON-lines file written so far (none when it is not there yet)."""
-    return [json.loads(line) for line in path.read_text().splitlines()] if path.is_file() else []
 
 
 @functools.cache
@@ -294,84 +254,6 @@ def _navigator_cost(network_map: Any, goal: str, frames: int = 300) -> float:
     return 1000 * float(np.median(times))
 
 
-def _decision_edges(rows: list[dict[str, Any]], maps: Path) -> dict[int, set[str]]:
-    """Per room, the edges that end at a decision (two ways on), from its cached maps."""
-    from privnav.navigation import load_network_map
-
-    out: dict[int, set[str]] = {}
-    for room in {r["room"] for r in rows}:
-        path = next(iter(sorted(maps.glob(f"*/{room}.npz"))), None)
-        if path is not None:
-            edges = load_network_map(path).edges
-            out[room] = {name for name, edge in edges.items() if len(edge["successors"]) > 1}
-    return out
-
-
-def summarise(rows: list[dict[str, Any]], maps: Path) -> dict[str, Any]:
-    from privnav.evaluate import SUCCESS_CTE_M
-    from privnav.stats import bootstrap_ci
-
-    decisions = _decision_edges(rows, maps)
-
-    out: dict[str, Any] = {}
-    grouped: dict[tuple[str, str, str], list[dict[str, Any]]] = defaultdict(list)
-    for row in rows:
-        grouped[(row["label"], row["split"], row["condition"])].append(row)
-    for (label, split, condition), group in sorted(grouped.items()):
-        success = [float(r["success"]) for r in group]
-        junctions = [  # the decision junctions the car reached (a lane lost before one is not
-            # a decision made)
-            j
-            for r in group
-            for j in r["junctions"]
-            if j["taken"] is not None and j["from"] in decisions.get(r["room"], set())
-        ]
-        correct = sum(j["taken"] == j["intended"] for j in junctions)
-        times = [r["time_s"] for r in group if r["success"]]
-        out[f"{label} | {split} | {condition}"] = {
-            "label": label,
-            "split": split,
-            "condition": condition,
-            "routes": len(group),
-            "seeds": len({r["driver"] for r in group}),
-            "rooms": len({r["room"] for r in group}),
-            "success": bootstrap_ci(success, groups=[r["room"] for r in group]).to_json(),
-            "junction_decisions_correct": [correct, len(junctions)],
-            "localisation_near_junctions_within_0.5m": round(
-                float(np.mean([r["localisation_near_junctions_within_0.5m"] for r in group])), 4
-            ),
-            "lane_kept": round(
-                float(np.mean([r["max_abs_cte_m"] <= SUCCESS_CTE_M for r in group])), 4
-            ),
-            "collisions": sum(r["hit"] != "none" for r in group),
-            "arrived_wrong_place": sum(
-                r["arrived"] and r["distance_to_goal_m"] > 0.5 for r in group
-            ),
-            "median_time_to_goal_s": round(float(np.median(times)), 1) if times else None,
-        }
-    return out
-
-
-def table(summary: dict[str, Any]) -> str:
-    lines = [
-        "| driver | rooms | condition | routes (seeds x rooms) | success [95 % CI] | decisions correct "
-        "| localised near junctions | lane kept | collisions | stopped elsewhere | time to goal (s) |",
-        "|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|",
-    ]
-    for row in summary.values():
-        ci = row["success"]
-        correct, total = row["junction_decisions_correct"]
-        lines.append(
-            f"| {row['label']} | {row['split']} | {row['condition']} | {row['routes']} "
-            f"({row['seeds']} x {row['rooms']}) | {ci['estimate']:.2f} [{ci['low']:.2f}, "
-            f"{ci['high']:.2f}] | {correct}/{total} | "
-            f"{row['localisation_near_junctions_within_0.5m']:.3f} | {row['lane_kept']:.2f} | "
-            f"{row['collisions']} | {row['arrived_wrong_place']} | "
-            f"{row['median_time_to_goal_s'] if row['median_time_to_goal_s'] is not None else '-'} |"
-        )
-    return "\n".join(lines) + "\n"
-
-
 def _label(run: str, config: Any) -> str:
     return f"{Path(run).name.rsplit('-s', 1)[0]} ({config.hash})"
 
@@ -460,9 +342,9 @@ def main() -> None:
         type=float,
         default=0.0,
         metavar="W",
-        help="the driver's steering blended with the mapping expert's where the navigator "
-        "believes the car is: (1 - W) * driver + W * map, W in [0, 1]; needs maps that hold "
-        "steering (made from stop 48 on: use a fresh --maps) (default: %(default)s)",
+        help="the driver's steering blended with the map's where the navigator believes the "
+        "car is: (1 - W) * driver + W * map, W in [0, 1]; needs maps that hold steering "
+        "(default: %(default)s)",
     )
     parser.add_argument(
         "--map-side-m",

@@ -1,6 +1,6 @@
 # `make demo`: a short horizontal-line-hash training on the default room, its validation from 8
 # starts and the report: about 4 minutes from a fresh clone on 2 cores (docs/benchmarks.md). Results: runs/demo/report.md.
-name: demo
+name: thesis
 steps: 40000
 seeds: [0]
 parallel: 1

@@ -101,6 +101,7 @@ def test_every_command_module_adds_its_commands_and_each_has_help():
     assert set(choices) == {
         "show-hash",
         "show-track",
+        "driver",
         "navmap",
         "navigate",
         "train",
@@ -113,8 +114,9 @@ def test_every_command_module_adds_its_commands_and_each_has_help():
         "privacy",
         "waypoints",
         "export",
+        "reproduce",
     }
-    assert len(GROUPS) == 9
+    assert len(GROUPS) == 10
     for name, sub in choices.items():
         assert sub.format_help().startswith("usage: privnav " + name), name
 

@@ -393,45 +393,33 @@ def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
     assert main(["navmap", str(run), "--out", str(tmp_path / "map.npz")]) == 0
     assert "places:" in capsys.readouterr().out
     place = load_network_map(tmp_path / "map.npz").places[0].name
-    assert main(["navmap", str(run), "--out", str(tmp_path / "sided.npz"), "--side-m", "0.1"]) == 0
-    assert load_network_map(tmp_path / "sided.npz").side_m == (-0.1, 0.1)
+    assert load_network_map(tmp_path / "map.npz").side_m == (-0.1, 0.1)  # the recipe's maps
+    assert main(["navmap", str(run), "--out", str(tmp_path / "centre.npz"), "--side-m", "0"]) == 0
+    assert load_network_map(tmp_path / "centre.npz").side_m == ()
     assert main(["navmap", str(run), "--out", str(tmp_path / "bad.npz"), "--side-m", "-1"]) == 2
     assert "--side-m must be >= 0 m; got -1.0" in capsys.readouterr().err
     out = tmp_path / "nav"
-    assert (
-        main(
-            [
-                "navigate",
-                str(run),
-                "--map",
-                str(tmp_path / "map.npz"),
-                "--to",
-                place,
-                "--out",
-                str(out),
-            ]
-        )
-        == 0
-    )
+    argv = ["navigate", str(run), "--map", str(tmp_path / "map.npz"), "--to", place]
+    # a plain run drives by the recipe's settings: mirror-averaged, its gain, the map's steering
+    assert main([*argv, "--out", str(out)]) == 0
     printed = capsys.readouterr().out
-    assert f"to {place}:" in printed
+    assert f"to {place}:" in printed and "each with its mirror image" in printed
     result = json.loads((out / f"to-{place}-seed0.json").read_text())
     assert result["goal"] == place and result["intended"][0] == result["driven"][0]
     assert (out / f"to-{place}-seed0.png").stat().st_size > 10_000
-    # the policy averaged with its mirror image: the real model's batch of two (hash, command)
-    argv = ["navigate", str(run), "--map", str(tmp_path / "map.npz"), "--to", place]
-    assert main([*argv, "--out", str(out), "--symmetric"]) == 0
-    mirrored = json.loads((out / f"to-{place}-seed0-symmetric.json").read_text())
-    assert mirrored["start"] == result["start"] and mirrored["intended"] == result["intended"]
-    assert mirrored["steps"] >= 1 and (out / f"to-{place}-seed0.json").is_file()
+    # flags override the recipe; the file name says which
+    plain = ["--no-symmetric", "--steer-gain", "1", "--map-steer", "0"]
+    assert main([*argv, "--out", str(out), *plain]) == 0
+    alone = json.loads((out / f"to-{place}-seed0-symmetric0-gain1-mapsteer0.json").read_text())
+    assert alone["start"] == result["start"] and alone["trail"] != result["trail"]
     # an ensemble of the run with itself: the mean of equal actions, the same drive
-    assert main([*argv, "--out", str(out), "--symmetric", "--ensemble", str(run)]) == 0
-    twice = json.loads((out / f"to-{place}-seed0-ensemble2-symmetric.json").read_text())
-    assert twice["trail"] == mirrored["trail"] and twice["driven"] == mirrored["driven"]
+    assert main([*argv, "--out", str(out), "--ensemble", str(run)]) == 0
+    twice = json.loads((out / f"to-{place}-seed0-ensemble2.json").read_text())
+    assert twice["trail"] == result["trail"] and twice["driven"] == result["driven"]
     # steered by the map's steering alone (the map made now holds it): another drive
     assert main([*argv, "--out", str(out), "--map-steer", "1"]) == 0
     led = json.loads((out / f"to-{place}-seed0-mapsteer1.json").read_text())
-    assert led["start"] == result["start"] and led["trail"] != result["trail"]
+    assert led["start"] == result["start"] and led["trail"] != alone["trail"]
     refused = main(
         [
             "navigate",

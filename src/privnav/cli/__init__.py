@@ -1,7 +1,7 @@
 """The ``privnav`` command: parses arguments and calls the library. Nothing imports this package.
 
 One module per command group (``show``, ``train``, ``evaluate``, ``experiment``, ``design``,
-``privacy``, ``waypoints``, ``export``), each with ``add_parsers(sub)`` and one ``cmd_*`` function per
+``privacy``, ``waypoints``, ``navigate``, ``export``, ``reproduce``), each with ``add_parsers(sub)`` and one ``cmd_*`` function per
 command. Building the parser imports only configs and constants (no torch, Stable-Baselines3,
 MuJoCo or the privacy attacks), so ``privnav --help`` answers at once; each ``cmd_*`` imports
 the library code it calls.
@@ -20,12 +20,15 @@ from privnav.cli import (
     export,
     navigate,
     privacy,
+    reproduce,
     show,
     train,
     waypoints,
 )
 
-GROUPS = (show, train, evaluate, experiment, design, privacy, waypoints, navigate, export)
+GROUPS = (
+    show, train, evaluate, experiment, design, privacy, waypoints, navigate, export, reproduce,
+)  # fmt: skip
 """The command modules, in the order ``privnav --help`` lists their commands."""
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import time
 from pathlib import Path
 
 
@@ -25,9 +26,13 @@ def cmd_experiment(args: argparse.Namespace) -> None:
 def cmd_demo(args: argparse.Namespace) -> None:
     from privnav.demo import run_demo
 
-    root = run_demo(args.out, args.config, args.steps)
+    started = time.time()
+    root = run_demo(args.out, args.config, args.steps, driver=args.driver)
     print(
-        f"\ndemo done. Look at:\n  {root}/report.md (results table and figures)\n  {Path(args.out) / 'pictures'}/ (hashes and the room)"
+        f"\ndemo done in {time.time() - started:.0f} s. Look at:\n  {root}/report.md (the "
+        f"routes driven, the thesis run's table and figures)\n  {root / 'navigation'}/ (the "
+        f"route pictures and the map of hashes)\n  {Path(args.out) / 'pictures'}/ (hashes and "
+        "the room)"
     )
 
 
@@ -68,11 +73,19 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
 
     p = sub.add_parser(
         "demo",
-        help="the README's main job: pictures, a short hline training, its validation and report",
+        help="the README's main job: the shipped driver maps a room it never saw and drives to "
+        "two named places; then a short PPO hline training, its validation; one report",
     )
     p.add_argument("--out", default="runs/demo", help="output folder (default: %(default)s)")
     p.add_argument(
-        "--config", default=DEMO_CONFIG, help="the experiment to run (default: %(default)s)"
+        "--config",
+        default=DEMO_CONFIG,
+        help="the thesis run's experiment (default: %(default)s)",
+    )
+    p.add_argument(
+        "--driver",
+        default=None,
+        help="the driver that navigates (default: the shipped one, models/colour-grid)",
     )
     p.add_argument("--steps", type=int, default=None, help="training steps (default: the config's)")
     p.set_defaults(func=cmd_demo)

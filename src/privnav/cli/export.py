@@ -7,14 +7,21 @@ import argparse
 
 def cmd_export(args: argparse.Namespace) -> None:
     from privnav.deploy import export_onnx, read_metadata
+    from privnav.driver import DriverSettings, is_driver, load_driver
 
+    # a driver exports by its own settings; a plain run as trained (flags override either)
+    driver = load_driver(args.run)
+    own = driver.settings if is_driver(args.run) else DriverSettings(False, 1.0, 0.0, 0.0)
+    settings = own.override(symmetric=args.symmetric, steer_gain=args.steer_gain)
     path = export_onnx(
-        args.run,
+        driver.members[0],
         args.output,
         checkpoint=args.checkpoint,
-        ensemble=args.ensemble or (),
-        symmetric=args.symmetric,
-        steer_gain=args.steer_gain,
+        ensemble=[*driver.members[1:], *(args.ensemble or ())],
+        symmetric=settings.symmetric,
+        steer_gain=settings.steer_gain,
+        map_steer=settings.map_steer,
+        map_side_m=settings.map_side_m,
     )
     meta = read_metadata(path)
     driver = meta["driver"]
@@ -24,6 +31,7 @@ def cmd_export(args: argparse.Namespace) -> None:
         f"frames -> (steering, throttle), {how}"
         + (", each with its mirror image" if driver["symmetric"] else "")
         + (f", steering x {driver['steer_gain']:g}" if driver["steer_gain"] != 1.0 else "")
+        + (f"; blend the map's steering at {driver['map_steer']:g}" if driver["map_steer"] else "")
     )
 
 
@@ -32,7 +40,11 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
     p = sub.add_parser(
         "export", help="write a run's policy as ONNX (needs: pip install 'privnav[deploy]')"
     )
-    p.add_argument("run", help="run folder with model.zip")
+    p.add_argument(
+        "run",
+        help="a driver (privnav driver; exported by its own settings) or a run folder with "
+        "model.zip (exported as trained)",
+    )
     p.add_argument("-o", "--output", default="policy.onnx", help="ONNX file (default: %(default)s)")
     p.add_argument("--checkpoint", default=None, help="a checkpoint zip of the run instead")
     p.add_argument(
@@ -45,15 +57,16 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
     )
     p.add_argument(
         "--symmetric",
-        action="store_true",
+        action=argparse.BooleanOptionalAction,
+        default=None,
         help="each policy averaged with its own mirror image inside the graph (privnav "
-        "navigate --symmetric)",
+        "navigate --symmetric; default: the driver's, off for a run)",
     )
     p.add_argument(
         "--steer-gain",
         type=float,
-        default=1.0,
+        default=None,
         help="the steering multiplied by this and clipped to [-1, 1] inside the graph (privnav "
-        "navigate --steer-gain; default: %(default)s)",
+        "navigate --steer-gain; default: the driver's, 1 for a run)",
     )
     p.set_defaults(func=cmd_export)

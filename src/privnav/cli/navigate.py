@@ -19,16 +19,43 @@ def _room(args: argparse.Namespace, env_fields: dict[str, Any]) -> dict[str, Any
     return room
 
 
+def cmd_driver(args: argparse.Namespace) -> None:
+    from privnav.driver import RECIPE, load_driver, make_driver
+
+    settings = RECIPE.override(
+        symmetric=args.symmetric,
+        steer_gain=args.steer_gain,
+        map_steer=args.map_steer,
+        map_side_m=args.side_m,
+    )
+    provenance: dict[str, Any] = {}
+    for item in args.provenance or []:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise ValueError(f"--provenance: expected KEY=VALUE; got {item!r}")
+        provenance[key] = value
+    card = Path(args.card).read_text() if args.card else None
+    path = make_driver(args.runs, args.out, settings, provenance, card)
+    driver = load_driver(path)
+    print(
+        f"wrote {path}: {len(driver.members)} policies of {driver.hash} on "
+        f"{driver.camera_height_px}x{driver.camera_width_px} frames; {driver.settings}"
+    )
+
+
 def cmd_navmap(args: argparse.Namespace) -> None:
     from privnav.config import to_mapping
+    from privnav.driver import load_driver
     from privnav.navigation import build_network_map, save_network_map
     from privnav.runs import load_run_config
 
-    config = load_run_config(args.run)
+    driver = load_driver(args.driver)
+    config = load_run_config(driver.members[0])
     room = _room(args, to_mapping(config.env))
-    if not args.side_m >= 0:
-        raise ValueError(f"--side-m must be >= 0 m; got {args.side_m}")
-    sides = (-args.side_m, args.side_m) if args.side_m else ()
+    side_m = driver.settings.map_side_m if args.side_m is None else args.side_m
+    if not side_m >= 0:
+        raise ValueError(f"--side-m must be >= 0 m; got {side_m}")
+    sides = (-side_m, side_m) if side_m else ()
     network_map = build_network_map(config.hash, room, side_m=sides)
     path = save_network_map(network_map, args.out)
     print(
@@ -40,8 +67,13 @@ def cmd_navmap(args: argparse.Namespace) -> None:
 
 
 def cmd_navigate(args: argparse.Namespace) -> None:
+    from privnav.driver import load_driver
     from privnav.navigation import draw_route, load_network_map, navigate
 
+    driver = load_driver(args.driver)
+    settings = driver.settings.override(
+        symmetric=args.symmetric, steer_gain=args.steer_gain, map_steer=args.map_steer
+    )
     network_map = load_network_map(args.map)
     room = dict(network_map.room)
     if args.room is not None:
@@ -53,8 +85,12 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         )
 
     start = (args.from_edge, args.from_s) if args.from_edge else None
-    runs = [args.run, *(args.ensemble or [])]
-    print(f"to {args.to}: driving {' + '.join(runs)} on {network_map.hash}")
+    runs = [*driver.members, *(args.ensemble or [])]
+    how = [f"{len(runs)} policies averaged" if len(runs) > 1 else "one policy"]
+    how += ["each with its mirror image"] if settings.symmetric else []
+    how += [f"steering x {settings.steer_gain:g}"] if settings.steer_gain != 1.0 else []
+    how += [f"map steering {settings.map_steer:g}"] if settings.map_steer else []
+    print(f"to {args.to}: driving {driver.name} ({', '.join(how)}) on {network_map.hash}")
     result = navigate(
         runs,
         network_map,
@@ -63,10 +99,10 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         seed=args.seed,
         on_decision=say,
         room=room,
-        symmetric=args.symmetric,
-        steer_gain=args.steer_gain,
+        symmetric=settings.symmetric,
+        steer_gain=settings.steer_gain,
         throttle_scale=args.throttle_scale,
-        map_steer=args.map_steer,
+        map_steer=settings.map_steer,
         map_steer_follow_only=args.map_steer_follow_only,
     )
     verdict = "reached" if result["success"] else "NOT reached"
@@ -77,16 +113,17 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         f"{result['hit']}; localised within 0.5 m on {result['localisation_within_0.5m']:.0%} "
         "of frames"
     )
-    out = Path(args.out) if args.out else Path(args.run) / "navigate"
+    out = Path(args.out) if args.out else Path("runs") / "navigate" / driver.name
     out.mkdir(parents=True, exist_ok=True)
+    own = driver.settings  # the file name says what differs from the driver's own recipe
     stem = (
         f"to-{args.to.replace(' ', '_')}-seed{args.seed}"
-        + (f"-ensemble{len(runs)}" if len(runs) > 1 else "")
-        + ("-symmetric" if args.symmetric else "")
-        + (f"-gain{args.steer_gain:g}" if args.steer_gain != 1.0 else "")
+        + (f"-ensemble{len(runs)}" if args.ensemble else "")
+        + (f"-symmetric{int(settings.symmetric)}" if settings.symmetric != own.symmetric else "")
+        + (f"-gain{settings.steer_gain:g}" if settings.steer_gain != own.steer_gain else "")
         + (f"-throttle{args.throttle_scale:g}" if args.throttle_scale != 1.0 else "")
-        + (f"-mapsteer{args.map_steer:g}" if args.map_steer else "")
-        + ("-followonly" if args.map_steer and args.map_steer_follow_only else "")
+        + (f"-mapsteer{settings.map_steer:g}" if settings.map_steer != own.map_steer else "")
+        + ("-followonly" if settings.map_steer and args.map_steer_follow_only else "")
     )
     picture = draw_route(network_map, result, out / f"{stem}.png")
     (out / f"{stem}.json").write_text(json.dumps(result, indent=2) + "\n")
@@ -95,21 +132,69 @@ def cmd_navigate(args: argparse.Namespace) -> None:
 
 def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add this module's commands to the ``privnav`` parser (light imports only)."""
+    from privnav.driver import RECIPE
     from privnav.sim.network import NETWORKS
 
     p = sub.add_parser(
+        "driver",
+        help="bundle trained network runs and the settings they drive by into one driver folder",
+    )
+    p.add_argument(
+        "runs", nargs="+", metavar="RUN", help="finished runs trained with task: network"
+    )
+    p.add_argument("--out", required=True, help="the driver folder (never overwritten)")
+    p.add_argument(
+        "--symmetric",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help=f"each policy averaged with its mirror image (default: {RECIPE.symmetric})",
+    )
+    p.add_argument(
+        "--steer-gain",
+        type=float,
+        default=None,
+        help=f"steering gain (default: {RECIPE.steer_gain})",
+    )
+    p.add_argument(
+        "--map-steer",
+        type=float,
+        default=None,
+        metavar="W",
+        help=f"weight of the map's steering (default: {RECIPE.map_steer})",
+    )
+    p.add_argument(
+        "--side-m",
+        type=float,
+        default=None,
+        metavar="M",
+        help=f"side passes of the maps it drives on, m (default: {RECIPE.map_side_m})",
+    )
+    p.add_argument("--card", default=None, help="a Markdown model card to ship with it")
+    p.add_argument(
+        "--provenance",
+        action="append",
+        metavar="KEY=VALUE",
+        help="what the settings were chosen on, the config, figures (repeatable)",
+    )
+    p.set_defaults(func=cmd_driver)
+    p = sub.add_parser(
         "navmap", help="drive every edge of a road network once; store its hashes as a map"
     )
-    p.add_argument("run", help="a run trained with task: network (its hash and room settings)")
+    p.add_argument(
+        "driver",
+        help="a driver (privnav driver; e.g. the shipped one under models/) or a run trained "
+        "with task: network: its hash and room settings",
+    )
     p.add_argument("--out", required=True, help="map file (.npz; never overwritten)")
     p.add_argument(
         "--side-m",
         type=float,
-        default=0.0,
+        default=None,
         metavar="M",
         help="drive every edge again M m left and right of the centreline and keep those "
         "hashes too: the navigator matches each place's mean over its passes, and finds a car off "
-        "the centreline (default: %(default)s, the centreline alone)",
+        f"the centreline; 0: the centreline alone (default: the driver's, {RECIPE.map_side_m} "
+        "for the recipe)",
     )
     where = p.add_mutually_exclusive_group()
     where.add_argument("--room", type=int, default=None, help="a room id of a split (e.g. 2000000)")
@@ -123,7 +208,11 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
     p = sub.add_parser(
         "navigate", help="drive a command-conditioned run to a named place, from hashes only"
     )
-    p.add_argument("run", help="a run trained with task: network")
+    p.add_argument(
+        "driver",
+        help="a driver (privnav driver; e.g. the shipped one under models/), which drives by its "
+        "own settings, or a run trained with task: network, which drives by the recipe's",
+    )
     p.add_argument("--map", required=True, help="the room's map from `privnav navmap`")
     p.add_argument("--to", required=True, help="a place on the map (e.g. sofa, dock)")
     p.add_argument("--from-edge", default=None, help="start edge (default: a seeded random one)")
@@ -134,23 +223,26 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
     )
     p.add_argument(
         "--symmetric",
-        action="store_true",
-        help="drive with the policy averaged with its own mirror image (the hash's cells and "
-        "left/right swapped, the steering negated back): twice the policy's cost a frame",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="drive with each policy averaged with its own mirror image (the hash's cells and "
+        "left/right swapped, the steering negated back): twice the policy's cost a frame "
+        f"(default: the driver's, {RECIPE.symmetric} for the recipe)",
     )
     p.add_argument(
         "--ensemble",
         nargs="+",
         default=None,
         metavar="RUN",
-        help="more runs of the same hash that drive with RUN as one: their actions averaged "
-        "each frame (each run's cost a frame)",
+        help="more runs of the same hash that drive with the driver's as one: their actions "
+        "averaged each frame (each run's cost a frame)",
     )
     p.add_argument(
         "--steer-gain",
         type=float,
-        default=1.0,
-        help="multiply the driver's steering by this, clipped to [-1, 1] (default: %(default)s)",
+        default=None,
+        help="multiply the driver's steering by this, clipped to [-1, 1] (default: the "
+        f"driver's, {RECIPE.steer_gain} for the recipe)",
     )
     p.add_argument(
         "--throttle-scale",
@@ -162,12 +254,11 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
     p.add_argument(
         "--map-steer",
         type=float,
-        default=0.0,
+        default=None,
         metavar="W",
-        help="blend the driver's steering with the mapping expert's where the navigator "
-        "believes the car is: (1 - W) * driver + W * map, W in [0, 1]; the map must hold "
-        "steering (maps made from stop 48 on; from stop 49 on they also steer toward the "
-        "commanded branch before a junction) (default: %(default)s)",
+        help="blend the driver's steering with the map's where the navigator believes the car "
+        "is, toward the commanded branch before a junction: (1 - W) * driver + W * map, W in "
+        f"[0, 1]; 0: the policy alone (default: the driver's, {RECIPE.map_steer} for the recipe)",
     )
     p.add_argument(
         "--map-steer-follow-only",
@@ -175,5 +266,9 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         help="the map's steering only while the command is follow: at a junction whose branch "
         "is commanded the policy steers alone",
     )
-    p.add_argument("--out", default=None, help="folder for the route's picture and JSON")
+    p.add_argument(
+        "--out",
+        default=None,
+        help="folder for the route's picture and JSON (default: runs/navigate/<driver's name>)",
+    )
     p.set_defaults(func=cmd_navigate)

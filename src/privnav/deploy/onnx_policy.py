@@ -133,6 +133,8 @@ def export_onnx(
     ensemble: list[str | Path] | tuple[str | Path, ...] = (),
     symmetric: bool = False,
     steer_gain: float = 1.0,
+    map_steer: float = 0.0,
+    map_side_m: float = 0.0,
 ) -> Path:
     """Write a run's deterministic policy as ONNX, its sensor described in the metadata.
 
@@ -147,6 +149,9 @@ def export_onnx(
             back; ``privnav navigate --symmetric``). The car still computes one hash a frame.
         steer_gain: the steering multiplied by it and clipped to [-1, 1] inside the graph
             (``privnav navigate --steer-gain``).
+        map_steer: the weight of the map's steering that the car's navigator blends with the
+            graph's (recorded in the metadata; the blend needs the navigator's belief).
+        map_side_m: the side passes of the maps the driver drives on (recorded).
 
     Returns:
         The written path. The model takes ``observation`` uint8 ``(1, C, H, W)`` (the hash's
@@ -223,6 +228,8 @@ def export_onnx(
             "runs": [Path(r).name for r in (run_dir, *ensemble)],
             "symmetric": bool(symmetric),
             "steer_gain": float(steer_gain),
+            "map_steer": float(map_steer),
+            "map_side_m": float(map_side_m),
         },
     }
     proto = onnx.load(str(out))

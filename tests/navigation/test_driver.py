@@ -1,0 +1,143 @@
+"""A driver: trained runs and the settings they drive by, bundled, verified and driven."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from privnav.driver import RECIPE, DriverSettings, is_driver, load_driver, make_driver
+from privnav.navigation import build_network_map
+
+SMALL = {"camera": {"height_px": 48, "width_px": 64}}
+CHORD = {"scene": {**SMALL, "track": {"network": "chord"}}}
+
+
+def _dagger_run(out: Path, steps: int = 128, seed: int = 0) -> Path:
+    from privnav.train import train
+    from privnav.train_config import load_train_config
+
+    config = load_train_config(
+        None,
+        hash="hline",
+        task="network",
+        algo="dagger",
+        total_steps=steps,
+        seed=seed,
+        n_envs=1,
+        vec_env="dummy",
+        checkpoint_every=steps,
+        env=CHORD,
+        dagger={"steps_per_round": 128, "mirror": True},
+    )
+    return train(config, out)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory) -> list[Path]:
+    root = tmp_path_factory.mktemp("runs")
+    return [_dagger_run(root / f"s{seed}", seed=seed) for seed in (0, 1)]
+
+
+@pytest.fixture(scope="module")
+def chord_map():
+    return build_network_map("hline", CHORD)
+
+
+def test_a_driver_bundles_its_members_settings_and_checksums(runs, tmp_path) -> None:
+    settings = DriverSettings(symmetric=True, steer_gain=1.2, map_steer=0.5, map_side_m=0.0)
+    path = make_driver(
+        runs, tmp_path / "driver", settings, {"chosen_on": "validation rooms"}, "# card\n"
+    )
+    driver = load_driver(path)
+    assert is_driver(path) and driver.is_bundle and not is_driver(runs[0])
+    assert driver.settings == settings and driver.hash == "hline:bin=4,regions=1,segment=16"
+    assert (driver.camera_height_px, driver.camera_width_px) == (48, 64)
+    assert [m.name for m in driver.members] == ["s0", "s1"]
+    assert driver.provenance == {"chosen_on": "validation rooms"}
+    assert (path / "MODEL_CARD.md").read_text() == "# card\n"
+    manifest = json.loads((path / "driver.json").read_text())
+    assert set(manifest["checksums"]) >= {"members/s0/model.zip", "members/s1/config.yaml"}
+    # the folder appears whole: nothing of the staging is left beside it
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["driver"]
+
+
+def test_a_changed_or_missing_member_file_is_refused_by_name(runs, tmp_path) -> None:
+    path = make_driver(runs[:1], tmp_path / "driver")
+    model = path / "members" / "s0" / "model.zip"
+    data = model.read_bytes()
+    model.write_bytes(data[:-1] + bytes([data[-1] ^ 1]))
+    with pytest.raises(ValueError, match=r"members/s0/model.zip does not match its checksum"):
+        load_driver(path)
+    model.unlink()
+    with pytest.raises(FileNotFoundError, match=r"members/s0/model.zip is missing"):
+        load_driver(path)
+
+
+def test_bad_driver_input_is_refused_with_the_reason(runs, tmp_path) -> None:
+    with pytest.raises(ValueError, match="expected one or more trained run folders; got none"):
+        make_driver([], tmp_path / "none")
+    with pytest.raises(ValueError, match="each run once"):
+        make_driver([runs[0], runs[0]], tmp_path / "twice")
+    with pytest.raises(FileNotFoundError, match="is not a privnav run folder"):
+        make_driver([tmp_path], tmp_path / "empty")
+    make_driver(runs[:1], tmp_path / "taken")
+    with pytest.raises(FileExistsError, match="never overwritten"):
+        make_driver(runs[:1], tmp_path / "taken")
+    with pytest.raises(ValueError, match=r"steer_gain must be > 0; got 0"):
+        DriverSettings(steer_gain=0)
+    with pytest.raises(ValueError, match=r"map_steer must be in \[0, 1\]; got 2"):
+        RECIPE.override(map_steer=2)
+    with pytest.raises(FileNotFoundError, match="neither a driver"):
+        load_driver(tmp_path / "nowhere")
+
+
+def test_a_plain_run_loads_as_a_driver_with_the_recipes_settings(runs) -> None:
+    driver = load_driver(runs[0])
+    assert driver.members == (runs[0],) and driver.settings == RECIPE and not driver.is_bundle
+
+
+def test_navigate_drives_a_driver_by_its_own_settings_with_no_flag(
+    runs, chord_map, tmp_path, capsys
+):
+    from privnav.cli import main
+    from privnav.navigation import save_network_map
+
+    settings = DriverSettings(symmetric=True, steer_gain=1.3, map_steer=0.4, map_side_m=0.0)
+    driver = make_driver(runs, tmp_path / "driver", settings)
+    save_network_map(chord_map, tmp_path / "map.npz")
+    place = chord_map.places[0].name
+    argv = ["navigate", str(driver), "--map", str(tmp_path / "map.npz"), "--to", place]
+    assert main([*argv, "--out", str(tmp_path / "a")]) == 0
+    assert "2 policies averaged, each with its mirror image, steering x 1.3, map steering 0.4" in (
+        capsys.readouterr().out
+    )
+    by_driver = json.loads((tmp_path / "a" / f"to-{place}-seed0.json").read_text())
+    # the same runs with the same settings given as flags: the same drive, frame for frame
+    flags = [str(runs[0]), "--ensemble", str(runs[1]), "--steer-gain", "1.3", "--map-steer", "0.4"]
+    by_flags = ["navigate", *flags, "--map", str(tmp_path / "map.npz"), "--to", place]
+    assert main([*by_flags, "--out", str(tmp_path / "b")]) == 0
+    flagged = json.loads(
+        (tmp_path / "b" / f"to-{place}-seed0-ensemble2-gain1.3-mapsteer0.4.json").read_text()
+    )
+    assert flagged["trail"] == by_driver["trail"]
+    # navmap makes the driver's maps: here its centreline alone
+    assert main(["navmap", str(driver), "--out", str(tmp_path / "m.npz")]) == 0
+    from privnav.navigation import load_network_map
+
+    assert load_network_map(tmp_path / "m.npz").side_m == ()
+
+
+def test_the_driver_command_writes_a_driver_and_refuses_bad_provenance(runs, tmp_path, capsys):
+    from privnav.cli import main
+
+    out = tmp_path / "d"
+    assert main(["driver", *map(str, runs), "--out", str(out), "--steer-gain", "1.1",
+                 "--provenance", "chosen_on=val rooms 0-15"]) == 0  # fmt: skip
+    assert "2 policies of hline" in capsys.readouterr().out
+    driver = load_driver(out)
+    assert driver.settings == RECIPE.override(steer_gain=1.1)
+    assert driver.provenance == {"chosen_on": "val rooms 0-15"}
+    assert main(["driver", str(runs[0]), "--out", str(tmp_path / "e"), "--provenance", "x"]) == 2
+    assert "--provenance: expected KEY=VALUE; got 'x'" in capsys.readouterr().err
