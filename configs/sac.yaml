@@ -1,7 +1,7 @@
 # Issue 19's second RL algorithm: SB3's SAC (privnav's SACConfig defaults: batch 64, an update
 # every 4 env steps, automatic entropy, one CNN shared by actor and critics) on the thesis's
 # room and budget (hline, default room, 75,000 steps, NatureCNN), 3 seeds, beside the PPO
-# ablation of configs/ppo_levers.yaml. Chosen on nothing; results: docs/results/sac/.
+# ablation of docs/results/ppo_levers/ppo_levers.yaml. Chosen on nothing; results: docs/results/sac/.
 name: sac
 steps: 75000
 seeds: [0, 1, 2]

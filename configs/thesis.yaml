@@ -4,12 +4,12 @@
 # follow-up (§5.5.3; eval.json). Every run is driven from 8 starts in the room it trained in
 # (thesis criterion: every start laps, max |cte| <= 0.2 m, no collision) and through the
 # `quick` suite.
-# The trainer is configs/thesis_ppo_margin.yaml's: a symmetric throttle, log_std_init -1,
+# The trainer is docs/results/thesis_ppo_margin/thesis_ppo_margin.yaml's: a symmetric throttle, log_std_init -1,
 # lr 1e-4, target_kl 0.05, scaled rewards, and a 0.15 m training lane (the criterion stays
 # 0.2 m). Results and how they were chosen: docs/results/thesis_ppo_margin/, docs/training.md.
 # The table of checkpoints over seeds:
 #   python benchmarks/rl_table.py runs/thesis-grid --at 75777
-# privnav 0.1's one-seed comparison (SB3 defaults): configs/thesis_0.1.yaml.
+# privnav 0.1's one-seed comparison (SB3 defaults): docs/results/thesis/thesis_0.1.yaml.
 name: thesis-grid
 steps: 150000
 seeds: [3, 4, 5]

@@ -162,12 +162,43 @@ def _check_members(runs: Sequence[Path]) -> None:
             )
 
 
+def _write_model(source: Path, target: Path, half_precision: bool) -> None:
+    """Copy an SB3 model zip, its entries compressed; ``half_precision``: its policy's
+    floating-point weights stored as float16 (SB3 loads them back into float32 parameters).
+    Tensors that SB3 keeps under several names (a shared features extractor) stay shared."""
+    import io
+    import zipfile
+
+    with zipfile.ZipFile(source) as zin, zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as zout:
+        for item in zin.infolist():
+            data = zin.read(item.filename)
+            if half_precision and item.filename == "policy.pth":
+                import torch
+
+                state = torch.load(io.BytesIO(data), map_location="cpu")
+                halves: dict[tuple[int, int, tuple[int, ...]], Any] = {}
+                for key, tensor in state.items():
+                    alias = (
+                        tensor.untyped_storage().data_ptr(),
+                        tensor.storage_offset(),
+                        tuple(tensor.shape),
+                    )
+                    if alias not in halves:
+                        halves[alias] = tensor.half() if tensor.is_floating_point() else tensor
+                    state[key] = halves[alias]
+                buffer = io.BytesIO()
+                torch.save(state, buffer)
+                data = buffer.getvalue()
+            zout.writestr(item.filename, data)
+
+
 def make_driver(
     runs: Sequence[str | Path],
     out: str | Path,
     settings: DriverSettings = RECIPE,
     provenance: Mapping[str, Any] | None = None,
     model_card: str | None = None,
+    half_precision: bool = False,
 ) -> Path:
     """Bundle trained runs and their settings into a driver folder.
 
@@ -178,6 +209,9 @@ def make_driver(
         provenance: what the settings were chosen on, the config and commit, figures: stored
             as given in ``driver.json``, beside each member's own ``versions.txt``.
         model_card: Markdown written as ``MODEL_CARD.md``.
+        half_precision: store the policies' weights as float16 (less than half the size; they
+            drive as float32 again once loaded, their actions within about 1e-3 of the
+            original's). Measure a driver so stored as it is stored.
 
     Returns:
         ``out``.
@@ -214,7 +248,7 @@ def make_driver(
         for name, run in zip(names, paths, strict=True):
             member = staging / "members" / name
             member.mkdir(parents=True)
-            shutil.copyfile(result_model_path(run), member / "model.zip")
+            _write_model(result_model_path(run), member / "model.zip", half_precision)
             for kept in MEMBER_FILES:
                 if (run / kept).is_file():
                     shutil.copyfile(run / kept, member / kept)
@@ -228,6 +262,7 @@ def make_driver(
             "camera_width_px": width,
             "members": names,
             "settings": asdict(settings),
+            "weights": "float16" if half_precision else "float32",
             "checksums": checksums,
             "provenance": dict(provenance or {}),
         }

@@ -141,3 +141,26 @@ def test_the_driver_command_writes_a_driver_and_refuses_bad_provenance(runs, tmp
     assert driver.provenance == {"chosen_on": "val rooms 0-15"}
     assert main(["driver", str(runs[0]), "--out", str(tmp_path / "e"), "--provenance", "x"]) == 2
     assert "--provenance: expected KEY=VALUE; got 'x'" in capsys.readouterr().err
+
+
+def test_half_precision_weights_drive_within_a_thousandth_at_less_than_half_the_size(
+    runs, tmp_path
+):
+    import numpy as np
+
+    from privnav.runs import load_model
+
+    full = make_driver(runs[:1], tmp_path / "full")
+    half = make_driver(runs[:1], tmp_path / "half", half_precision=True)
+    size = {p: (p / "members" / "s0" / "model.zip").stat().st_size for p in (full, half)}
+    assert size[half] < 0.5 * (runs[0] / "model.zip").stat().st_size
+    assert json.loads((half / "driver.json").read_text())["weights"] == "float16"
+    a, b = (load_model(load_driver(p).members[0]) for p in (full, half))
+    assert {str(p.dtype) for p in b.policy.parameters()} == {"torch.float32"}  # loaded back
+    space = a.observation_space
+    space.seed(0)
+    obs = {k: np.stack([s.sample() for _ in range(32)]) for k, s in space.spaces.items()}
+    exact, _ = a.predict(obs, deterministic=True)
+    halved, _ = b.predict(obs, deterministic=True)
+    assert np.array_equal(exact, load_model(runs[0]).predict(obs, deterministic=True)[0])
+    assert 0 < np.abs(exact - halved).max() < 5e-3

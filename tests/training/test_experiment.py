@@ -122,7 +122,7 @@ def test_experiment_configs_are_checked_before_anything_runs(tmp_path: Path):
     # 150k steps with the 75k checkpoint evaluated as well, on 3 seeds; 0.1's grid kept
     assert thesis.steps == 150_000 and thesis.eval_checkpoints == (75_777,)
     assert len(thesis.seeds) == 3 and thesis.followup is None
-    old = load_experiment(CONFIGS / "thesis_0.1.yaml")
+    old = load_experiment(CONFIGS.parent / "docs/results/thesis/thesis_0.1.yaml")
     assert [r.name for r in old.runs] == list(THESIS_HASHES)
     assert old.steps == 75_000 and old.followup is not None and old.followup.steps == 150_000
     # a fine-tuning run starts each seed from that seed's run

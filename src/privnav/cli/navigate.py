@@ -35,7 +35,7 @@ def cmd_driver(args: argparse.Namespace) -> None:
             raise ValueError(f"--provenance: expected KEY=VALUE; got {item!r}")
         provenance[key] = value
     card = Path(args.card).read_text() if args.card else None
-    path = make_driver(args.runs, args.out, settings, provenance, card)
+    path = make_driver(args.runs, args.out, settings, provenance, card, args.half_precision)
     driver = load_driver(path)
     print(
         f"wrote {path}: {len(driver.members)} policies of {driver.hash} on "
@@ -170,6 +170,11 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         help=f"side passes of the maps it drives on, m (default: {RECIPE.map_side_m})",
     )
     p.add_argument("--card", default=None, help="a Markdown model card to ship with it")
+    p.add_argument(
+        "--half-precision",
+        action="store_true",
+        help="store the weights as float16: less than half the size, actions within ~1e-3",
+    )
     p.add_argument(
         "--provenance",
         action="append",

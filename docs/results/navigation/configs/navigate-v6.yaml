@@ -1,4 +1,4 @@
-# Issue 20's command-conditioned policy, seventh version: v4 (configs/navigate-v4.yaml) with the
+# Issue 20's command-conditioned policy, seventh version: v4 (docs/results/navigation/configs/navigate-v4.yaml) with the
 # command given 0.5 m before a junction instead of 1.5 m. Found by where v4 loses the lane
 # (docs/results/navigation/v4/side.txt): in 44 of 55 trials that lost it before the branch was
 # known, the car left the lane on the side of the branch it was told (told left at a junction,

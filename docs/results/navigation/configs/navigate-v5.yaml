@@ -1,4 +1,4 @@
-# Issue 20's command-conditioned policy, sixth version: v4 (configs/navigate-v4.yaml) with the
+# Issue 20's command-conditioned policy, sixth version: v4 (docs/results/navigation/configs/navigate-v4.yaml) with the
 # loop's DAgger passes. Found by reading the configs after v4's mouth analysis (the lane is lost
 # in the last metre before a junction, in training rooms as well as unseen ones): every loop
 # DAgger recipe (configs/lane.yaml, generalise.yaml, design.yaml) trains 10 passes a round,

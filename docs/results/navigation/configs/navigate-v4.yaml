@@ -1,4 +1,4 @@
-# Issue 20's command-conditioned policy, fifth version: v3 (configs/navigate-v3.yaml) with
+# Issue 20's command-conditioned policy, fifth version: v3 (docs/results/navigation/configs/navigate-v3.yaml) with
 # counterfactual commands. Found by the told-branch trials of v1-v3: across rooms the policies
 # take the loop's branch whatever they are told (v3 in test rooms: left 3/10, right 5/5,
 # straight 12/14), while in one room they learn the commands (36/36). A state near a junction

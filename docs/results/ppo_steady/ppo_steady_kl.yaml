@@ -1,9 +1,9 @@
-# Issue 19, after configs/ppo_steady.yaml: its lr 1e-4 did not stop the updates that jump (approx
+# Issue 19, after docs/results/ppo_steady/ppo_steady.yaml: its lr 1e-4 did not stop the updates that jump (approx
 # KL up to 4.96 in one update, then 0/8 laps), so this adds SB3's brake to its better variant:
 # target_kl 0.05 ends an update's epochs once approx KL passes 0.075. Otherwise sym-std-1-lr-cte
 # exactly (the symmetric action, log_std_init -1, lr 1e-4, training episodes end at 0.25 m),
 # 3 seeds, 151,552 steps, a checkpoint at 75,777 that holds a 75,776-step run's final model.
-# hline, the default room, measured there (8 starts); chosen on configs/ppo_steady.yaml's runs
+# hline, the default room, measured there (8 starts); chosen on docs/results/ppo_steady/ppo_steady.yaml's runs
 # in the same room. Results: docs/results/ppo_steady/.
 name: ppo-steady-kl
 steps: 150000

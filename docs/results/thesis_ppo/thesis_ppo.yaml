@@ -1,5 +1,5 @@
 # Issue 19, item 4: the thesis grid again, with the trainer issue 19 produced
-# (configs/ppo_value_cte.yaml's sym-std-1-lr-cte02-kl-normrew: the symmetric throttle,
+# (docs/results/ppo_value/ppo_value_cte.yaml's sym-std-1-lr-cte02-kl-normrew: the symmetric throttle,
 # log_std_init -1, lr 1e-4, target_kl 0.05, rewards scaled, a 0.2 m training lane). It was chosen
 # on hline, seeds 0-2, in the default room; this grid uses seeds 3-5, so no seed here chose it.
 # Raw frames and the six thesis hashes (privnav.hashes.THESIS_HASHES), 151,552 steps each with a

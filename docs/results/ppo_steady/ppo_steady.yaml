@@ -1,5 +1,5 @@
 # Issue 19: an update that does not jump, and a lane held within 0.2 m. The candidate trainer of
-# configs/ppo_levers.yaml (sym-std-1: the symmetric action, log_std_init -1) lapped at 75k but its
+# docs/results/ppo_levers/ppo_levers.yaml (sym-std-1: the symmetric action, log_std_init -1) lapped at 75k but its
 # updates grew (approx KL 0.02 -> 0.11) and its checkpoints swung 8/8 -> 0/8 -> 8/8 on the way to
 # 150k (docs/results/ppo_150k_rerun), while every stable variant held the lane loosely (max |cte|
 # 0.25-0.28 m against the 0.2 m criterion). Two variants on top of it, 3 seeds, 151,552 steps:

@@ -1,5 +1,5 @@
 # Issue 20, after the colour hash's validation trials (docs/navigation.md, "A colour camera"):
-# v4 (configs/navigate-v4.yaml) on the colour hash held the faint-tape lanes (14/40 approaches
+# v4 (docs/results/navigation/configs/navigate-v4.yaml) on the colour hash held the faint-tape lanes (14/40 approaches
 # lost against grey's 55/60) but took the told branch at chance (23/48 reached), and lost more
 # approaches than grey where grey could see the tape (26/48 against 21/72). The 32 training rooms
 # draw the tape from four edge and three centre colours, so with colour a tape's hue can name

@@ -1,4 +1,4 @@
-# Issue 19: configs/thesis_ppo.yaml's trainer with a training lane narrower than the criterion.
+# Issue 19: docs/results/thesis_ppo/thesis_ppo.yaml's trainer with a training lane narrower than the criterion.
 # Seed 4's hash runs fell at one bend, 0.200-0.218 m off the path, with the 0.2 m training lane
 # equal to the thesis criterion: the speed-paid donkey reward drives the bend as close to the
 # lane's edge as it can, and a deterministic policy 1-2 cm past it fails. Here the lane is

@@ -1,4 +1,4 @@
-# configs/finetune.yaml on raw 64x64 frames. Issue 19's RL fine-tuning from DAgger: PPO (thesis settings) started from each lane DAgger run
+# docs/results/finetune/finetune.yaml on raw 64x64 frames. Issue 19's RL fine-tuning from DAgger: PPO (thesis settings) started from each lane DAgger run
 # (configs/lane.yaml, runs/lane/*-s{seed}: 32 training rooms, 40,960 steps, CIFAR CNN), in the
 # same 32 training rooms, for 16,384 more env steps; with and without a value warm-up (4,096 of
 # those steps drive the DAgger policy unchanged and fit only its value head). Measured on the
