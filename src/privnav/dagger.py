@@ -79,7 +79,7 @@ class SparseRows:
     """uint8 rows of one shape, kept as their non-zero entries: (flat index, value) pairs and
     each row's offset into them.
 
-    A hash is mostly zeros (the colour hash of issue 20 on road networks: 0.6 % of its 126 x 32 x
+    A hash is mostly zeros (the navigation recipe's colour hash on road networks: 0.6 % of its 126 x 32 x
     32 bins are non-zero), so a row costs 5 bytes per non-zero bin instead of 1 byte per bin.
     Indexing (an int, a slice or an int array) returns dense rows.
     """

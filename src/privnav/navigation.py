@@ -95,8 +95,8 @@ class NetworkMap:
     each command names at a decision: over the last :data:`TAIL_M` of the edge before it, and
     over the first :data:`~privnav.sim.network.HOLD_M` of each branch (the commanded branch's
     steering at the same metres, wherever on the branches the car is believed to be); elsewhere,
-    and for a command that names no branch there, ``steering``. ``None`` in maps made before
-    stop 49, whose prior steers toward the mapping drive's branch (the edge's first)."""
+    and for a command that names no branch there, ``steering``. ``None`` in maps made without
+    it, whose prior steers toward the mapping drive's branch (the edge's first)."""
     side_m: tuple[float, ...] = ()
     """Lateral offsets of the map's side passes [m, left of the centreline; negative right]."""
     side_hashes: NDArray[np.uint8] | None = None
@@ -659,8 +659,8 @@ def navigate(
     ``map_steer``: the steering (after those) becomes ``(1 - map_steer) * steering +
     map_steer * prior``, the prior being the mapping expert's steering where the navigator
     believes the car is (:meth:`Navigator.prior_steering`; the map must hold steering),
-    toward the commanded branch before a decision on maps made from stop 49 on (older maps
-    steer toward the edge's first branch, the one the mapping drive took);
+    toward the commanded branch before a decision on maps that hold ``branch_steering``
+    (others steer toward the edge's first branch, the one the mapping drive took);
     ``map_steer_follow_only``: only while the command is ``follow``. A
     policy trained with ``env.frame_stack`` > 1 sees that many hashes a frame, as in training;
     the navigator localises the newest.

@@ -1,4 +1,4 @@
-"""Automated hash design: search the camera's hash on the privacy-utility front (issue 18).
+"""Automated hash design: search the camera's hash on the privacy-utility front.
 
 ``privnav design CONFIG`` samples hashes of the camera model (feature kind, region grid, row
 band, segment, bin, automatic gain) with Optuna's multi-objective TPE sampler and scores each
