@@ -8,7 +8,7 @@ DONKEY := .venv-donkey
 DONKEY_STAMP := $(DONKEY)/.installed-stamp
 export MUJOCO_GL ?= egl
 
-.PHONY: setup demo test lint typecheck unit bench clean
+.PHONY: setup demo reproduce test lint typecheck unit bench clean
 
 setup: $(STAMP)
 
@@ -22,6 +22,10 @@ $(STAMP): pyproject.toml
 
 demo: $(STAMP)
 	$(BIN)/privnav demo
+
+# the README's headline table: the shipped driver through the navigation test protocol
+reproduce: $(STAMP)
+	$(BIN)/privnav reproduce navigation
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks

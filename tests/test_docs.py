@@ -1,0 +1,41 @@
+"""The README and the docs pages read as a reference: short pages, a layout that names the tree."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+
+
+def _layout_block() -> str:
+    readme = (ROOT / "README.md").read_text()
+    section = readme.split("## Layout", 1)[1]
+    return section.split("```", 2)[1]
+
+
+def test_the_readme_layout_names_every_package_and_top_level_module() -> None:
+    block = _layout_block()
+    package = ROOT / "src" / "privnav"
+    names = [p.name + "/" for p in package.iterdir() if (p / "__init__.py").is_file()]
+    names += [p.name for p in package.glob("*.py") if p.name != "__init__.py"]
+    missing = [name for name in sorted(names) if not re.search(rf"(^|\s){re.escape(name)}", block)]
+    assert not missing, f"README's layout does not name {missing}"
+    # and names nothing that is not there
+    listed = re.findall(r"(?m)^  ([a-z_]+(?:\.py|/))", block)
+    assert set(listed) <= set(names), sorted(set(listed) - set(names))
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_no_page_is_over_400_lines(page: Path) -> None:
+    assert len(page.read_text().splitlines()) <= 400
+
+
+def test_the_readme_links_resolve() -> None:
+    readme = (ROOT / "README.md").read_text()
+    for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", readme):
+        if not target.startswith("http"):
+            assert (ROOT / target).exists(), target
