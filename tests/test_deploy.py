@@ -291,7 +291,7 @@ def test_an_ensemble_exported_mirror_averaged_drives_as_the_navigator_drives_it(
     printed = capsys.readouterr().out
     assert "2 policies averaged, each with its mirror image, steering x 1.5" in printed
     driver = {"runs": ["run0", "run1"], "symmetric": True, "steer_gain": 1.5}
-    assert read_metadata(path)["driver"] == driver
+    assert read_metadata(path)["driver"] == {**driver, "map_steer": 0.0, "map_side_m": 0.0}
     plain = ort.InferenceSession(
         str(export_onnx(runs[0], tmp_path / "plain.onnx")), providers=["CPUExecutionProvider"]
     )
@@ -315,5 +315,19 @@ def test_an_ensemble_exported_mirror_averaged_drives_as_the_navigator_drives_it(
         obs, *_ = env.step(np.array([0.2 * np.sin(step), 0.5], np.float32))
     env.close()
     assert max(gaps) > 1e-3  # the ensemble and the mirror change what the graph does
+    # a driver folder exports by its own settings: the same graph as those flags
+    from privnav.driver import DriverSettings, make_driver
+
+    bundle = make_driver(runs, tmp_path / "driver", DriverSettings(True, 1.5, 0.6, 0.1))
+    assert main(["export", str(bundle), "-o", str(tmp_path / "driver.onnx")]) == 0
+    assert "blend the map's steering at 0.6" in capsys.readouterr().out
+    meta = read_metadata(tmp_path / "driver.onnx")["driver"]
+    assert meta == {"runs": ["run0", "run1"], "symmetric": True, "steer_gain": 1.5,
+                    "map_steer": 0.6, "map_side_m": 0.1}  # fmt: skip
+    bundled = ort.InferenceSession(
+        str(tmp_path / "driver.onnx"), providers=["CPUExecutionProvider"]
+    )
+    inputs = {"observation": obs["hash"][None], "command": np.array([1], np.int64)}
+    assert np.array_equal(bundled.run(["action"], inputs)[0], session.run(["action"], inputs)[0])
     with pytest.raises(ValueError, match=r"ensemble: .* must see what"):
         export_onnx(runs[0], tmp_path / "mixed.onnx", ensemble=[run])  # a loop policy

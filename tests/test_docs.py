@@ -39,3 +39,16 @@ def test_the_readme_links_resolve() -> None:
     for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", readme):
         if not target.startswith("http"):
             assert (ROOT / target).exists(), target
+
+
+def test_no_word_of_the_making_reaches_the_product() -> None:
+    """Users cannot know what a stop or an issue number was: the README, the docs pages, the
+    package and its CLI help name map formats, configs and dates instead."""
+    making = re.compile(r"\b(stops? [0-9]+|issue [0-9]+)\b", re.IGNORECASE)
+    files = [*PAGES, *(ROOT / "src" / "privnav").rglob("*.py")]
+    found = [
+        f"{p.relative_to(ROOT)}: {m.group(0)}"
+        for p in files
+        for m in making.finditer(p.read_text())
+    ]
+    assert not found, found
