@@ -1,14 +1,18 @@
 """Navigation to named places in road networks: routes between random (start, goal) pairs.
 
-    python benchmarks/navigation.py RUN [RUN ...] --out DIR [--train-rooms 4] [--val-rooms 0]
-        [--test-rooms 6]
-        [--routes 4] [--symmetric] [--ensemble] [--steer-gain 1.0] [--throttle-scale 1.0]
-        [--map-steer 0.0] [--map-side-m 0.0]
+    python benchmarks/navigation.py DRIVER | RUN [RUN ...] --out DIR [--train-rooms 0]
+        [--val-rooms 0] [--test-rooms 48] [--test-skip 48]
+        [--routes 4] [--[no-]symmetric] [--ensemble] [--steer-gain G] [--throttle-scale 1.0]
+        [--map-steer W] [--map-side-m M]
         [--expert | --expert-only]
         [--conditions]
         [--junctions [--junction-split val] [--lane-control]]
 
-Each RUN is a command-conditioned policy (``task: network``). For each room (the first rooms of
+Each RUN is a command-conditioned policy (``task: network``); a DRIVER folder
+(``privnav driver``, e.g. ``models/colour-grid``) drives its members as one, by its own
+settings. ``--symmetric``, ``--steer-gain``, ``--map-steer`` and ``--map-side-m`` default to
+the driver's settings (for plain runs, the recipe's: ``privnav.driver.RECIPE``); the room
+defaults are the test protocol's (``privnav.routes``: test rooms 2000048-95, 4 routes each). For each room (the first rooms of
 the train split, which every run trained in, of the validation split, to choose the navigator's
 settings on, and of the test split, which none saw) a map is
 made once per hash (one expert drive of every edge, hashes only; cached under ``--maps``), and
@@ -57,10 +61,10 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
 
+from privnav.routes import TEST_ROOMS, summarise, table
 from privnav.routes import read_rows as _jsonl
 from privnav.routes import room_map as _map
 from privnav.routes import route_pairs as _pairs
-from privnav.routes import summarise, table
 
 CONDITIONS: dict[str, dict[str, Any]] = {
     "dim": {"distribution": {"ambient": [0.3, 0.3], "diffuse": [0.1, 0.1], "sun": [0.0, 0.0]}},
@@ -262,11 +266,15 @@ def main() -> None:
     from privnav.navigation import ARRIVE_FRAMES, ARRIVE_PAST_M
 
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("runs", nargs="+", help="runs trained with task: network")
+    parser.add_argument(
+        "runs",
+        nargs="+",
+        help="runs trained with task: network, or one driver folder (its members drive as one)",
+    )
     parser.add_argument("--out", required=True, help="output folder (resumes routes.jsonl)")
     parser.add_argument("--maps", default="runs/nav-maps", help="map cache (default: %(default)s)")
     parser.add_argument(
-        "--train-rooms", type=int, default=4, help="train rooms routes drive (0: none)"
+        "--train-rooms", type=int, default=0, help="train rooms routes drive (default: 0, none)"
     )
     parser.add_argument(
         "--val-rooms",
@@ -276,12 +284,15 @@ def main() -> None:
         "settings on, not the test rooms",
     )
     parser.add_argument(
-        "--test-rooms", type=int, default=6, help="test rooms routes drive (0: none)"
+        "--test-rooms",
+        type=int,
+        default=TEST_ROOMS[1],
+        help="test rooms routes drive (default: %(default)s, the protocol's; 0: none)",
     )
     parser.add_argument(
         "--test-skip",
         type=int,
-        default=0,
+        default=TEST_ROOMS[0],
         help="skip the test split's first N rooms for routes (default: %(default)s)",
     )
     parser.add_argument(
@@ -313,9 +324,10 @@ def main() -> None:
     )
     parser.add_argument(
         "--symmetric",
-        action="store_true",
+        action=argparse.BooleanOptionalAction,
+        default=None,
         help="each policy drives averaged with its own mirror image (the hash's channels "
-        "mirrored, left and right swapped, the steering negated back)",
+        "mirrored, left and right swapped, the steering negated back; default: the driver's)",
     )
     parser.add_argument(
         "--ensemble",
@@ -326,9 +338,9 @@ def main() -> None:
     parser.add_argument(
         "--steer-gain",
         type=float,
-        default=1.0,
-        help="the driver's steering multiplied by this and clipped to [-1, 1] (default: "
-        "%(default)s; ensemble/calibrate.py fits one on validation frames)",
+        default=None,
+        help="the driver's steering multiplied by this and clipped to [-1, 1] (default: the "
+        "driver's)",
     )
     parser.add_argument(
         "--throttle-scale",
@@ -340,21 +352,19 @@ def main() -> None:
     parser.add_argument(
         "--map-steer",
         type=float,
-        default=0.0,
+        default=None,
         metavar="W",
         help="the driver's steering blended with the map's where the navigator believes the "
-        "car is: (1 - W) * driver + W * map, W in [0, 1]; needs maps that hold steering "
-        "(default: %(default)s)",
+        "car is: (1 - W) * driver + W * map, W in [0, 1] (default: the driver's)",
     )
     parser.add_argument(
         "--map-side-m",
         type=float,
-        default=0.0,
+        default=None,
         metavar="M",
         help="make the maps with side passes M m left and right of the centreline (the "
         "navigator matches each place's mean over its passes); a --maps cache holds maps of one "
-        "kind "
-        "(default: %(default)s, the centreline alone)",
+        "kind (default: the driver's; 0: the centreline alone)",
     )
     parser.add_argument(
         "--map-steer-follow-only",
@@ -404,6 +414,20 @@ def main() -> None:
         "rooms, away from junctions: the lane lost there, beside the junction trials' rate",
     )
     args = parser.parse_args()
+    from privnav.driver import is_driver, load_driver
+
+    driver = load_driver(args.runs[0])  # a driver folder, or a run by the recipe's settings
+    if is_driver(args.runs[0]):
+        if len(args.runs) > 1:
+            parser.error(f"a driver folder drives alone; got {len(args.runs)} arguments")
+        args.runs = [str(m) for m in driver.members]
+        args.ensemble = len(args.runs) > 1
+    own = driver.settings
+    if args.expert_only or args.expert:  # the map's steering blends a policy's, not the expert's
+        own = own.override(map_steer=0.0)
+    for field in ("symmetric", "steer_gain", "map_steer", "map_side_m"):
+        if getattr(args, field) is None:
+            setattr(args, field, getattr(own, field))
     for name in (
         "train_rooms",
         "val_rooms",
