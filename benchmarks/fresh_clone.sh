@@ -3,8 +3,8 @@
 # (nothing installed: the README's commands set up .venv from nothing), its output to LOG, then
 # delete the clone whatever happened. A clone with its two environments is ~3 GB: kept clones
 # filled this machine's disk once, and the next CI run failed installing (stop 49).
-#   benchmarks/fresh_clone.sh /tmp/ci.log env CI=true bash .ci/run
-#   benchmarks/fresh_clone.sh /tmp/demo.log make demo
+#   benchmarks/fresh_clone.sh ci.log env CI=true bash .ci/run
+#   benchmarks/fresh_clone.sh demo.log make demo
 set -uo pipefail
 [ $# -ge 2 ] || { echo "usage: $0 LOG COMMAND..." >&2; exit 2; }
 log=$(realpath -m "$1"); shift

@@ -52,3 +52,23 @@ def test_no_word_of_the_making_reaches_the_product() -> None:
         for m in making.finditer(p.read_text())
     ]
     assert not found, found
+
+
+def test_no_tracked_file_outside_tests_names_an_absolute_path_or_a_fixed_temp_file() -> None:
+    """Scripts and records run and read from any checkout."""
+    import subprocess
+
+    listed = subprocess.run(
+        ["git", "ls-files", "-z"], cwd=ROOT, capture_output=True, check=True
+    ).stdout.split(b"\0")
+    absolute = re.compile(rb"(^|[\s\"'=(])/(?:work|root|home|tmp|usr|opt|proc|var|etc)/[\w.-]+")
+    found = []
+    for name in filter(None, listed):
+        path = ROOT / name.decode()
+        if name.startswith(b"tests/") or not path.is_file() or path.stat().st_size > 2**20:
+            continue
+        data = path.read_bytes()
+        if b"\0" in data[:1024]:  # binary
+            continue
+        found += [f"{name.decode()}: {m.group(0).strip()!r}" for m in absolute.finditer(data)]
+    assert not found, found[:20]

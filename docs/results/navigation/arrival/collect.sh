@@ -1,6 +1,6 @@
 #!/bin/bash
 # runs/collectarrival.sh (kept here): collect the test routes with the arrival window into docs/results/navigation/arrival/window/RECIPE, and compare with the committed routes
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; A=$V/arrival; W=$A/window
 declare -A committed=([v6]=colour-v6 [v13]=colour-v13 [wide-v6]=wide-v6 [rgb-v6]=rgb-v6 [expert]=arrival/expert-colour)
 for r in v6 v13 wide-v6 rgb-v6 expert; do

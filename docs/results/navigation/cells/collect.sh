@@ -2,9 +2,10 @@
 # Collect colour v16's and v17's routes (runs/valroutes-v1Nens-gainG-{0,8}, runs/testroutes-v1Nens-gainG-{0,8,16},
 # by runs/evalv16.sh and evalv17.sh) into docs/results/navigation/cells/ (v17's as v17-*), and compare them,
 # paired, with the committed drivers (PLAN.md and its amendment).
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; C=$V/cells; E=$V/ensemble; P="python $E/paired.py"; F=$V/colour-v6/routefail.py
 source docs/results/navigation/gather.sh  # gather OUT PREFIX PARTS...
+REASONS=$(mktemp); trap 'rm -f "$REASONS"' EXIT
 for R in runs/valroutes-v16ens-gain*-0; do g=${R#runs/valroutes-v16ens-gain}; g=${g%-0}; gather $C/val-gain$g runs/valroutes-v16ens-gain$g 0 8; done
 for R in runs/testroutes-v16ens-gain*-0; do g=${R#runs/testroutes-v16ens-gain}; g=${g%-0}; gather $C/test-gain$g runs/testroutes-v16ens-gain$g 0 8 16; done
 for R in runs/valroutes-v17ens-gain*-0; do g=${R#runs/valroutes-v17ens-gain}; g=${g%-0}; gather $C/v17-val-gain$g runs/valroutes-v17ens-gain$g 0 8; done
@@ -31,7 +32,7 @@ for R in runs/testroutes-v17ens-gain*-0; do g=${R#runs/testroutes-v17ens-gain}; 
   python $E/decisions.py $E/val-gain1.438 $C/val-gain* $C/v17-val-gain* $E/test-012-gain1.438 $E/test-rgb012-gain0.926 $C/test-gain* $C/v17-test-gain*
   echo; echo "## first failure reasons"
   for d in $E/val-gain1.438 $C/val-gain* $C/v17-val-gain*; do
-    [ -d $d ] && { cat $d/routes*.jsonl > /tmp/v16-reasons.jsonl; python $F --split val /tmp/v16-reasons.jsonl | sed "s|/tmp/v16-reasons.jsonl|$d|"; }
+    [ -d $d ] && { cat $d/routes*.jsonl > "$REASONS"; python $F --split val "$REASONS" | sed "s|$REASONS|$d|"; }
   done
   for d in $E/test-012-gain1.438 $E/test-rgb012-gain0.926 $C/test-gain* $C/v17-test-gain*; do [ -d $d ] && python $F $d/routes.jsonl; done
 } > $C/routes.txt 2>&1

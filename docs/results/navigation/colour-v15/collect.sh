@@ -1,7 +1,8 @@
 #!/bin/bash
 # Collect colour v15's routes (runs/valroutes-v15*, runs/testroutes-v15*-{0,8,16}, by runs/evalv15.sh)
 # into docs/results/navigation/colour-v15/, and compare them, paired, with the committed routes.
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
+REASONS=$(mktemp); trap 'rm -f "$REASONS"' EXIT
 V=docs/results/navigation; C=$V/colour-v15; F="python $V/colour-v13/fresh.py"; W=$V/arrival/window
 for tag in "" -sym; do
   R=runs/valroutes-v15$tag; [ -f $R/navigation.md ] || continue
@@ -25,7 +26,7 @@ done
   [ -d $C/lanes ] && { echo "## junction trials and lane control, validation rooms 0-15: v15 against v6 (committed), paired"; $F v15=$C/lanes v6=$V/colour-v6/val | tail -8; echo; }
   echo "## first failure reasons, validation routes"
   for d in $V/arrival/v6-val-window $C/val $C/val-sym; do
-    [ -d $d ] && { cat $d/routes*.jsonl > /tmp/v15-reasons.jsonl; python $V/colour-v6/routefail.py --split val /tmp/v15-reasons.jsonl | sed "s|/tmp/v15-reasons.jsonl|$d|"; }
+    [ -d $d ] && { cat $d/routes*.jsonl > "$REASONS"; python $V/colour-v6/routefail.py --split val "$REASONS" | sed "s|$REASONS|$d|"; }
   done; echo
   if [ -d $C/test ]; then
     echo "## test routes: v15 against v6, v13 and raw RGB (all with the arrival window), paired"
@@ -35,7 +36,7 @@ done
     [ -d $C/test-sym ] && { echo "## test routes: v15 symmetric against v15 and v6, paired"; $F v15-symmetric=$C/test-sym v15=$C/test | tail -6; $F v15-symmetric=$C/test-sym v6=$W/v6 | tail -1; $F v15-symmetric=$C/test-sym v13=$W/v13 | tail -1; $F v15-symmetric=$C/test-sym rgb=$W/rgb-v6 | tail -1; echo; }
     echo "## first failure reasons, test routes"
     for d in $W/v6 $W/v13 $W/rgb-v6 $C/test $C/test-sym; do
-      [ -d $d ] && { cat $d/routes*.jsonl > /tmp/v15-reasons.jsonl; python $V/colour-v6/routefail.py /tmp/v15-reasons.jsonl | sed "s|/tmp/v15-reasons.jsonl|$d|"; }
+      [ -d $d ] && { cat $d/routes*.jsonl > "$REASONS"; python $V/colour-v6/routefail.py "$REASONS" | sed "s|$REASONS|$d|"; }
     done
   fi
   echo; echo "## decisions on the routes (correct / reached) and localisation within 0.5 m near junctions (mean over routes)"

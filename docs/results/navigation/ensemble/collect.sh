@@ -1,7 +1,8 @@
 #!/bin/bash
 # Collect the ensembles' routes (runs/valroutes-ens*, runs/testroutes-ens*-{0,8,16}) into
 # docs/results/navigation/ensemble/, and compare them, paired, with the committed routes.
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
+REASONS=$(mktemp); trap 'rm -f "$REASONS"' EXIT
 V=docs/results/navigation; E=$V/ensemble; P="python $E/paired.py"; F=$V/colour-v6/routefail.py
 for R in runs/valroutes-ens*; do
   [ -f $R/navigation.md ] || continue
@@ -40,7 +41,7 @@ done
   python $E/decisions.py $V/colour-v15/val-sym $E/val* $V/arrival/window/rgb-v6 $V/colour-v15/test-sym $E/test-*
   echo; echo "## first failure reasons"
   for d in $V/colour-v15/val-sym $E/val $E/val-gain* $E/val-single-gain; do
-    [ -d $d ] && { cat $d/routes*.jsonl > /tmp/ens-reasons.jsonl; python $F --split val /tmp/ens-reasons.jsonl | sed "s|/tmp/ens-reasons.jsonl|$d|"; }
+    [ -d $d ] && { cat $d/routes*.jsonl > "$REASONS"; python $F --split val "$REASONS" | sed "s|$REASONS|$d|"; }
   done
   for d in $V/colour-v15/test-sym $E/test-*; do [ -d $d ] && python $F $d/routes.jsonl; done
 } > $E/routes.txt 2>&1

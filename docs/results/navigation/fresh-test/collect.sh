@@ -1,7 +1,7 @@
 #!/bin/bash
 # Collect fresh-test/PLAN.md's routes (runs/nav2-fresh-{sides0.6,v18}-K, by eval.sh here, run as runs/evalfresh.sh) into
 # docs/results/navigation/fresh-test/ and compare them, paired route for route.
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; W=$V/fresh-test; E=$V/ensemble
 source $V/gather.sh  # gather OUT PREFIX PARTS...
 gather $W/fresh-sides0.6 runs/nav2-fresh-sides0.6 48 56 64 72 80 88

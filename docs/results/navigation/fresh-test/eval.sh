@@ -3,7 +3,7 @@
 # rK: stop 49's recipe (side passes, w = 0.6) -> runs/nav2-fresh-sides0.6-K; bK: v18's recipe without
 # the map levers (w = 0, centreline maps) -> runs/nav2-fresh-v18-K; sK: each seed alone by the recipe ->
 # runs/nav2-fresh-seeds-K. K in 48 56 ... 88 (resumes).
-cd /work/main && source .venv/bin/activate && export MUJOCO_GL=egl OMP_NUM_THREADS=1
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate && export MUJOCO_GL=egl OMP_NUM_THREADS=1
 P=$1; R="runs/nav/colour-v18-s0 runs/nav/colour-v18-s1 runs/nav/colour-v18-s2"
 E=--ensemble; K=${P:1}; A="--train-rooms 0 --test-rooms 8 --test-skip $K"
 LEVERS="--map-steer 0.6 --map-side-m 0.1 --maps runs/nav-maps-sides"  # stop 49's map levers

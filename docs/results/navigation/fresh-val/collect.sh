@@ -1,7 +1,7 @@
 #!/bin/bash
 # Collect fresh-val/PLAN.md's routes (runs/nav2-{val,test}-NAME-gainG-K, K 32-56 val, 24-40 test, by
 # runs/evalnav2.sh) into docs/results/navigation/fresh-val/, and compare them, paired, with v18 at 1.15.
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; W=$V/fresh-val; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
 source docs/results/navigation/gather.sh  # gather OUT PREFIX PARTS...

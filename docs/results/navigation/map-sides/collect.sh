@@ -2,7 +2,7 @@
 # Collect map-sides/PLAN.md's routes (runs/nav2-{val,test}-sides0.6-K, by runs/evalsides.sh) into
 # docs/results/navigation/map-sides/, and compare them, paired, with the branch prior (../mapsteer-branches),
 # the first-branch prior (../mapsteer) and v18's recipe without a prior.
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; W=$V/map-sides; B=$V/mapsteer-branches; M=$V/mapsteer; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
 BT=$V/fresh-val/test48-colour-v18-gain1.15

@@ -2,7 +2,7 @@
 # Collect mapsteer-branches/PLAN.md's routes (runs/nav2-{val,test}-branches0.6-K, by runs/evalbranches.sh) into
 # docs/results/navigation/mapsteer-branches/, and compare them, paired, with the current recipe (the map prior
 # toward the mapping drive's branch, w = 0.6) and with v18's recipe without a prior.
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; W=$V/mapsteer-branches; M=$V/mapsteer; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
 BV=$V/v18-gain/val-gain1.15+$V/fresh-val/val-colour-v18-gain1.15; BT=$V/fresh-val/test48-colour-v18-gain1.15

@@ -1,7 +1,7 @@
 #!/bin/bash
 # Collect mapsteer/PLAN.md's routes (runs/nav2-{val,test}-mapsteerW-K, by runs/evalmapsteer.sh) into
 # docs/results/navigation/mapsteer/, and compare them, paired, with v18's recipe (gain 1.15, no map steering).
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; W=$V/mapsteer; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
 BV=$V/v18-gain/val-gain1.15+$V/fresh-val/val-colour-v18-gain1.15; BT=$V/fresh-val/test48-colour-v18-gain1.15

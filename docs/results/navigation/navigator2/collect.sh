@@ -3,10 +3,11 @@
 # runs/nav/NAME-s0..2, mirror-averaged, gain G) into docs/results/navigation/navigator2/ (v18's into
 # ../v18/), and compare them, paired, with the drivers under navigator 1 and with each other (PLAN.md,
 # ../v18/PLAN.md).
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; N=$V/navigator2; W=$V/v18; C=$V/cells; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
 source docs/results/navigation/gather.sh  # gather OUT PREFIX PARTS...
+REASONS=$(mktemp); trap 'rm -f "$REASONS"' EXIT
 gather $N/v17-val runs/nav2-val-colour-v17-gain0.998 0 8
 gather $N/v17-test runs/nav2-test-colour-v17-gain0.998 0 8 16
 gather $N/rgb-test runs/nav2-test-rgb-v15-gain0.926 0 8 16
@@ -31,7 +32,7 @@ for R in runs/nav2-test-colour-v18-gain*-0; do g=${R#runs/nav2-test-colour-v18-g
   python $E/decisions.py $C/v17-val-gain0.998 $N/v17-val $W/val-gain* $C/v17-test-gain0.998 $E/test-rgb012-gain0.926 $N/v17-test $N/rgb-test $W/test-gain*
   echo; echo "## first failure reasons"
   for d in $C/v17-val-gain0.998 $N/v17-val $W/val-gain*; do
-    [ -d $d ] && { cat $d/routes*.jsonl > /tmp/nav2-reasons.jsonl; python $F --split val /tmp/nav2-reasons.jsonl | sed "s|/tmp/nav2-reasons.jsonl|$d|"; }
+    [ -d $d ] && { cat $d/routes*.jsonl > "$REASONS"; python $F --split val "$REASONS" | sed "s|$REASONS|$d|"; }
   done
   for d in $C/v17-test-gain0.998 $E/test-rgb012-gain0.926 $N/v17-test $N/rgb-test $W/test-gain*; do [ -d $d ] && python $F $d/routes.jsonl; done
 } > $N/routes.txt 2>&1

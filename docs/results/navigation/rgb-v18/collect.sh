@@ -1,7 +1,7 @@
 #!/bin/bash
 # Collect rgb-v18/PLAN.md's routes (runs/nav2-test-rgb18-sides0.6-K, by eval.sh here, run as runs/evalrgb18.sh; trained by train.sh) into
 # docs/results/navigation/rgb-v18/ and compare them, paired, with the colour hash's (../map-sides).
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; W=$V/rgb-v18; E=$V/ensemble; H=$V/map-sides/test-sides0.6
 source $V/gather.sh  # gather OUT PREFIX PARTS...
 gather $W/test-rgb18-sides0.6 runs/nav2-test-rgb18-sides0.6 0 8 16

@@ -1,7 +1,7 @@
 #!/bin/bash
 # Collect v18's driver at a scaled throttle (runs/nav2-{val,test}-colour-v18-gain0.994-thrT-K, by
 # runs/evalthr.sh) into docs/results/navigation/slower/, and compare it, paired, with full throttle (PLAN.md).
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; S=$V/slower; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
 source docs/results/navigation/gather.sh  # gather OUT PREFIX PARTS...

@@ -1,7 +1,7 @@
 #!/bin/bash
 # Collect v18's driver at a larger steering gain (runs/nav2-{val,test}-colour-v18-gainG-K, by
 # runs/evalnav2.sh) into docs/results/navigation/v18-gain/, and compare it, paired, with gain 0.994 (PLAN.md).
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; S=$V/v18-gain; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
 source docs/results/navigation/gather.sh  # gather OUT PREFIX PARTS...

@@ -1,7 +1,7 @@
 #!/bin/bash
 # Collect colour v19's routes (runs/nav2-{val,test}-colour-v19-gainG-K, by runs/evalnav2.sh) and v18's on
 # validation rooms 0-31 into docs/results/navigation/v19/, and compare them, paired (PLAN.md).
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; W=$V/v19; O=$V/v18; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
 source docs/results/navigation/gather.sh  # gather OUT PREFIX PARTS...

@@ -1,7 +1,7 @@
 #!/bin/bash
 # Collect colour v21's routes (runs/nav2-{val,test}-colour-v21-gainG-K, by runs/evalnav2.sh) into
 # docs/results/navigation/v21/, and compare them, paired, with v18's recipe at gain 1.15 (PLAN.md).
-cd /work/main && source .venv/bin/activate
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)" && source .venv/bin/activate
 V=docs/results/navigation; W=$V/v21; B=$V/v18-gain; E=$V/ensemble
 P="python $E/paired.py"; F=$V/colour-v6/routefail.py
 source docs/results/navigation/gather.sh  # gather OUT PREFIX PARTS...
