@@ -87,3 +87,18 @@ def test_lower_layers_never_import_higher_ones(module: str, forbidden: str):
             reach.add(node)
             todo.extend(graph[node])
     assert forbidden not in reach, f"{module} reaches {forbidden}"
+
+
+def test_the_navigator_and_its_map_import_neither_torch_nor_mujoco_nor_gymnasium() -> None:
+    """So that they run on a car beside donkeycar (numpy and networkx)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, privnav.navigation.navigator, privnav.navigation.map; "
+        "print(sorted({m.split('.')[0] for m in sys.modules} & "
+        "{'torch', 'mujoco', 'gymnasium', 'stable_baselines3', 'matplotlib'}))"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "[]"

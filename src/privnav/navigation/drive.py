@@ -1,0 +1,293 @@
+"""A drive to a named place in the simulator: the navigator commands, the driver steers, the
+map's steering is blended in; the outcome of the route."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from privnav.navigation.drivers import (
+    ensemble_predict,
+    mirror_averaged,
+    with_steer_gain,
+    with_throttle_scale,
+)
+from privnav.navigation.map import GOAL_M, NetworkMap, Place
+from privnav.navigation.mapping import make_network_env, reset_options
+from privnav.navigation.navigator import Navigator
+from privnav.sim.network import ANNOUNCE_M, COMMANDS, HOLD_M
+
+
+def navigate(
+    run_dir: str | Path | Sequence[str | Path],
+    network_map: NetworkMap,
+    goal: str,
+    start: tuple[str, float] | None = None,
+    seed: int = 0,
+    max_steps: int = 3000,
+    on_decision: Any = None,
+    scene_overrides: Mapping[str, Any] | None = None,
+    room: Mapping[str, Any] | None = None,
+    distribution: Mapping[str, Any] | None = None,
+    odometry: bool = False,
+    navigator_options: Mapping[str, Any] | None = None,
+    symmetric: bool = False,
+    steer_gain: float = 1.0,
+    throttle_scale: float = 1.0,
+    map_steer: float = 0.0,
+    map_steer_follow_only: bool = False,
+) -> dict[str, Any]:
+    """Drive ``run_dir``'s policy to ``goal`` from ``start`` (edge, metres; else a seeded random
+    point), the navigator commanding it, in the map's room (``room``: the env fields and room id
+    the car is in, refused when they are not the map's). Stops when the navigator announces
+    arrival, on a collision or leaving the lane, or after ``max_steps``. ``odometry``: the
+    navigator's motion model moves at the car's own forward speed (its wheels', not its
+    pixels) instead of the mapping drive's. ``navigator_options``: :class:`Navigator`'s
+    keyword arguments (``arrive_frames``, ``arrive_past_m``). ``symmetric``: the policy drives
+    averaged with its own mirror image (:func:`mirror_averaged`). Several runs (``run_dir`` a
+    list) drive as one ensemble: each frame their actions are averaged
+    (:func:`ensemble_predict`; with ``symmetric``, each policy's and its mirror's, one batch
+    of two a policy). ``steer_gain``: the driver's steering is multiplied by it and clipped to
+    [-1, 1] (:func:`with_steer_gain`). ``throttle_scale``: its throttle multiplied by it
+    (:func:`with_throttle_scale`; below 1 the car drives slower than it was trained to).
+    ``map_steer``: the steering (after those) becomes ``(1 - map_steer) * steering +
+    map_steer * prior``, the prior being the mapping expert's steering where the navigator
+    believes the car is (:meth:`Navigator.prior_steering`; the map must hold steering),
+    toward the commanded branch before a decision on maps that hold ``branch_steering``
+    (others steer toward the edge's first branch, the one the mapping drive took);
+    ``map_steer_follow_only``: only while the command is ``follow``. A
+    policy trained with ``env.frame_stack`` > 1 sees that many hashes a frame, as in training;
+    the navigator localises the newest.
+
+    Returns the outcome: ``success`` (stopped within :data:`GOAL_M` of the goal, by the
+    intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
+    driven edges, junction decisions, localisation errors, steps and the trail.
+    """
+    import torch
+
+    from privnav.runs import load_model, load_run_config
+
+    runs = [run_dir] if isinstance(run_dir, (str, Path)) else list(run_dir)
+    if not runs:
+        raise ValueError("run_dir: expected a run, or a non-empty list of runs; got none")
+    configs = [load_run_config(run) for run in runs]
+    config = configs[0]
+    for run, other in zip(runs, configs, strict=True):
+        if other.task != "network":
+            raise ValueError(
+                f"{run} was trained on task {other.task!r}; navigation needs a run trained "
+                "with task: network (a command-conditioned policy)"
+            )
+        if other.hash != network_map.hash:
+            raise ValueError(
+                f"the map holds {network_map.hash!r} hashes; {run} sees {other.hash!r}"
+            )
+        if other.env.announce_m != config.env.announce_m:
+            raise ValueError(
+                f"an ensemble's runs must be told commands as far before a junction: {run} at "
+                f"{other.env.announce_m} m, {runs[0]} at {config.env.announce_m} m"
+            )
+        if other.env.frame_stack != config.env.frame_stack:
+            raise ValueError(
+                f"an ensemble's runs must see as many hashes a frame: {run} "
+                f"{other.env.frame_stack} (frame_stack), {runs[0]} {config.env.frame_stack}"
+            )
+    if not steer_gain > 0:
+        raise ValueError(f"steer_gain must be > 0; got {steer_gain!r}")
+    if not 0 < throttle_scale <= 1:
+        raise ValueError(f"throttle_scale must be in (0, 1]; got {throttle_scale!r}")
+    _check_map_steer(map_steer, network_map)
+    models = [load_model(run) for run in runs]
+    room = dict(room if room is not None else network_map.room)
+    network_map.check_room(room)
+    if scene_overrides:  # the same room with people in it, say
+        room["scene"] = _merge(room.get("scene") or {}, scene_overrides)
+    if distribution:  # a split room drawn with other light (the same room otherwise)
+        room["distribution"] = dict(distribution)
+    env = make_network_env(
+        config.hash,
+        room,
+        max_steps=max_steps,
+        announce_m=config.env.announce_m,
+        frame_stack=config.env.frame_stack,
+    )
+    torch.set_num_threads(1)
+
+    predict = ensemble_predict(models)
+    act: Any = lambda obs, info: predict(obs)  # noqa: E731
+    if symmetric:
+        from privnav.dagger import Mirror
+
+        act = mirror_averaged(predict, Mirror(config))
+    if steer_gain != 1.0:
+        act = with_steer_gain(act, steer_gain)
+    if throttle_scale != 1.0:
+        act = with_throttle_scale(act, throttle_scale)
+    try:
+        return drive_to(
+            env,
+            room,
+            network_map,
+            goal,
+            act,
+            start,
+            seed,
+            max_steps,
+            on_decision,
+            odometry,
+            navigator_options,
+            map_steer,
+            map_steer_follow_only,
+        )
+    finally:
+        env.close()
+
+
+def _check_map_steer(map_steer: float, network_map: NetworkMap) -> None:
+    if not 0.0 <= map_steer <= 1.0:
+        raise ValueError(f"map_steer must be in [0, 1]; got {map_steer!r}")
+    if map_steer > 0 and network_map.steering is None:
+        raise ValueError(
+            "map_steer > 0 needs a map that holds the expert's steering; this map was made "
+            "before maps kept it: make it again (privnav navmap)"
+        )
+
+
+def drive_to(
+    env: Any,
+    room: Mapping[str, Any],
+    network_map: NetworkMap,
+    goal: str,
+    act: Any,
+    start: tuple[str, float] | None = None,
+    seed: int = 0,
+    max_steps: int = 3000,
+    on_decision: Any = None,
+    odometry: bool = False,
+    navigator_options: Mapping[str, Any] | None = None,
+    map_steer: float = 0.0,
+    map_steer_follow_only: bool = False,
+) -> dict[str, Any]:
+    """:func:`navigate`'s drive with any driver ``act(obs, info) -> action`` (``obs`` carries
+    the navigator's command) in a road-network ``env`` of ``room`` (``map_steer``: as in
+    :func:`navigate`, and ``map_steer_follow_only``)."""
+    from privnav.evaluate import SUCCESS_CTE_M
+
+    _check_map_steer(map_steer, network_map)
+    env.reset(options=reset_options(room))  # into the map's room (a split env may be elsewhere)
+    network = env.unwrapped.network
+    goal_place = network_map.place(goal)
+    rng = np.random.default_rng(seed)
+    if start is None:
+        names = [n for n in network.edges if network.edges[n].successors]
+        edge = names[int(rng.integers(len(names)))]
+        start = (edge, float(rng.uniform(0.0, network.edges[edge].length_m - 0.5)))
+    intended = _intended_route(network_map, start, goal_place)
+    obs, info = env.reset(seed=seed, options=reset_options(room, edge=start[0], s_m=start[1]))
+    # commands as far before a junction as the env gives them (the policy's training distance)
+    navigator = Navigator(
+        network_map, goal, announce_m=env.unwrapped.config.announce_m, **(navigator_options or {})
+    )
+    goal_xy = np.array(network.edges[goal_place.edge].pose_at(goal_place.s_m)[:2])
+    trail, errors, near_junction, said = [info["pos"]], [], [], []
+    max_cte, hit, arrived, steps = 0.0, "none", False, 0
+    # odometry: map frames moved in one frame at 1 m/s (the map was driven a frame apart)
+    pace = env.unwrapped.dt_s / network_map.frame_m if odometry else 0.0
+    for steps in range(1, max_steps + 1):
+        # the mapping drive's pace, or the car's own up to the motion kernel's reach (4 frames)
+        advance = min(4.0, max(0.0, info["forward_vel"]) * pace) if odometry else 1.0
+        # the newest hash (a policy trained with frame_stack > 1 sees the last few, oldest first)
+        decision = navigator.step(obs["hash"][-len(network_map.hashes[0]) :], advance)
+        if decision.announcement:
+            said.append((steps, decision.announcement))
+            if on_decision is not None:
+                on_decision(steps, decision)
+        true_edge = network.edges[info["edge"]]
+        est = network.edges[decision.edge].pose_at(decision.s_m)[:2]
+        error = float(np.hypot(est[0] - info["pos"][0], est[1] - info["pos"][1]))
+        errors.append(error)
+        to_end = true_edge.length_m - info["edge_s"]
+        # near a junction: a fixed 1.5 m before it (whatever the policy's announce_m) or HOLD_M past
+        if (true_edge.successors and to_end < ANNOUNCE_M) or info["edge_s"] < HOLD_M:
+            near_junction.append(error)
+        if decision.arrived:
+            arrived = True
+            break
+        obs = {**obs, "command": COMMANDS.index(decision.command)}
+        action = act(obs, info)
+        prior_on = not map_steer_follow_only or decision.command == "follow"
+        if map_steer > 0 and prior_on:  # toward the expert's steering where it is believed to be
+            action = np.array(action, np.float32, copy=True)
+            prior = navigator.prior_steering()
+            action[0] = np.clip((1.0 - map_steer) * action[0] + map_steer * prior, -1.0, 1.0)
+        obs, _, terminated, truncated, info = env.step(action)
+        trail.append(info["pos"])
+        max_cte = max(max_cte, abs(info["cte"]))
+        if info["hit"] != "none":
+            hit = info["hit"]
+        if terminated or truncated:
+            break
+    driven = list(info["edges_driven"])
+    tracker = env.unwrapped.tracker
+    if not tracker.committed:  # just past a junction: the branch it is on so far
+        driven.append(tracker.edge)
+    distance = float(np.hypot(*(np.asarray(info["pos"]) - goal_xy)))
+    success = (
+        arrived
+        and distance <= GOAL_M
+        and driven == intended
+        and max_cte <= SUCCESS_CTE_M
+        and hit == "none"
+    )
+    return {
+        "goal": goal,
+        "start": [start[0], round(float(start[1]), 3)],
+        "success": bool(success),
+        "arrived": arrived,
+        "distance_to_goal_m": round(distance, 3),
+        "intended": intended,
+        "driven": driven,
+        "junctions": _junction_decisions(intended, driven),
+        "max_abs_cte_m": round(max_cte, 4),
+        "hit": hit,
+        "ended_on": [info["edge"], round(float(info["edge_s"]), 2)],
+        "ended_near_junction": bool(
+            info["edge_s"] < HOLD_M + 0.5
+            or network.edges[info["edge"]].length_m - info["edge_s"] < ANNOUNCE_M
+        ),
+        "steps": steps,
+        "time_s": round(steps / 15.0, 2),
+        "localisation_within_0.5m": round(float(np.mean(np.asarray(errors) <= 0.5)), 4),
+        "localisation_near_junctions_within_0.5m": round(
+            float(np.mean(np.asarray(near_junction) <= 0.5)) if near_junction else 1.0, 4
+        ),
+        "announcements": said,
+        "trail": [[round(float(x), 3), round(float(y), 3)] for x, y in trail],
+    }
+
+
+def _merge(a: Mapping[str, Any], b: Mapping[str, Any]) -> dict[str, Any]:
+    out = dict(a)
+    for key, value in b.items():
+        out[key] = _merge(out.get(key) or {}, value) if isinstance(value, Mapping) else value
+    return out
+
+
+def _intended_route(network_map: NetworkMap, start: tuple[str, float], goal: Place) -> list[str]:
+    if start[0] == goal.edge and start[1] < goal.s_m:
+        return [start[0]]
+    return network_map.path(start[0], goal.edge)
+
+
+def _junction_decisions(intended: list[str], driven: list[str]) -> list[dict[str, Any]]:
+    """Each decision junction of the intended route: the branch intended and the one taken."""
+    out = []
+    for i in range(len(intended) - 1):
+        taken = driven[i + 1] if i + 1 < len(driven) else None
+        out.append({"from": intended[i], "intended": intended[i + 1], "taken": taken})
+        if taken != intended[i + 1]:
+            break
+    return out
