@@ -2,7 +2,7 @@
 # benchmarks/fresh_clone.sh LOG COMMAND...: time COMMAND in a fresh clone of this checkout's HEAD
 # (nothing installed: the README's commands set up .venv from nothing), its output to LOG, then
 # delete the clone whatever happened. A clone with its two environments is ~3 GB: kept clones
-# filled this machine's disk once, and the next CI run failed installing (stop 49).
+# filled this machine's disk once, and the next CI run failed installing.
 #   benchmarks/fresh_clone.sh ci.log env CI=true bash .ci/run
 #   benchmarks/fresh_clone.sh demo.log make demo
 set -uo pipefail
