@@ -269,6 +269,7 @@ def make_driver(
         (staging / DRIVER_FILE).write_text(json.dumps(manifest, indent=2) + "\n")
         if model_card is not None:
             (staging / "MODEL_CARD.md").write_text(model_card)
+        staging.chmod(0o755)  # (mkdtemp's folder is the owner's alone)
         os.rename(staging, out)  # the whole folder at once, never half a driver
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
