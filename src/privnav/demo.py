@@ -63,7 +63,7 @@ def navigation_demo(
     if map_file.is_file():
         network_map = load_network_map(map_file)
     else:
-        sides = (-settings.map_side_m, settings.map_side_m) if settings.map_side_m else ()
+        sides = settings.map_sides
         report(
             f"mapping test room {route.room} with {loaded.name}'s hash: the expert drives every "
             f"edge{' and side passes' if sides else ''} once (about half a minute)"
@@ -97,9 +97,7 @@ def navigation_demo(
                 goal,
                 start=start,
                 on_decision=say,
-                symmetric=settings.symmetric,
-                steer_gain=settings.steer_gain,
-                map_steer=settings.map_steer,
+                **settings.drive_options(),
             )
             result["said"] = said
             draw_route(network_map, result, stem.with_suffix(".png"))

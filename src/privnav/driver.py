@@ -70,6 +70,19 @@ class DriverSettings:
         if not self.map_side_m >= 0.0:
             raise ValueError(f"DriverSettings: map_side_m must be >= 0 m; got {self.map_side_m!r}")
 
+    @property
+    def map_sides(self) -> tuple[float, ...]:
+        """The side passes' offsets for ``build_network_map(side_m=...)``; () for none."""
+        return (-self.map_side_m, self.map_side_m) if self.map_side_m else ()
+
+    def drive_options(self) -> dict[str, Any]:
+        """These settings as :func:`privnav.navigation.navigate`'s keyword arguments."""
+        return {
+            "symmetric": self.symmetric,
+            "steer_gain": self.steer_gain,
+            "map_steer": self.map_steer,
+        }
+
     def override(self, **values: Any) -> DriverSettings:
         """These settings with the given values replaced (``None`` values keep the setting)."""
         return replace(self, **{k: v for k, v in values.items() if v is not None})

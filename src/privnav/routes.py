@@ -119,9 +119,7 @@ def drive_room(job: RoomJob) -> list[dict[str, Any]]:
             start=start,
             max_steps=2500,
             room=job.room,
-            symmetric=settings.symmetric,
-            steer_gain=settings.steer_gain,
-            map_steer=settings.map_steer,
+            **settings.drive_options(),
         )
         result.pop("trail")
         rows.append(

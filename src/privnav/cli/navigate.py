@@ -52,10 +52,9 @@ def cmd_navmap(args: argparse.Namespace) -> None:
     driver = load_driver(args.driver)
     config = load_run_config(driver.members[0])
     room = _room(args, to_mapping(config.env))
-    side_m = driver.settings.map_side_m if args.side_m is None else args.side_m
-    if not side_m >= 0:
-        raise ValueError(f"--side-m must be >= 0 m; got {side_m}")
-    sides = (-side_m, side_m) if side_m else ()
+    if args.side_m is not None and not args.side_m >= 0:
+        raise ValueError(f"--side-m must be >= 0 m; got {args.side_m}")
+    sides = driver.settings.override(map_side_m=args.side_m).map_sides
     network_map = build_network_map(config.hash, room, side_m=sides)
     path = save_network_map(network_map, args.out)
     print(
@@ -99,10 +98,8 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         seed=args.seed,
         on_decision=say,
         room=room,
-        symmetric=settings.symmetric,
-        steer_gain=settings.steer_gain,
+        **settings.drive_options(),
         throttle_scale=args.throttle_scale,
-        map_steer=settings.map_steer,
         map_steer_follow_only=args.map_steer_follow_only,
     )
     verdict = "reached" if result["success"] else "NOT reached"
