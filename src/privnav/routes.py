@@ -105,7 +105,7 @@ def drive_room(job: RoomJob) -> list[dict[str, Any]]:
     from privnav.driver import load_driver
     from privnav.navigation import navigate
 
-    driver = load_driver(job.driver)
+    driver = load_driver(job.driver, verify=False)  # drive_protocol verified it once
     settings = driver.settings
     network_map = room_map(driver.hash, job.room, Path(job.maps), settings.map_side_m)
     rows = []
