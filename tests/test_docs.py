@@ -34,11 +34,34 @@ def test_no_page_is_over_400_lines(page: Path) -> None:
     assert len(page.read_text().splitlines()) <= 400
 
 
-def test_the_readme_links_resolve() -> None:
-    readme = (ROOT / "README.md").read_text()
-    for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", readme):
-        if not target.startswith("http"):
-            assert (ROOT / target).exists(), target
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_a_pages_links_resolve(page: Path) -> None:
+    missing = [
+        target
+        for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", page.read_text())
+        if not target.startswith(("http", "mailto:")) and not (page.parent / target).exists()
+    ]
+    assert not missing, missing
+
+
+def _tracked(prefix: str) -> list[Path]:
+    import subprocess
+
+    listed = subprocess.run(
+        ["git", "ls-files", "-z", prefix], cwd=ROOT, capture_output=True, check=True
+    ).stdout.split(b"\0")
+    return [ROOT / name.decode() for name in listed if name and (ROOT / name.decode()).is_file()]
+
+
+def test_results_stay_small_and_hold_no_scripts() -> None:
+    """docs/results keeps each result's summary, config and figures; the rows of superseded
+    candidates are in one rows.tar.xz an area; helpers live in benchmarks/, linted."""
+    files = _tracked("docs/results")
+    assert files, "git ls-files found nothing under docs/results"
+    size = sum(p.stat().st_size for p in files)
+    assert size <= 15 * 10**6, f"docs/results holds {size / 1e6:.1f} MB tracked (at most 15)"
+    scripts = [str(p.relative_to(ROOT)) for p in files if p.suffix in (".py", ".sh")]
+    assert not scripts, scripts
 
 
 def test_no_word_of_the_making_reaches_the_product() -> None:

@@ -277,6 +277,44 @@ def summarise(rows: Sequence[Mapping[str, Any]], maps: Path) -> dict[str, Any]:
     return out
 
 
+def paired(new: Sequence[Mapping[str, Any]], old: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """Two drivers' rows route for route: the routes both drove, paired by (room, pair) (the
+    same seeded start and goal in the same room), each side's successes, the difference in
+    success (new minus old) with a 95 % bootstrap CI that resamples whole rooms, and the routes
+    whose outcome differs.
+
+    Raises:
+        ValueError: no route in common, or a pair whose start or goal differs between the two.
+    """
+    from privnav.stats import bootstrap_ci
+
+    by_new = {(r["room"], r["pair"]): r for r in new}
+    by_old = {(r["room"], r["pair"]): r for r in old}
+    keys = sorted(set(by_new) & set(by_old))
+    if not keys:
+        raise ValueError(
+            f"paired: the two sets of rows share no (room, pair): {len(by_new)} and "
+            f"{len(by_old)} routes"
+        )
+    for key in keys:
+        a, b = by_new[key], by_old[key]
+        if (a["start"], a["goal"]) != (b["start"], b["goal"]):
+            raise ValueError(
+                f"paired: room {key[0]} pair {key[1]} is not the same route: start/goal "
+                f"{a['start']}/{a['goal']} against {b['start']}/{b['goal']}"
+            )
+    diff = [float(by_new[k]["success"]) - float(by_old[k]["success"]) for k in keys]
+    return {
+        "routes": len(keys),
+        "rooms": len({k[0] for k in keys}),
+        "new_successes": sum(bool(by_new[k]["success"]) for k in keys),
+        "old_successes": sum(bool(by_old[k]["success"]) for k in keys),
+        "difference": bootstrap_ci(diff, groups=[k[0] for k in keys]).to_json(),
+        "won": [list(k) for k, d in zip(keys, diff, strict=True) if d > 0],
+        "lost": [list(k) for k, d in zip(keys, diff, strict=True) if d < 0],
+    }
+
+
 def table(summary: Mapping[str, Any]) -> str:
     """The summary as a Markdown table."""
     lines = [
