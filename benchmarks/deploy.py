@@ -35,9 +35,9 @@ def main() -> None:
     from privnav.deploy import HashPilot, export_onnx
     from privnav.deploy.onnx_policy import _policy_module
     from privnav.hashes import make_hash, to_grey
-    from privnav.runs import load_model
-    from privnav.train import train
-    from privnav.train_config import load_train_config
+    from privnav.training.runs import load_model
+    from privnav.training.train import train
+    from privnav.training.train_config import load_train_config
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=500, help="timed frames (default: 500)")

@@ -108,7 +108,7 @@ def breakdown(steps: int = 500) -> None:
 
 
 def _expert_episodes(env: gym.Env, episodes: int, episode_steps: int, seed: int) -> float:
-    from privnav.evaluate import ExpertPolicy
+    from privnav.evaluation.policies import ExpertPolicy
 
     expert = ExpertPolicy()
     steps = 0

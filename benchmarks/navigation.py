@@ -130,7 +130,7 @@ def _drive(
 @functools.cache
 def _model(run: str) -> Any:
     """A run's model, loaded once for all its rooms."""
-    from privnav.runs import load_model
+    from privnav.training.runs import load_model
 
     return load_model(run)
 
@@ -468,8 +468,8 @@ def main() -> None:
         parser.error("--junctions and --lane-control need --junction-rooms (or --test-rooms) >= 1")
 
     from privnav.config import to_mapping
-    from privnav.runs import load_run_config
     from privnav.sim.rooms import room_ids
+    from privnav.training.runs import load_run_config
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -37,10 +37,10 @@ def main() -> int:
         parser.error(f"--frames must be >= 1; got {args.frames}")
     import torch
 
-    from privnav.dagger import Mirror
     from privnav.navigation import ensemble_predict, load_network_map, mirror_averaged
-    from privnav.runs import load_model, load_run_config
     from privnav.sim.network import COMMANDS
+    from privnav.training.dagger_data import Mirror
+    from privnav.training.runs import load_model, load_run_config
 
     torch.set_num_threads(1)
     config = load_run_config(args.run)

@@ -4,7 +4,7 @@
 
 Each case trains PPO (thesis settings: 2048-step rollouts, batch 64, 10 epochs, NatureCNN) or
 DAgger (2048-step rounds, 10 epochs of batch 256) into a temporary folder through
-``privnav.train.train`` and reports env steps/s including the env, the rollout or the expert's
+``privnav.training.train.train`` and reports env steps/s including the env, the rollout or the expert's
 labels, and the update. The
 ``x2 concurrent`` rows run two such trainings at once (as ``privnav experiment`` does on 2 cores)
 and report their summed throughput. Also splits one run's time into rollout and update.
@@ -65,7 +65,7 @@ unless the label says otherwise."""
 ONE_RUN = """
 import json, sys, time
 from privnav.config import from_mapping
-from privnav.train import TrainConfig, train
+from privnav.training.train import TrainConfig, train
 fields = {{"n_envs": 2, "vec_env": "dummy", "torch_threads": 1, "checkpoint_every": 10**9}}
 fields.update(json.loads(sys.argv[2]))
 fields["total_steps"] = {steps}
@@ -103,7 +103,7 @@ def split_update_time(steps: int) -> None:
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     from privnav.envs import RoomLoopConfig
-    from privnav.run_env import make_room_env
+    from privnav.training.run_env import make_room_env
 
     torch.set_num_threads(1)
     venv = DummyVecEnv([lambda: make_room_env("hline", RoomLoopConfig())] * 2)

@@ -8,7 +8,7 @@
 # lr 1e-4, target_kl 0.05, scaled rewards, and a 0.15 m training lane (the criterion stays
 # 0.2 m). Results and how they were chosen: docs/results/thesis_ppo_margin/, docs/training.md.
 # The table of checkpoints over seeds:
-#   python benchmarks/rl_table.py runs/thesis-grid --at 75777
+#   python tools/rl_table.py runs/thesis-grid --at 75777
 # privnav 0.1's one-seed comparison (SB3 defaults): docs/results/thesis/thesis_0.1.yaml.
 name: thesis-grid
 steps: 150000

@@ -9,7 +9,7 @@ import pytest
 from PIL import Image
 
 from privnav.cli import main
-from privnav.pictures import sample_image_path
+from privnav.figures.pictures import sample_image_path
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
@@ -124,7 +124,7 @@ def test_every_command_module_adds_its_commands_and_each_has_help():
 def test_the_old_gym_notice_stays_out_of_privnav_output():
     """SB3 imports ``gym`` whenever it is installed, and gym prints a four-line notice."""
     pytest.importorskip("gym")
-    code = "import privnav.train, stable_baselines3.common.vec_env.patch_gym"
+    code = "import privnav.training.train, stable_baselines3.common.vec_env.patch_gym"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert "unmaintained" not in result.stderr

@@ -29,7 +29,7 @@ def test_every_config_is_loaded_by_a_test_or_named_in_the_docs(config: Path) -> 
 
 
 def test_the_navigation_recipe_needs_no_hash_flag() -> None:
-    from privnav.train_config import load_train_config
+    from privnav.training.train_config import load_train_config
 
     config = load_train_config(ROOT / "configs" / "navigate.yaml", [])
     assert config.task == "network" and config.algo == "dagger" and config.features == "cells"

@@ -11,9 +11,9 @@ from privnav.envs import ROOM_LOOP_ID
 pytest.importorskip("onnxruntime", reason='ONNX export needs: pip install "privnav[deploy]"')
 
 from privnav.deploy import HashPilot, export_onnx, read_metadata
-from privnav.runs import load_model
-from privnav.train import train
-from privnav.train_config import load_train_config
+from privnav.training.runs import load_model
+from privnav.training.train import train
+from privnav.training.train_config import load_train_config
 
 SMALL = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
 PPO = {"n_steps": 128, "batch_size": 64, "n_epochs": 1}
@@ -164,7 +164,7 @@ def test_training_on_carracing_through_hash_observation_produces_a_model(tmp_pat
     model = load_model(run)
     assert model.observation_space.shape == (1, 16, 16)
     assert model.action_space.shape == (3,)
-    from privnav.evaluate import evaluate_run
+    from privnav.evaluation.evaluate import evaluate_run
 
     report = evaluate_run(run, n_starts=1)
     assert isinstance(report, dict) and report["env_id"] == "CarRacing-v3"
@@ -266,7 +266,7 @@ def test_a_road_network_policy_exports_with_its_command_and_the_pilot_takes_one(
 
 
 def model_hash(run: Path) -> str:
-    from privnav.runs import load_run_config
+    from privnav.training.runs import load_run_config
 
     return load_run_config(run).hash
 
@@ -280,9 +280,9 @@ def test_an_ensemble_exported_mirror_averaged_drives_as_the_navigator_drives_it(
     import onnxruntime as ort
 
     from privnav.cli import main
-    from privnav.dagger import Mirror
     from privnav.navigation import ensemble_predict, mirror_averaged, with_steer_gain
-    from privnav.runs import load_run_config
+    from privnav.training.dagger_data import Mirror
+    from privnav.training.runs import load_run_config
 
     network, runs = NETWORK, network_runs
     path = tmp_path / "ensemble.onnx"

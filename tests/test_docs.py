@@ -55,7 +55,7 @@ def _tracked(prefix: str) -> list[Path]:
 
 def test_results_stay_small_and_hold_no_scripts() -> None:
     """docs/results keeps each result's summary, config and figures; the rows of superseded
-    candidates are in one rows.tar.xz an area; helpers live in benchmarks/, linted."""
+    candidates are in one rows.tar.xz an area; helpers live in benchmarks/ or tools/, linted."""
     files = _tracked("docs/results")
     assert files, "git ls-files found nothing under docs/results"
     size = sum(p.stat().st_size for p in files)

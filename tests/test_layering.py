@@ -71,11 +71,18 @@ def test_the_cycle_finder_finds_a_cycle():
 @pytest.mark.parametrize(
     ("module", "forbidden"),
     [
-        ("privnav.train_config", "privnav.train"),  # a config does not know its trainer
-        ("privnav.evaluate", "privnav.train"),
+        # a config does not know its trainer
+        ("privnav.training.train_config", "privnav.training.train"),
+        ("privnav.evaluation.evaluate", "privnav.training.train"),
         ("privnav.hashes", "privnav.sim"),
         ("privnav.sim", "privnav.envs"),
-        ("privnav.ray_backend", "privnav.experiment"),  # both backends share experiment_plan
+        # both backends share experiment_plan
+        ("privnav.experiments.ray_backend", "privnav.experiments.experiment"),
+        # experiments run trainings and evaluations, never the other way
+        ("privnav.training", "privnav.experiments"),
+        ("privnav.evaluation", "privnav.experiments"),
+        ("privnav.figures", "privnav.training"),  # figures take data
+        ("privnav.navigation.navigator", "privnav.training"),  # it runs on a car
     ],
 )
 def test_lower_layers_never_import_higher_ones(module: str, forbidden: str):

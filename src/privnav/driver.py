@@ -27,7 +27,7 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from privnav.runs import holds_run, load_run_config, result_model_path
+from privnav.training.runs import holds_run, load_run_config, result_model_path
 
 DRIVER_FILE = "driver.json"
 """The file that makes a folder a driver."""
@@ -147,7 +147,7 @@ def _camera(run: Path) -> tuple[int, int]:
 
 
 def _check_members(runs: Sequence[Path]) -> None:
-    from privnav.run_env import observation_shape
+    from privnav.training.run_env import observation_shape
 
     first = load_run_config(runs[0])
     if first.task != "network":

@@ -163,7 +163,7 @@ def drive_protocol(
 
     from privnav.config import to_mapping
     from privnav.driver import load_driver
-    from privnav.runs import load_run_config
+    from privnav.training.runs import load_run_config
 
     if jobs < 1:
         raise ValueError(f"jobs must be >= 1; got {jobs!r}")
@@ -234,8 +234,8 @@ def summarise(rows: Sequence[Mapping[str, Any]], maps: Path) -> dict[str, Any]:
     """Per (label, split, condition): success with a 95 % bootstrap CI clustered by room,
     decisions at decision junctions reached, localisation near junctions, lane kept,
     collisions, arrivals at the wrong place and the median time to the goal."""
-    from privnav.evaluate import SUCCESS_CTE_M
-    from privnav.stats import bootstrap_ci
+    from privnav.evaluation.evaluate import SUCCESS_CTE_M
+    from privnav.evaluation.stats import bootstrap_ci
 
     decisions = _decision_edges(rows, maps)
     out: dict[str, Any] = {}
@@ -286,7 +286,7 @@ def paired(new: Sequence[Mapping[str, Any]], old: Sequence[Mapping[str, Any]]) -
     Raises:
         ValueError: no route in common, or a pair whose start or goal differs between the two.
     """
-    from privnav.stats import bootstrap_ci
+    from privnav.evaluation.stats import bootstrap_ci
 
     by_new = {(r["room"], r["pair"]): r for r in new}
     by_old = {(r["room"], r["pair"]): r for r in old}

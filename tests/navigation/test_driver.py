@@ -15,8 +15,8 @@ CHORD = {"scene": {**SMALL, "track": {"network": "chord"}}}
 
 
 def _dagger_run(out: Path, steps: int = 128, seed: int = 0) -> Path:
-    from privnav.train import train
-    from privnav.train_config import load_train_config
+    from privnav.training.train import train
+    from privnav.training.train_config import load_train_config
 
     config = load_train_config(
         None,
@@ -148,7 +148,7 @@ def test_half_precision_weights_drive_within_a_thousandth_at_less_than_half_the_
 ):
     import numpy as np
 
-    from privnav.runs import load_model
+    from privnav.training.runs import load_model
 
     full = make_driver(runs[:1], tmp_path / "full")
     half = make_driver(runs[:1], tmp_path / "half", half_precision=True)

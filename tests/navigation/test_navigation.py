@@ -366,8 +366,8 @@ def test_the_navigator_commands_as_far_ahead_as_the_policy_was_trained(chord_map
 
 def _dagger_run(out: Path, steps: int, env: dict, mirror: bool = False) -> Path:
     """A tiny command-conditioned DAgger run on ``env``'s network, one round a 128 steps."""
-    from privnav.train import train
-    from privnav.train_config import load_train_config
+    from privnav.training.train import train
+    from privnav.training.train_config import load_train_config
 
     config = load_train_config(
         None,
@@ -439,7 +439,7 @@ def test_navmap_and_navigate_from_the_command_line(tmp_path, capsys) -> None:
 def test_a_policy_that_sees_two_hashes_a_frame_navigates_on_a_map_of_one(tmp_path) -> None:
     from privnav.config import to_mapping
     from privnav.navigation import navigate
-    from privnav.runs import load_run_config
+    from privnav.training.runs import load_run_config
 
     run = _dagger_run(tmp_path / "stacked", 128, {**CHORD, "frame_stack": 2}, mirror=True)
     room = to_mapping(load_run_config(run).env)

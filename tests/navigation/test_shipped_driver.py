@@ -13,7 +13,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_the_shipped_driver_is_whole_small_and_the_committed_recipes() -> None:
-    from privnav.train_config import load_train_config
+    from privnav.training.train_config import load_train_config
 
     driver = load_driver(shipped_driver())  # every member file against its checksum
     recipe = load_train_config(ROOT / "configs" / "navigate.yaml", [])
@@ -29,6 +29,22 @@ def test_the_shipped_driver_is_whole_small_and_the_committed_recipes() -> None:
         trained = load_train_config(member / "config.yaml", [])
         assert trained.hash == recipe.hash and trained.total_steps == recipe.total_steps
         assert json.loads((member / "training.json").read_text())["total_steps"] == 81920
+
+
+def test_its_models_load_though_they_name_the_policies_by_their_old_module() -> None:
+    """Its members were saved when the feature extractors lived in ``privnav.policies``."""
+    import base64
+    import zipfile
+
+    from privnav.training.policies import CommandCNN
+    from privnav.training.runs import load_model
+
+    member = load_driver(shipped_driver(), verify=False).members[0]
+    with zipfile.ZipFile(member / "model.zip") as saved:
+        kwargs = json.loads(saved.read("data"))["policy_kwargs"][":serialized:"]
+    assert b"privnav.policies" in base64.b64decode(kwargs)
+    model = load_model(member)
+    assert isinstance(model.policy.features_extractor, CommandCNN)
 
 
 @pytest.mark.slow

@@ -93,9 +93,9 @@ def test_random_rooms_env_draws_a_room_per_episode_and_takes_one_by_id():
 
 
 def test_a_training_distribution_shapes_the_rooms_and_leaves_the_default_ones_alone():
-    from privnav.run_env import make_env
     from privnav.sim.rooms import RoomDistribution
-    from privnav.train_config import load_train_config
+    from privnav.training.run_env import make_env
+    from privnav.training.train_config import load_train_config
 
     assert random_scene(5) == random_scene(5, dist=RoomDistribution(floor_rgb=(70, 200)))
     wide = {"floor_rgb": [30, 240], "ambient": [0.2, 1.0]}
@@ -158,7 +158,7 @@ def test_any_tape_colour_changes_the_tape_and_nothing_else_in_the_room():
 
 
 def test_every_suite_condition_renders_differently_from_the_training_room():
-    from privnav.suite import SUITES, condition_env
+    from privnav.evaluation.suite import SUITES, condition_env
 
     config = RoomLoopConfig(scene=SMALL)
     frames = {}
@@ -181,7 +181,7 @@ def test_every_suite_condition_renders_differently_from_the_training_room():
 
 
 def test_the_validation_suite_drives_validation_rooms_no_run_selects_on():
-    from privnav.suite import evaluate_suite_policy
+    from privnav.evaluation.suite import evaluate_suite_policy
 
     def stand_still(observation, info):
         return np.array([0.0, 0.0], np.float32)

@@ -14,12 +14,14 @@ import torch
 
 from privnav.config import ConfigError, from_mapping
 from privnav.envs import RandomRoomsEnv, RoomLoopConfig
-from privnav.evaluate import ExpertPolicy, drive_attempt
-from privnav.policies import env_actions
-from privnav.run_env import make_room_env
-from privnav.runs import load_model, result_model_path
+from privnav.evaluation.evaluate import drive_attempt
+from privnav.evaluation.policies import ExpertPolicy
 from privnav.sim.rooms import room_ids
-from privnav.train import TrainConfig, load_init_weights, train
+from privnav.training.model import load_init_weights
+from privnav.training.policies import env_actions
+from privnav.training.run_env import make_room_env
+from privnav.training.runs import load_model, result_model_path
+from privnav.training.train import TrainConfig, train
 
 SMALL_ENV = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
 
@@ -65,8 +67,8 @@ def untrained_model(config: TrainConfig):
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    from privnav.policies import POLICY_CLASSES
-    from privnav.train import policy_kwargs_for
+    from privnav.training.model import policy_kwargs_for
+    from privnav.training.policies import POLICY_CLASSES
 
     venv = DummyVecEnv([lambda: make_room_env(config.hash, config.env)])
     policy = POLICY_CLASSES[config.ppo.action]
@@ -108,7 +110,7 @@ def test_dagger_moves_the_policy_towards_the_expert_on_states_it_never_trained_o
 
 
 def test_an_interrupted_dagger_run_resumes_with_its_dataset(tmp_path: Path, monkeypatch):
-    import privnav.dagger as dagger_module
+    import privnav.training.dagger as dagger_module
 
     real_append = dagger_module.append_rows
     calls = {"n": 0}
@@ -220,8 +222,8 @@ def test_dagger_logs_its_error_in_training_and_validation_rooms_every_round(tmp_
     assert len(rows) == 3
     train_loss = [float(r["train_rooms_loss"]) for r in rows]
     val_loss = [float(r["val_rooms_loss"]) for r in rows]
-    from privnav.dagger import expert_states as probe_states
-    from privnav.dagger import probe_loss
+    from privnav.training.expert import expert_states as probe_states
+    from privnav.training.expert import probe_loss
 
     untrained = untrained_model(config).policy
     for split, losses in (("train", train_loss), ("val", val_loss)):
@@ -238,7 +240,7 @@ def test_dagger_logs_its_error_in_training_and_validation_rooms_every_round(tmp_
 def test_the_histogram_cnn_takes_any_side_from_4_to_64_and_many_channels():
     from gymnasium import spaces
 
-    from privnav.policies import HistogramCNN
+    from privnav.training.policies import HistogramCNN
 
     for shape in [(1, 64, 64), (24, 32, 32), (8, 4, 4), (24, 16, 16)]:
         net = HistogramCNN(spaces.Box(0, 255, shape, dtype=np.uint8))
@@ -273,39 +275,39 @@ def test_dagger_and_room_settings_are_checked_by_name():
 
 
 def test_junction_commands_can_be_drawn_more_often():
-    from privnav.dagger import Dataset, _draw_weights
+    from privnav.training.dagger_data import Dataset, draw_weights
 
     data = Dataset(8, {"hash": (1, 4, 4), "command": ()})
     data.add(
         {"hash": np.zeros((4, 1, 4, 4), np.uint8), "command": np.array([0, 0, 1, 3])},
         np.zeros((4, 2), np.float32),
     )
-    assert _draw_weights(data, 1.0) is None
-    weights = _draw_weights(data, 4.0)
+    assert draw_weights(data, 1.0) is None
+    weights = draw_weights(data, 4.0)
     np.testing.assert_allclose(weights, [0.1, 0.1, 0.4, 0.4])
 
 
 def test_full_lock_states_can_be_drawn_more_often():
-    from privnav.dagger import Dataset, _draw_weights
+    from privnav.training.dagger_data import Dataset, draw_weights
 
     data = Dataset(8, (1, 4, 4))
     steering = np.array([0.0, -1.0, 0.5, 1.0], np.float32)
     data.add(np.zeros((4, 1, 4, 4), np.uint8), np.stack([steering, np.full(4, 0.6)], 1))
-    assert _draw_weights(data, 4.0, 0.0) is None  # no command to weigh, no steering weight
-    weights = _draw_weights(data, 1.0, 2.0)  # odds 1, 3, 2, 3: by |steering|, not its sign
+    assert draw_weights(data, 4.0, 0.0) is None  # no command to weigh, no steering weight
+    weights = draw_weights(data, 1.0, 2.0)  # odds 1, 3, 2, 3: by |steering|, not its sign
     np.testing.assert_allclose(weights, [1 / 9, 3 / 9, 2 / 9, 3 / 9])
     with_commands = Dataset(8, {"hash": (1, 4, 4), "command": ()})
     with_commands.add(
         {"hash": np.zeros((4, 1, 4, 4), np.uint8), "command": np.array([0, 0, 1, 3])},
         np.stack([steering, np.full(4, 0.6)], 1),
     )
-    weights = _draw_weights(with_commands, 4.0, 2.0)  # odds 1, 3, 8, 12: the two multiply
+    weights = draw_weights(with_commands, 4.0, 2.0)  # odds 1, 3, 8, 12: the two multiply
     np.testing.assert_allclose(weights, np.array([1, 3, 8, 12]) / 24)
 
 
 @pytest.mark.parametrize("sparse", [False, True])
 def test_counterfactual_commands_add_the_other_branch_with_its_own_label(sparse):
-    from privnav.dagger import Dataset, _add_alternatives
+    from privnav.training.dagger_data import Dataset, add_alternatives
 
     class Expert:
         def alternatives(self, pos, yaw):
@@ -316,7 +318,7 @@ def test_counterfactual_commands_add_the_other_branch_with_its_own_label(sparse)
         {"hash": np.full((1, 2, 2), k, np.uint8), "command": np.int64(1)} for k in (7, 9)
     ]
     infos = [{"pos": (1.0, 0.0), "yaw": 0.0}, {"pos": (-1.0, 0.0), "yaw": 0.0}]
-    _add_alternatives(data, [Expert(), Expert()], observations, infos)
+    add_alternatives(data, [Expert(), Expert()], observations, infos)
     assert data.size == 1  # only the first env is at a decision
     assert int(data.obs["command"][0]) == 3 and data.obs["hash"][0].max() == 7
     np.testing.assert_allclose(data.actions[0], [0.5, 0.6])
@@ -324,7 +326,7 @@ def test_counterfactual_commands_add_the_other_branch_with_its_own_label(sparse)
 
 
 def test_sparse_rows_give_back_the_dense_rows_they_were_given():
-    from privnav.dagger import SparseRows
+    from privnav.training.dagger_data import SparseRows
 
     rng = np.random.default_rng(0)
     dense = (rng.random((50, 3, 8, 8)) < 0.05) * rng.integers(1, 256, (50, 3, 8, 8))
@@ -351,7 +353,7 @@ def test_sparse_rows_give_back_the_dense_rows_they_were_given():
 
 
 def test_a_sparse_dataset_matches_a_dense_one_and_resumes_from_either(tmp_path):
-    from privnav.dagger import Dataset
+    from privnav.training.dagger_data import Dataset
 
     rng = np.random.default_rng(1)
     shape = {"hash": (2, 4, 4), "command": ()}
@@ -377,7 +379,7 @@ def test_a_sparse_dataset_matches_a_dense_one_and_resumes_from_either(tmp_path):
 
 
 def test_mirrored_rows_swap_cells_commands_and_steering_and_undo_themselves():
-    from privnav.dagger import Dataset, Mirror
+    from privnav.training.dagger_data import Dataset, Mirror
 
     config = from_mapping(
         TrainConfig,
@@ -400,10 +402,10 @@ def test_mirrored_rows_swap_cells_commands_and_steering_and_undo_themselves():
     np.testing.assert_array_equal(back["hash"], hashes)
     assert back["command"].tolist() == [1, 3] and obs["command"].tolist() == [1, 3]
 
-    from privnav.dagger import _add
+    from privnav.training.dagger_data import add_rows
 
     data = Dataset(4, {"hash": (4, 3, 3), "command": ()}, sparse=True)
-    _add(data, obs, actions, mirror)
+    add_rows(data, obs, actions, mirror)
     assert data.size == 4 and data.obs["command"][:4].tolist() == [1, 3, 2, 3]
     raw = from_mapping(TrainConfig, {"algo": "dagger", "hash": "none", "dagger": {"mirror": True}})
     frames = np.arange(6, dtype=np.uint8).reshape(1, 1, 2, 3)
@@ -411,8 +413,8 @@ def test_mirrored_rows_swap_cells_commands_and_steering_and_undo_themselves():
 
 
 def test_the_mirror_averaged_driver_cancels_a_lean_and_keeps_a_symmetric_policy():
-    from privnav.dagger import Mirror
     from privnav.navigation import mirror_averaged
+    from privnav.training.dagger_data import Mirror
 
     config = from_mapping(
         TrainConfig, {"algo": "dagger", "task": "network", "hash": "hvline:regions=2"}

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import yaml
 
-from privnav.experiment import load_experiment, run_experiment
-from privnav.train import train
-from privnav.train_config import load_train_config
+from privnav.experiments.experiment import load_experiment, run_experiment
+from privnav.training.train import train
+from privnav.training.train_config import load_train_config
 
 SMALL = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
 RECIPE = {

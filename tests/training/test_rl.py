@@ -13,9 +13,9 @@ import torch
 from test_train import tiny_config as tiny  # the same tiny run (tests/training on sys.path)
 
 from privnav.config import ConfigError, from_mapping
-from privnav.policies import SymmetricActionPolicy, env_actions, policy_targets
-from privnav.runs import load_model
-from privnav.train import TrainConfig, train
+from privnav.training.policies import SymmetricActionPolicy, env_actions, policy_targets
+from privnav.training.runs import load_model
+from privnav.training.train import TrainConfig, train
 
 OBS = np.zeros((1, 64, 64), np.uint8)  # hline:segment=8's (1, 64, 64), whatever the frame
 
@@ -123,7 +123,7 @@ def test_value_warm_up_fits_the_value_head_and_leaves_the_policy_as_loaded(tmp_p
 def test_sac_trains_saves_resumes_and_keeps_only_hashes_in_its_replay_buffer(
     tmp_path: Path, monkeypatch
 ):
-    import privnav.callbacks as callbacks_module
+    import privnav.training.callbacks as callbacks_module
 
     real_save = callbacks_module.save_model
 
@@ -163,7 +163,7 @@ def test_the_branched_command_head_routes_each_command_through_its_own_layers():
     import torch
     from gymnasium import spaces
 
-    from privnav.policies import CommandCNN
+    from privnav.training.policies import CommandCNN
 
     space = spaces.Dict(
         {"hash": spaces.Box(0, 255, (1, 16, 16), np.uint8), "command": spaces.Discrete(4)}

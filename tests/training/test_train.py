@@ -17,11 +17,12 @@ from gymnasium import spaces
 
 from privnav.config import ConfigError, from_mapping
 from privnav.envs import RoomLoopConfig
-from privnav.evaluate import evaluate_policy, expert_policy
-from privnav.policies import CifarCNN, policy_kwargs
-from privnav.run_env import observation_shape
-from privnav.runs import latest_checkpoint, load_model, load_run_config
-from privnav.train import PPOConfig, RunExistsError, TrainConfig, train
+from privnav.evaluation.evaluate import evaluate_policy
+from privnav.evaluation.policies import expert_policy
+from privnav.training.policies import CifarCNN, policy_kwargs
+from privnav.training.run_env import observation_shape
+from privnav.training.runs import latest_checkpoint, load_model, load_run_config
+from privnav.training.train import PPOConfig, RunExistsError, TrainConfig, train
 
 SMALL_ENV = {"scene": {"camera": {"height_px": 48, "width_px": 64}}}
 
@@ -42,7 +43,7 @@ def tiny_config(**changes) -> TrainConfig:
 
 
 def test_train_then_evaluate_writes_the_run_files_and_eval_schema(tmp_path: Path):
-    from privnav.evaluate import evaluate_run
+    from privnav.evaluation.evaluate import evaluate_run
 
     run = train(tiny_config(), tmp_path / "run")
     for name in (
@@ -102,7 +103,7 @@ def test_train_then_evaluate_writes_the_run_files_and_eval_schema(tmp_path: Path
 
 
 def test_the_run_config_is_the_one_source_of_hash_and_env(tmp_path: Path):
-    from privnav.runs import load_model
+    from privnav.training.runs import load_model
 
     run = train(tiny_config(hash="vline:segment=8,bin=8", features="cifar"), tmp_path / "run")
     stored = load_run_config(run)
@@ -226,7 +227,7 @@ def test_a_cnn_that_does_not_fit_the_hash_fails_before_the_run_folder_is_made(tm
 
 def test_loading_a_config_imports_neither_torch_nor_sb3():
     code = (
-        "import sys; from privnav.train_config import load_train_config; "
+        "import sys; from privnav.training.train_config import load_train_config; "
         "load_train_config(None, ['ppo.batch_size=256'], hash='hvline:regions=2'); "
         "print(sorted(m for m in ('torch', 'stable_baselines3') if m in sys.modules))"
     )
@@ -249,7 +250,7 @@ def test_cifar_cnn_takes_16x16_hashes_that_nature_cnn_cannot():
 
 def test_the_cell_grid_cnn_reads_each_cell_on_its_own_and_every_cell_the_same_way():
     from privnav.hashes.symmetry import cell_layout
-    from privnav.policies import CellGridCNN
+    from privnav.training.policies import CellGridCNN
 
     spec = "hvline:bin=8,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1,segment=4"
     layout = cell_layout(spec)
@@ -305,7 +306,7 @@ def test_target_kl_and_initial_std_reach_sb3(tmp_path: Path):
         ),
         tmp_path / "run",
     )
-    from privnav.runs import load_model
+    from privnav.training.runs import load_model
 
     model = load_model(run)
     assert model.target_kl == 0.01

@@ -195,7 +195,7 @@ def test_the_learned_embedding_trains_on_training_rooms_and_embeds_a_map(hline_m
 
 def test_validation_laps_announce_every_waypoint_correctly(hline_map: PlaceMap):
     from privnav.envs import RoomLoopConfig
-    from privnav.evaluate import ExpertPolicy
+    from privnav.evaluation.policies import ExpertPolicy
     from privnav.waypoints.validation import validation_waypoints
 
     config = RoomLoopConfig()
@@ -217,7 +217,7 @@ def test_a_run_maps_its_own_room_and_its_validation_laps_announce_waypoints(
 ):
     from privnav.cli import main
     from privnav.config import from_mapping
-    from privnav.train import TrainConfig, train
+    from privnav.training.train import TrainConfig, train
 
     config = from_mapping(
         TrainConfig,

@@ -2,7 +2,7 @@
 # then the symmetric action (its throttle starts at half, not at a standstill), then each lever
 # the diagnosis pointed at, one at a time on top of the symmetric action; 3 seeds each. Every
 # final model is validated in its training room from 8 starts (the thesis criterion) and every
-# checkpoint through benchmarks/ppo_diagnosis.py (deterministic and sampled laps, std, throttle,
+# checkpoint through tools/ppo_diagnosis.py (deterministic and sampled laps, std, throttle,
 # KL). Chosen on nothing; results: docs/results/ppo_levers/.
 name: ppo-levers
 steps: 75000

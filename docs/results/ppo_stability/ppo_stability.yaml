@@ -1,6 +1,6 @@
 # Why PPO collapses here, tested: the thesis PPO against PPO with bounded updates (target_kl)
 # and a smaller initial std, in the default room (the remeasure recipe), 2 seeds each; every
-# checkpoint then driven by benchmarks/ppo_diagnosis.py. Results: docs/results/ppo_stability/.
+# checkpoint then driven by tools/ppo_diagnosis.py. Results: docs/results/ppo_stability/.
 name: ppo-stability
 steps: 75000
 seeds: [0, 1]

@@ -7,10 +7,10 @@ from pathlib import Path
 
 
 def cmd_evaluate(args: argparse.Namespace) -> None:
-    from privnav.evaluate import evaluate_run
+    from privnav.evaluation.evaluate import evaluate_run
 
     if args.suite:
-        from privnav.suite import evaluate_suite
+        from privnav.evaluation.suite import evaluate_suite
 
         result = evaluate_suite(args.run, args.suite, max_steps=args.max_steps)
         print(
@@ -72,8 +72,8 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
 
 
 def cmd_report(args: argparse.Namespace) -> None:
-    from privnav.report import write_report
-    from privnav.runs import find_runs
+    from privnav.experiments.report import write_report
+    from privnav.training.runs import find_runs
 
     root = Path(args.experiment)
     print(f"wrote {write_report(root, find_runs(root), privacy=args.privacy, suite=args.suite)}")
@@ -82,7 +82,7 @@ def cmd_report(args: argparse.Namespace) -> None:
 def cmd_room_factors(args: argparse.Namespace) -> None:
     import json
 
-    from privnav.room_factors import factors_markdown, failure_factors
+    from privnav.evaluation.room_factors import factors_markdown, failure_factors
 
     files = [Path(run) / f"suite_{args.suite}.json" for run in args.runs]
     missing = [str(f) for f in files if not f.is_file()]
@@ -104,8 +104,8 @@ def cmd_room_factors(args: argparse.Namespace) -> None:
 
 def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add this module's commands to the ``privnav`` parser (light imports only)."""
-    from privnav.evaluate import MAX_STEPS, N_STARTS
-    from privnav.suite import SUITES
+    from privnav.evaluation.evaluate import MAX_STEPS, N_STARTS
+    from privnav.evaluation.suite import SUITES
 
     p = sub.add_parser("evaluate", help="validate a run: one lap from K evenly spaced starts")
     p.add_argument("run", help="run folder with model.zip")

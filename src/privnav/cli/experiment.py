@@ -8,7 +8,7 @@ from pathlib import Path
 
 
 def cmd_experiment(args: argparse.Namespace) -> None:
-    from privnav.experiment import load_experiment, run_experiment
+    from privnav.experiments.experiment import load_experiment, run_experiment
 
     overrides = list(args.set or [])
     if args.seeds:
@@ -24,7 +24,7 @@ def cmd_experiment(args: argparse.Namespace) -> None:
 
 
 def cmd_demo(args: argparse.Namespace) -> None:
-    from privnav.demo import run_demo
+    from privnav.experiments.demo import run_demo
 
     started = time.time()
     root = run_demo(args.out, args.config, args.steps, driver=args.driver)
@@ -38,8 +38,8 @@ def cmd_demo(args: argparse.Namespace) -> None:
 
 def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add this module's commands to the ``privnav`` parser (light imports only)."""
-    from privnav.demo import DEMO_CONFIG
-    from privnav.experiment import BACKENDS
+    from privnav.experiments.demo import DEMO_CONFIG
+    from privnav.experiments.experiment import BACKENDS
 
     p = sub.add_parser(
         "experiment", help="train and evaluate every run of an experiment YAML, then report"

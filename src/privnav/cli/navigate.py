@@ -47,7 +47,7 @@ def cmd_navmap(args: argparse.Namespace) -> None:
     from privnav.config import to_mapping
     from privnav.driver import load_driver
     from privnav.navigation import build_network_map, save_network_map
-    from privnav.runs import load_run_config
+    from privnav.training.runs import load_run_config
 
     driver = load_driver(args.driver)
     config = load_run_config(driver.members[0])

@@ -6,7 +6,7 @@ import argparse
 
 
 def cmd_show_hash(args: argparse.Namespace) -> None:
-    from privnav.pictures import hash_pictures
+    from privnav.figures.pictures import hash_pictures
 
     bins = [int(b) for b in args.bins.split(",")] if args.bins else []
     for path in hash_pictures(args.image, args.hash, args.output, bins, gamma=args.gamma):
@@ -14,7 +14,7 @@ def cmd_show_hash(args: argparse.Namespace) -> None:
 
 
 def cmd_show_track(args: argparse.Namespace) -> None:
-    from privnav.pictures import TRACK_PICTURE_HASHES, track_pictures
+    from privnav.figures.pictures import TRACK_PICTURE_HASHES, track_pictures
 
     hashes = args.hash or TRACK_PICTURE_HASHES
     for path in track_pictures(args.output, args.preset, args.seed, hashes):
@@ -23,8 +23,8 @@ def cmd_show_track(args: argparse.Namespace) -> None:
 
 def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add this module's commands to the ``privnav`` parser (light imports only)."""
-    from privnav.pictures import TRACK_PICTURE_HASHES
-    from privnav.plots import DEFAULT_GAMMA
+    from privnav.figures.pictures import TRACK_PICTURE_HASHES
+    from privnav.figures.plots import DEFAULT_GAMMA
     from privnav.sim import PRESETS
 
     p = sub.add_parser("show-hash", help="draw the hash of an image (channels in a grid)")

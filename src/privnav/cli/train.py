@@ -9,9 +9,9 @@ from pathlib import Path
 
 
 def cmd_train(args: argparse.Namespace) -> None:
-    from privnav.runs import default_run_name, load_run_config
-    from privnav.train import train
-    from privnav.train_config import load_train_config
+    from privnav.training.runs import default_run_name, load_run_config
+    from privnav.training.train import train
+    from privnav.training.train_config import load_train_config
 
     if args.resume:
         if not args.out:
@@ -41,7 +41,7 @@ def cmd_train(args: argparse.Namespace) -> None:
         progress_bar=not args.no_progress,
         command=" ".join(sys.argv),
     )
-    from privnav.runs import result_model_path
+    from privnav.training.runs import result_model_path
 
     print(f"done: {result_model_path(run_dir)}")
 
@@ -49,7 +49,7 @@ def cmd_train(args: argparse.Namespace) -> None:
 def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add this module's commands to the ``privnav`` parser (light imports only)."""
     from privnav.config import field_defaults
-    from privnav.train_config import ALGOS, TrainConfig
+    from privnav.training.train_config import ALGOS, TrainConfig
 
     train_defaults = field_defaults(TrainConfig, "hash", "total_steps", "seed", "algo")
 

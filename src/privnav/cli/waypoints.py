@@ -17,7 +17,7 @@ def cmd_waypoints_map(args: argparse.Namespace) -> None:
     hash, room = args.hash, _room(args)
     if args.run:  # the run's own camera hash and room, so its validation laps can use the map
         from privnav.config import to_mapping
-        from privnav.runs import load_run_config
+        from privnav.training.runs import load_run_config
 
         config = load_run_config(args.run)
         hash, room = config.hash, to_mapping(config.env)

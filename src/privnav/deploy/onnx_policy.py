@@ -27,7 +27,7 @@ def _policy_module(model: Any) -> Any:
     """The deterministic SB3 actor as a plain torch module: uint8 (B, C, H, W) → (B, 2) actions.
 
     As ``predict`` makes them: a PPO ``CnnPolicy``'s mean clipped to the bounds; a
-    :class:`~privnav.policies.SymmetricActionPolicy`'s clipped to [-1, 1] and mapped to them; a
+    :class:`~privnav.training.policies.SymmetricActionPolicy`'s clipped to [-1, 1] and mapped to them; a
     SAC actor's mean through tanh and mapped."""
     import torch
     from gymnasium import spaces
@@ -82,7 +82,7 @@ def _policy_module(model: Any) -> Any:
 
 def _driver_module(actors: list[Any], mirror: Any | None, steer_gain: float = 1.0) -> Any:
     """One torch module that drives as :func:`privnav.navigation.navigate` does: the mean of
-    the ``actors``' actions, each (with a :class:`privnav.dagger.Mirror`) averaged with its
+    the ``actors``' actions, each (with a :class:`privnav.training.dagger.Mirror`) averaged with its
     action for the mirrored observation and command, the steering negated back, then
     multiplied by ``steer_gain`` and clipped to [-1, 1]."""
     import torch
@@ -167,9 +167,9 @@ def export_onnx(
     import torch
 
     import privnav
-    from privnav.run_env import observation_shape
-    from privnav.runs import load_model, load_run_config
     from privnav.sim.network import COMMANDS
+    from privnav.training.run_env import observation_shape
+    from privnav.training.runs import load_model, load_run_config
 
     onnx = _require("onnx")
     out = Path(out)
@@ -193,7 +193,7 @@ def export_onnx(
     model = load_model(run_dir, Path(checkpoint) if checkpoint else None)
     actor = _policy_module(model)
     if ensemble or symmetric or steer_gain != 1.0:
-        from privnav.dagger import Mirror
+        from privnav.training.dagger_data import Mirror
 
         members = [actor, *(_policy_module(load_model(other)) for other in ensemble)]
         actor = _driver_module(members, Mirror(config) if symmetric else None, steer_gain)

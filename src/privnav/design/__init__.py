@@ -5,7 +5,7 @@ band, segment, bin, automatic gain) with Optuna's multi-objective TPE sampler an
 candidate on three objectives, all on **validation** data:
 
 * utility (maximised): success rate (the thesis criterion) on the validation rooms after a short,
-  fixed DAgger budget in the train rooms (:class:`~privnav.train_config.TrainConfig` of the
+  fixed DAgger budget in the train rooms (:class:`~privnav.training.train_config.TrainConfig` of the
   design's ``train`` section; the run's ``best_model.zip`` is the one validation chose);
 * room re-identification (minimised): top-1 of a nearest-neighbour search that names the room
   of half the frames of the privacy dataset's validation rooms from the other half;

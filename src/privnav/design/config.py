@@ -88,7 +88,7 @@ class DesignConfig:
 
     def train_config(self, spec: str) -> Any:
         """The candidate's TrainConfig: the design's ``train`` section with this hash."""
-        from privnav.train_config import TrainConfig
+        from privnav.training.train_config import TrainConfig
 
         base = {"algo": "dagger", "seed": self.seed}
         return from_mapping(

@@ -89,7 +89,7 @@ def front_markdown(result: dict[str, Any]) -> str:
 def front_figure(result: dict[str, Any]) -> Any:
     """Utility against room re-identification: every candidate, the front joined, references
     labelled; marker colour is the inversion gain."""
-    from privnav.plots import new_figure
+    from privnav.figures.plots import new_figure
 
     fig = new_figure(figsize=(7.5, 5.0))
     ax = fig.subplots()

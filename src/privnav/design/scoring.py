@@ -63,8 +63,8 @@ def privacy_scores(spec: str, data: dict[str, Any], epochs: int, seed: int) -> d
 
 def evaluate_candidate(config: DesignConfig, root: Path, spec: str) -> dict[str, Any]:
     """Train (or resume) the candidate's DAgger run, validate it, attack its hash."""
-    from privnav.runs import holds_run, is_finished
-    from privnav.train import train
+    from privnav.training.runs import holds_run, is_finished
+    from privnav.training.train import train
 
     start = time.time()
     run_dir = root / "runs" / run_label(spec)
@@ -89,7 +89,7 @@ def evaluate_candidate(config: DesignConfig, root: Path, spec: str) -> dict[str,
 @functools.lru_cache(maxsize=1)
 def _dataset(folder: str) -> dict[str, Any]:
     """The design's privacy dataset, read once per worker process (every candidate uses it)."""
-    from privnav.privacy.dataset import load_dataset
+    from privnav.privacy.split import load_dataset
 
     return load_dataset(folder)
 

@@ -24,94 +24,17 @@ from numpy.typing import NDArray
 
 from privnav.envs.random_rooms import RandomRoomsEnv
 from privnav.envs.room_loop import RoomLoopEnv
+from privnav.envs.route_adapter import RouteAdapter
 from privnav.hashes import ImageHash
 from privnav.sim.network import (
     COMMANDS,
     HOLD_M,
     EdgeTracker,
-    RouteExpert,
     network_of,
 )
 
 END_MARGIN_M = 1.2
 """Random starts keep this far from a dead end [m]."""
-
-
-class _RouteAdapter:
-    """The env's :class:`RouteExpert` behind the ``act(pos, yaw)`` of the loop's expert."""
-
-    def __init__(
-        self, env: _NetworkTask, lookahead_m: float, throttle: float, offset_m: float = 0.0
-    ) -> None:
-        self.env = env
-        self.lookahead_m = lookahead_m
-        self.throttle = throttle
-        self.offset_m = offset_m
-        self._expert: RouteExpert | None = None
-
-    def _route_expert(self) -> RouteExpert:
-        env = self.env
-        expert = self._expert
-        if expert is None or expert.network is not env.network:  # a new room since the last
-            car = env.scene_config.car
-            expert = self._expert = RouteExpert(
-                env.network,
-                car.wheelbase_m,
-                car.max_steer_deg,
-                self.lookahead_m,
-                self.throttle,
-                self.offset_m,
-            )
-        return expert
-
-    def act(self, pos: Any, yaw_rad: float) -> NDArray[np.float32]:
-        env = self.env
-        tracker = env.tracker
-        edge, s = tracker.edge, tracker.s_m
-        next_edge = env.next_edge
-        if not tracker.committed:  # between two branches: drive the planned one
-            edge = env.planned_edge or edge
-            s = tracker.candidates.get(edge, s)
-            next_edge = None
-        return self._route_expert().act((float(pos[0]), float(pos[1])), yaw_rad, edge, s, next_edge)
-
-    def alternatives(self, pos: Any, yaw_rad: float) -> list[tuple[int, NDArray[np.float32]]]:
-        """What the expert would do here under each command the car could have been given
-        instead: ``(command index, action)`` for every other branch of a decision junction
-        while its command is announced and until the branch taken is known; empty elsewhere.
-
-        The counterfactual labels of ``dagger.counterfactual``: the same frame with another
-        command and the action that command asks for.
-        """
-        env = self.env
-        tracker, network = env.tracker, env.network
-        given = env.command()
-        xy = (float(pos[0]), float(pos[1]))
-        expert = self._route_expert()
-        out = []
-        if tracker.committed:
-            junction = network.junctions.get(tracker.edge)
-            if (
-                junction is None
-                or not junction.is_decision
-                or env.next_edge not in junction.commands
-                or junction.commands[env.next_edge] != given
-                or network.edges[tracker.edge].length_m - tracker.s_m > env.config.announce_m
-            ):
-                return []
-            untaped = env.untaped_edges
-            for edge, command in junction.commands.items():
-                if command != given and edge not in untaped:
-                    label = expert.act(xy, yaw_rad, tracker.edge, tracker.s_m, edge)
-                    out.append((COMMANDS.index(command), label))
-            return out
-        if tracker.previous_edge is None:
-            return []
-        commands = network.junctions[tracker.previous_edge].commands
-        for edge, s in tracker.candidates.items():
-            if edge in commands and commands[edge] != given and edge not in env.untaped_edges:
-                out.append((COMMANDS.index(commands[edge]), expert.act(xy, yaw_rad, edge, s, None)))
-        return out
 
 
 if TYPE_CHECKING:
@@ -161,10 +84,10 @@ class _NetworkTask(_Room):
 
     def route_expert(
         self, lookahead_m: float = 0.35, throttle: float = 0.6, offset_m: float = 0.0
-    ) -> _RouteAdapter:
+    ) -> RouteAdapter:
         """The privileged driver of the env's route, ``act(pos, yaw)`` as the loop's expert
         (``offset_m``: that far left of the centreline, negative right)."""
-        return _RouteAdapter(self, lookahead_m, throttle, offset_m)
+        return RouteAdapter(self, lookahead_m, throttle, offset_m)
 
     # -- the route and its commands ----------------------------------------------------------
     def _plan(self) -> None:

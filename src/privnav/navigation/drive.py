@@ -68,7 +68,7 @@ def navigate(
     """
     import torch
 
-    from privnav.runs import load_model, load_run_config
+    from privnav.training.runs import load_model, load_run_config
 
     runs = [run_dir] if isinstance(run_dir, (str, Path)) else list(run_dir)
     if not runs:
@@ -119,7 +119,7 @@ def navigate(
     predict = ensemble_predict(models)
     act: Any = lambda obs, info: predict(obs)  # noqa: E731
     if symmetric:
-        from privnav.dagger import Mirror
+        from privnav.training.dagger_data import Mirror
 
         act = mirror_averaged(predict, Mirror(config))
     if steer_gain != 1.0:
@@ -174,7 +174,7 @@ def drive_to(
     """:func:`navigate`'s drive with any driver ``act(obs, info) -> action`` (``obs`` carries
     the navigator's command) in a road-network ``env`` of ``room`` (``map_steer``: as in
     :func:`navigate`, and ``map_steer_follow_only``)."""
-    from privnav.evaluate import SUCCESS_CTE_M
+    from privnav.evaluation.evaluate import SUCCESS_CTE_M
 
     _check_map_steer(map_steer, network_map)
     env.reset(options=reset_options(room))  # into the map's room (a split env may be elsewhere)

@@ -27,7 +27,7 @@ def mirror_averaged(predict: Any, mirror: Any) -> Any:
     """A driver ``act(obs, info)`` that averages ``predict``'s action for ``obs`` with its
     action for the mirrored world, mirrored back: the hash as the camera would hash the
     left-right mirrored frame, the command's ``left`` and ``right`` swapped, and that action's
-    steering negated (``mirror``: a :class:`privnav.dagger.Mirror`). Both go through ``predict``
+    steering negated (``mirror``: a :class:`privnav.training.dagger.Mirror`). Both go through ``predict``
     as one batch of two. A policy that is already mirror-symmetric drives as before; one that
     leans to a side leans half as much. The camera computes no mirrored hash: it is the same
     hash's channels permuted, on the car."""

@@ -14,8 +14,9 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-from privnav.privacy.dataset import DatasetConfig, generate_dataset, load_dataset
+from privnav.privacy.dataset import DatasetConfig, generate_dataset
 from privnav.privacy.protocol import AttackConfig, AttackDidNotTrain, paired_auc, roc_auc
+from privnav.privacy.split import load_dataset
 
 if TYPE_CHECKING:
     from privnav.privacy.measure import DEFAULT_HASHES, measure_privacy

@@ -14,7 +14,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from privnav.sim.layout import person_pose
 from privnav.sim.mjcf import SCREEN_GEOM_PREFIX
@@ -219,92 +218,46 @@ def _poses(sim: RoomSim, rng: np.random.Generator, n: int, config: DatasetConfig
     return poses
 
 
-def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = True) -> Path:
-    """Render the train/val/test splits into ``out`` (``<split>.npz`` and ``metadata.json``).
-
-    Each ``.npz`` holds the columns listed in ``metadata.json`` (``frames`` uint8 ``(N, H, W)``,
-    ``hidden``, ``person``, ``room``, ``pose``, ``on_track``, ``target``, ``word``, ``screen``,
-    ``heading_error``; with ``config.colour`` also ``frames_rgb`` and ``hidden_rgb``). Each frame's
-    screen picture is drawn at random, from a stream of its own.
-
-    Raises:
-        FileExistsError: ``out`` already holds a dataset (datasets are never overwritten).
-    """
+def _frame_row(
+    sim: RoomSim, scene: SceneConfig, pose: Pose, room_seed: int, colour: bool
+) -> dict[str, Any]:
+    """One frame's columns: the camera's frames with and without the person, and what is in view
+    (the car already at ``pose``, the screen's picture shown)."""
     from privnav.hashes import rgb_to_grey
-    from privnav.sim.world import RoomSim
 
-    out = Path(out)
-    if (out / "metadata.json").exists():
-        raise FileExistsError(f"{out} already holds a dataset; choose another --out")
-    out.mkdir(parents=True, exist_ok=True)
-    camera = CameraConfig(
-        height_px=config.height_px,
-        width_px=config.width_px,
-        mount_height_m=config.camera_height_m,
-        tilt_deg=config.camera_tilt_deg,
+    rgb, rgb_without = sim.render_camera(), sim.render_camera(hide_person=True)
+    with_person, without = rgb_to_grey(rgb), rgb_to_grey(rgb_without)
+    seen = sim.visible_pixels("poster_")
+    name, pixels = max(seen.items(), key=lambda item: item[1])
+    word = (
+        VOCABULARY.index(scene.word_posters[int(name.split("_")[1])])
+        if pixels >= WORD_VISIBLE_PIXELS
+        else -1
     )
-    rng = np.random.default_rng([config.seed, 11])
-    pictures = np.random.default_rng([config.seed, 13])  # the screen's: poses do not depend on it
-    room_index = 0
-    counts: dict[str, Any] = {}
-    total = sum(config.rooms) * config.frames_per_room
-    bar = _progress(total, progress)
-    for split, n_rooms in zip(SPLITS, config.rooms, strict=True):
-        keys = COLUMNS + (COLOUR_COLUMNS if config.colour else ())
-        columns: dict[str, list[Any]] = {key: [] for key in keys}
-        for _ in range(n_rooms):
-            room_seed = 1000 * config.seed + room_index
-            room_index += 1
-            scene = random_room(room_seed, camera)
-            sim = RoomSim(scene)
-            for pose in _poses(sim, rng, config.frames_per_room, config):
-                sim.set_car_pose(pose.x_m, pose.y_m, pose.yaw_rad)
-                sim.show_picture(int(pictures.integers(len(SCREEN_PICTURES))))
-                rgb, rgb_without = sim.render_camera(), sim.render_camera(hide_person=True)
-                with_person, without = rgb_to_grey(rgb), rgb_to_grey(rgb_without)
-                if config.colour:
-                    columns["frames_rgb"].append(rgb)
-                    columns["hidden_rgb"].append(rgb_without)
-                seen = sim.visible_pixels("poster_")
-                name, pixels = max(seen.items(), key=lambda item: item[1])
-                word = (
-                    VOCABULARY.index(scene.word_posters[int(name.split("_")[1])])
-                    if pixels >= WORD_VISIBLE_PIXELS
-                    else -1
-                )
-                on_screen = sum(sim.visible_pixels(SCREEN_GEOM_PREFIX + "_").values())
-                track_heading = sim.track.project(pose.x_m, pose.y_m).heading_rad
-                columns["frames"].append(with_person)
-                columns["hidden"].append(without)
-                columns["person"].append(
-                    int(np.count_nonzero(with_person != without)) >= VISIBLE_PIXELS
-                )
-                columns["room"].append(room_seed)
-                columns["pose"].append((pose.x_m, pose.y_m, pose.yaw_rad))
-                columns["on_track"].append(pose.on_track)
-                columns["target"].append(TARGETS.index(pose.target))
-                columns["word"].append(word)
-                columns["screen"].append(sim.picture if on_screen >= SCREEN_VISIBLE_PIXELS else -1)
-                columns["heading_error"].append(
-                    math.atan2(
-                        math.sin(pose.yaw_rad - track_heading),
-                        math.cos(pose.yaw_rad - track_heading),
-                    )
-                )
-                bar.update(1)
-            sim.close()
-        np.savez_compressed(
-            out / f"{split}.npz", allow_pickle=False, **{k: np.array(v) for k, v in columns.items()}
-        )
-        counts[split] = {
-            "frames": len(columns["frames"]),
-            "rooms": n_rooms,
-            "person_in_view": int(np.sum(columns["person"])),
-            "word_in_view": int(np.sum(np.array(columns["word"]) >= 0)),
-            "screen_in_view": int(np.sum(np.array(columns["screen"]) >= 0)),
-        }
-    bar.close()
-    metadata = {
+    on_screen = sum(sim.visible_pixels(SCREEN_GEOM_PREFIX + "_").values())
+    track_heading = sim.track.project(pose.x_m, pose.y_m).heading_rad
+    row: dict[str, Any] = {
+        "frames": with_person,
+        "hidden": without,
+        "person": int(np.count_nonzero(with_person != without)) >= VISIBLE_PIXELS,
+        "room": room_seed,
+        "pose": (pose.x_m, pose.y_m, pose.yaw_rad),
+        "on_track": pose.on_track,
+        "target": TARGETS.index(pose.target),
+        "word": word,
+        "screen": sim.picture if on_screen >= SCREEN_VISIBLE_PIXELS else -1,
+        "heading_error": math.atan2(
+            math.sin(pose.yaw_rad - track_heading), math.cos(pose.yaw_rad - track_heading)
+        ),
+    }
+    if colour:
+        row |= {"frames_rgb": rgb, "hidden_rgb": rgb_without}
+    return row
+
+
+def _metadata(config: DatasetConfig, counts: dict[str, Any]) -> dict[str, Any]:
+    """``metadata.json``: what the dataset is (raw frames, and why), its config and columns."""
+    return {
         "kind": "privnav attack dataset",
         "contains_raw_frames": True,
         "warning": "RAW CAMERA FRAMES. Written only by `privnav privacy dataset`, to measure what an "
@@ -336,6 +289,64 @@ def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = Tr
         ),
         "splits": counts,
     }
+
+
+def generate_dataset(out: str | Path, config: DatasetConfig, progress: bool = True) -> Path:
+    """Render the train/val/test splits into ``out`` (``<split>.npz`` and ``metadata.json``).
+
+    Each ``.npz`` holds the columns listed in ``metadata.json`` (``frames`` uint8 ``(N, H, W)``,
+    ``hidden``, ``person``, ``room``, ``pose``, ``on_track``, ``target``, ``word``, ``screen``,
+    ``heading_error``; with ``config.colour`` also ``frames_rgb`` and ``hidden_rgb``). Each frame's
+    screen picture is drawn at random, from a stream of its own.
+
+    Raises:
+        FileExistsError: ``out`` already holds a dataset (datasets are never overwritten).
+    """
+    from privnav.sim.world import RoomSim
+
+    out = Path(out)
+    if (out / "metadata.json").exists():
+        raise FileExistsError(f"{out} already holds a dataset; choose another --out")
+    out.mkdir(parents=True, exist_ok=True)
+    camera = CameraConfig(
+        height_px=config.height_px,
+        width_px=config.width_px,
+        mount_height_m=config.camera_height_m,
+        tilt_deg=config.camera_tilt_deg,
+    )
+    rng = np.random.default_rng([config.seed, 11])
+    pictures = np.random.default_rng([config.seed, 13])  # the screen's: poses do not depend on it
+    room_index = 0
+    counts: dict[str, Any] = {}
+    total = sum(config.rooms) * config.frames_per_room
+    bar = _progress(total, progress)
+    for split, n_rooms in zip(SPLITS, config.rooms, strict=True):
+        keys = COLUMNS + (COLOUR_COLUMNS if config.colour else ())
+        columns: dict[str, list[Any]] = {key: [] for key in keys}
+        for _ in range(n_rooms):
+            room_seed = 1000 * config.seed + room_index
+            room_index += 1
+            scene = random_room(room_seed, camera)
+            sim = RoomSim(scene)
+            for pose in _poses(sim, rng, config.frames_per_room, config):
+                sim.set_car_pose(pose.x_m, pose.y_m, pose.yaw_rad)
+                sim.show_picture(int(pictures.integers(len(SCREEN_PICTURES))))
+                for key, value in _frame_row(sim, scene, pose, room_seed, config.colour).items():
+                    columns[key].append(value)
+                bar.update(1)
+            sim.close()
+        np.savez_compressed(
+            out / f"{split}.npz", allow_pickle=False, **{k: np.array(v) for k, v in columns.items()}
+        )
+        counts[split] = {
+            "frames": len(columns["frames"]),
+            "rooms": n_rooms,
+            "person_in_view": int(np.sum(columns["person"])),
+            "word_in_view": int(np.sum(np.array(columns["word"]) >= 0)),
+            "screen_in_view": int(np.sum(np.array(columns["screen"]) >= 0)),
+        }
+    bar.close()
+    metadata = _metadata(config, counts)
     (out / "metadata.json").write_text(json.dumps(metadata, indent=2) + "\n")
     return out
 
@@ -344,94 +355,3 @@ def _progress(total: int, enabled: bool) -> Any:
     from tqdm import tqdm
 
     return tqdm(total=total, desc="rendering attack dataset", unit="frame", disable=not enabled)
-
-
-@dataclasses.dataclass(frozen=True)
-class Split:
-    """One split of an attack dataset (see ``metadata.json`` ``columns``)."""
-
-    frames: NDArray[np.uint8]
-    person: NDArray[np.bool_]
-    room: NDArray[np.int64]
-    hidden: NDArray[np.uint8]
-    pose: NDArray[np.float64]
-    on_track: NDArray[np.bool_]
-    target: NDArray[np.int64]
-    word: NDArray[np.int64]
-    screen: NDArray[np.int64]
-    heading_error: NDArray[np.float64]
-    frames_rgb: NDArray[np.uint8] | None = None
-    """The RGB frames (a dataset made with ``colour``), else None."""
-    hidden_rgb: NDArray[np.uint8] | None = None
-
-    def camera(self, image_hash: Any, hidden: bool = False) -> NDArray[np.uint8]:
-        """The frames ``image_hash`` reads: RGB for a colour hash, else grey (``hidden``: the
-        frames without the person).
-
-        Raises:
-            ValueError: a colour hash and a dataset without RGB frames.
-        """
-        from privnav.hashes import make_hash
-        from privnav.privacy.protocol import PERMUTED_SPEC
-
-        if image_hash == PERMUTED_SPEC or not make_hash(image_hash).reads_colour:
-            return self.hidden if hidden else self.frames
-        rgb = self.hidden_rgb if hidden else self.frames_rgb
-        if rgb is None:
-            raise ValueError(
-                f"{image_hash} reads colour (colour=1), but this attack dataset holds grey "
-                "frames only; make one with `privnav privacy dataset --colour`"
-            )
-        return rgb
-
-
-def load_dataset(
-    folder: str | Path, frame_shape: tuple[int, int] | None = None
-) -> dict[str, Split]:
-    """The three splits of a dataset folder.
-
-    Raises:
-        FileNotFoundError: the folder holds no dataset (no ``metadata.json`` or a split missing).
-        ValueError: the dataset was made for another frame size than ``frame_shape``.
-    """
-    folder = Path(folder)
-    meta_path = folder / "metadata.json"
-    if not meta_path.is_file():
-        raise FileNotFoundError(
-            f"{folder} holds no privnav attack dataset (no metadata.json); make one with `privnav privacy dataset`"
-        )
-    metadata = json.loads(meta_path.read_text())
-    shape = tuple(metadata["frame_shape"])
-    if frame_shape is not None and shape != tuple(frame_shape):
-        raise ValueError(
-            f"{folder}: the dataset has {shape[0]}x{shape[1]} frames; expected {frame_shape[0]}x{frame_shape[1]}"
-        )
-    splits = {}
-    for split in SPLITS:
-        path = folder / f"{split}.npz"
-        if not path.is_file():
-            raise FileNotFoundError(f"{folder} is missing {split}.npz")
-        with np.load(path) as data:
-            if "screen" not in data:
-                raise ValueError(
-                    f"{path} is an older attack dataset (no "
-                    f"{'screen' if 'hidden' in data else 'paired person-hidden frames'}); "
-                    "make a new one with `privnav privacy dataset`"
-                )
-            splits[split] = Split(
-                frames=data["frames"],
-                person=data["person"].astype(bool),
-                room=data["room"],
-                hidden=data["hidden"],
-                pose=data["pose"],
-                on_track=data["on_track"].astype(bool),
-                target=data["target"],
-                word=data["word"],
-                screen=data["screen"],
-                heading_error=data["heading_error"],
-                frames_rgb=data["frames_rgb"] if "frames_rgb" in data else None,
-                hidden_rgb=data["hidden_rgb"] if "hidden_rgb" in data else None,
-            )
-        if len(splits[split].frames) == 0:
-            raise ValueError(f"{path} holds no frames")
-    return splits

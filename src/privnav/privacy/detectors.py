@@ -13,6 +13,7 @@ import torch
 from numpy.typing import NDArray
 from torch import nn
 
+from privnav.evaluation.stats import bootstrap_statistic
 from privnav.privacy.networks import Classifier, Standardiser, batches, fit, mean_loss
 from privnav.privacy.protocol import (
     AttackConfig,
@@ -24,7 +25,6 @@ from privnav.privacy.protocol import (
     room_interval,
 )
 from privnav.privacy.retrieval import knn_classifier
-from privnav.stats import bootstrap_statistic
 
 logger = logging.getLogger(__name__)
 

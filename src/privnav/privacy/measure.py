@@ -41,8 +41,9 @@ import numpy as np
 from numpy.typing import NDArray
 from tqdm import tqdm
 
+from privnav.evaluation.stats import bootstrap_statistic
 from privnav.hashes import THESIS_HASHES, make_hash
-from privnav.privacy.dataset import VOCABULARY, load_dataset
+from privnav.privacy.dataset import VOCABULARY
 from privnav.privacy.detectors import people_attack, pose_baseline_scores, read_attack
 from privnav.privacy.inversion import image_attacks
 from privnav.privacy.protocol import (
@@ -55,9 +56,9 @@ from privnav.privacy.protocol import (
     targets,
 )
 from privnav.privacy.retrieval import reidentify
+from privnav.privacy.split import load_dataset
 from privnav.privacy.table import privacy_markdown, rank_results, reconstruction_figure
 from privnav.sim.textures import SCREEN_PICTURES
-from privnav.stats import bootstrap_statistic
 
 logger = logging.getLogger(__name__)
 

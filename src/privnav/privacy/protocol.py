@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from privnav.evaluation.stats import average_ranks, bootstrap_ci
 from privnav.hashes import ImageHash, RawImage, make_hash
-from privnav.stats import average_ranks, bootstrap_ci
 
 TARGET_SHAPE = (32, 40)
 """(height, width) at which reconstructions are scored."""

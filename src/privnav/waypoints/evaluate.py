@@ -224,8 +224,8 @@ def other_rooms(
     rooms, and each room's scores. ``features_for``: map → features (the ORB baseline).
     """
     from privnav.config import to_mapping
+    from privnav.evaluation.stats import bootstrap_ci
     from privnav.sim.rooms import random_scene, room_ids
-    from privnav.stats import bootstrap_ci
 
     per_room: dict[str, list[dict[str, float]]] = {m: [] for m in matchers}
     ids = room_ids("test", n_rooms)

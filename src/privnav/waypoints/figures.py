@@ -17,7 +17,7 @@ def waypoint_map_figure(place_map: PlaceMap) -> Figure:
     """The room from above with every waypoint marked and named."""
     from privnav.config import from_mapping
     from privnav.envs import RoomLoopConfig
-    from privnav.plots import map_figure
+    from privnav.figures.plots import map_figure
     from privnav.sim import Track
     from privnav.sim.geometry import map_geometry
 

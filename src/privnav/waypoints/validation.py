@@ -12,7 +12,13 @@ import numpy as np
 
 from privnav.config import to_mapping
 from privnav.envs import ROOM_LOOP_ID
-from privnav.evaluate import MAX_STEPS, N_STARTS, Policy, drive_attempt, evaluation_config
+from privnav.evaluation.evaluate import (
+    MAX_STEPS,
+    N_STARTS,
+    drive_attempt,
+    evaluation_config,
+)
+from privnav.evaluation.policies import Policy
 from privnav.waypoints.mapping import PlaceMap, load_map
 from privnav.waypoints.places import loop_distance
 from privnav.waypoints.recognise import WaypointInfo, WaypointRecogniser
@@ -107,9 +113,9 @@ def evaluate_run_waypoints(
     """
     from matplotlib.figure import Figure
 
-    from privnav.evaluate import model_policy
+    from privnav.evaluation.policies import model_policy
     from privnav.hashes import make_hash
-    from privnav.runs import load_model, load_run_config
+    from privnav.training.runs import load_model, load_run_config
 
     run_dir = Path(run_dir)
     config = load_run_config(run_dir)

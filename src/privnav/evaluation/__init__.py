@@ -1,0 +1,3 @@
+"""Evaluation: validation from K starts, the held-out suite, intervals for few seeds and rooms,
+and why rooms fail (room factors).
+"""

@@ -1,0 +1,1 @@
+"""Experiments: a config of runs (local or Ray Tune), their reports, and the demo."""

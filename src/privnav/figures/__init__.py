@@ -1,0 +1,3 @@
+"""Figures: ``plots`` turns data into matplotlib figures; ``pictures`` writes PNG files of hashes
+and rooms for people to look at.
+"""
