@@ -81,30 +81,19 @@ def _drive(
     start: Any,
     goal: str,
     condition: str,
-    odometry: bool = False,
-    navigator_options: dict[str, Any] | None = None,
-    symmetric: bool = False,
-    steer_gain: float = 1.0,
-    throttle_scale: float = 1.0,
-    map_steer: float = 0.0,
-    map_steer_follow_only: bool = False,
+    options: Any,
 ) -> dict[str, Any]:
     from privnav.navigation import command_expert, drive_to, make_network_env, navigate
+    from privnav.navigation.drivers import DriveOptions
 
     extra = CONDITIONS.get(condition, {})
     if driver.startswith("expert:"):
-        env = make_network_env(network_map.hash, room, max_steps=2500)
+        env = make_network_env(network_map.hash, room, max_steps=options.max_steps)
         try:
+            # the expert steers itself, at the map's own pace
+            expert_options = DriveOptions(max_steps=options.max_steps, navigator=options.navigator)
             return drive_to(
-                env,
-                room,
-                network_map,
-                goal,
-                command_expert(env),
-                start,
-                0,
-                2500,
-                navigator_options=navigator_options,
+                env, room, network_map, goal, command_expert(env), start, 0, expert_options
             )
         finally:
             env.close()
@@ -113,17 +102,10 @@ def _drive(
         network_map,
         goal,
         start=start,
-        max_steps=2500,
+        options=options,
         room=room,
         scene_overrides=extra.get("scene"),
         distribution=extra.get("distribution"),
-        odometry=odometry,
-        navigator_options=navigator_options,
-        symmetric=symmetric,
-        steer_gain=steer_gain,
-        throttle_scale=throttle_scale,
-        map_steer=map_steer,
-        map_steer_follow_only=map_steer_follow_only,
     )
 
 
@@ -500,6 +482,18 @@ def main() -> None:
         for condition in CONDITIONS:
             jobs.append((driver, label, hash, "test", condition))
     base = to_mapping(next(iter(configs.values())).env)
+    from privnav.navigation.drivers import DriveOptions
+
+    options = DriveOptions(
+        max_steps=2500,
+        odometry=args.odometry,
+        navigator={"arrive_frames": args.arrive_frames, "arrive_past_m": args.arrive_past_m},
+        symmetric=args.symmetric,
+        steer_gain=args.steer_gain,
+        throttle_scale=args.throttle_scale,
+        map_steer=args.map_steer,
+        map_steer_follow_only=args.map_steer_follow_only,
+    )
     costs = []
     start_time = time.time()
     with done_file.open("a") as log:
@@ -513,21 +507,7 @@ def main() -> None:
                 for k, (start, goal) in enumerate(_pairs(network_map, room_id, args.routes)):
                     if (driver, room_id, k, condition) in done:
                         continue
-                    result = _drive(
-                        driver,
-                        network_map,
-                        room,
-                        start,
-                        goal,
-                        condition,
-                        args.odometry,
-                        {"arrive_frames": args.arrive_frames, "arrive_past_m": args.arrive_past_m},
-                        args.symmetric,
-                        args.steer_gain,
-                        args.throttle_scale,
-                        args.map_steer,
-                        args.map_steer_follow_only,
-                    )
+                    result = _drive(driver, network_map, room, start, goal, condition, options)
                     result.pop("trail")
                     row = {
                         "driver": driver,

@@ -75,13 +75,17 @@ class DriverSettings:
         """The side passes' offsets for ``build_network_map(side_m=...)``; () for none."""
         return (-self.map_side_m, self.map_side_m) if self.map_side_m else ()
 
-    def drive_options(self) -> dict[str, Any]:
-        """These settings as :func:`privnav.navigation.navigate`'s keyword arguments."""
-        return {
-            "symmetric": self.symmetric,
-            "steer_gain": self.steer_gain,
-            "map_steer": self.map_steer,
-        }
+    def drive_options(self, **options: Any) -> Any:
+        """These settings as :func:`privnav.navigation.navigate`'s
+        :class:`~privnav.navigation.drivers.DriveOptions`, with ``options``' other fields."""
+        from privnav.navigation.drivers import DriveOptions
+
+        return DriveOptions(
+            symmetric=self.symmetric,
+            steer_gain=self.steer_gain,
+            map_steer=self.map_steer,
+            **options,
+        )
 
     def override(self, **values: Any) -> DriverSettings:
         """These settings with the given values replaced (``None`` values keep the setting)."""

@@ -117,9 +117,8 @@ def drive_room(job: RoomJob) -> list[dict[str, Any]]:
             network_map,
             goal,
             start=start,
-            max_steps=2500,
+            options=settings.drive_options(max_steps=2500),
             room=job.room,
-            **settings.drive_options(),
         )
         result.pop("trail")
         rows.append(

@@ -12,6 +12,7 @@ import pytest
 from privnav.navigation import (
     TAIL_M,
     WRAP_M,
+    DriveOptions,
     Navigator,
     build_network_map,
     command_expert,
@@ -47,6 +48,10 @@ def test_the_map_holds_hashes_of_every_edge_and_the_places(chord_map, tmp_path) 
         save_network_map(chord_map, path)
 
 
+LED = DriveOptions(map_steer=1.0)
+"""The map's steering alone."""
+
+
 def test_the_expert_completes_the_route_the_navigator_plans(chord_map) -> None:
     env = make_network_env("hline", CHORD, max_steps=1500)
     edges = env.unwrapped.network.edges
@@ -80,7 +85,15 @@ def test_odometry_moves_the_navigators_belief_at_the_cars_own_pace(chord_map, mo
     place = next(p for p in chord_map.places if p.edge == "chord")
     for odometry in (False, True):
         advances.clear()
-        drive_to(env, CHORD, chord_map, place.name, slow, ("loop-a", 0.5), odometry=odometry)
+        drive_to(
+            env,
+            CHORD,
+            chord_map,
+            place.name,
+            slow,
+            ("loop-a", 0.5),
+            options=DriveOptions(odometry=odometry),
+        )
         cruising = np.median(advances[30:])  # past the start's speed-up
         if odometry:
             assert advances[0] == 0.0  # standing at the start
@@ -127,7 +140,7 @@ def test_the_maps_steering_drives_a_car_that_does_not_steer(chord_map, tmp_path)
 
     start = ("loop-b", 1.0)
     alone = drive_to(env, CHORD, chord_map, "cabinet", blind, start=start)
-    led = drive_to(env, CHORD, chord_map, "cabinet", blind, start=start, map_steer=1.0)
+    led = drive_to(env, CHORD, chord_map, "cabinet", blind, start=start, options=LED)
     assert not alone["success"] and alone["max_abs_cte_m"] > 0.4, alone
     assert led["success"] and led["max_abs_cte_m"] < 0.2, led
     env.close()
@@ -143,10 +156,16 @@ def test_the_maps_steering_can_be_left_to_the_driver_at_a_commanded_junction(cho
         return np.array([0.0, 0.6], np.float32)
 
     start = ("loop-a", chord_map.edges["loop-a"]["length_m"] - 3.0)
-    led = drive_to(env, CHORD, chord_map, "desk", blind, start=start, map_steer=1.0)
+    led = drive_to(env, CHORD, chord_map, "desk", blind, start=start, options=LED)
     assert led["success"] and led["driven"] == ["loop-a", "chord"], led
     left = drive_to(
-        env, CHORD, chord_map, "desk", blind, start=start, map_steer=1.0, map_steer_follow_only=True
+        env,
+        CHORD,
+        chord_map,
+        "desk",
+        blind,
+        start=start,
+        options=DriveOptions(map_steer=1.0, map_steer_follow_only=True),
     )
     assert not left["success"] and left["max_abs_cte_m"] > 0.4 and left["driven"] == ["loop-a"]
     assert left["announcements"][0][1].startswith("left at the junction ahead")
@@ -182,7 +201,9 @@ def test_the_maps_steering_leads_toward_the_commanded_branch(chord_map, tmp_path
     start = ("loop-a", chord_map.edges["loop-a"]["length_m"] - 3.0)
     old = dataclasses.replace(chord_map, branch_steering=None)
     drives = {
-        which: drive_to(env, CHORD, m, "desk", stubborn, start=start, map_steer=0.8)["driven"]
+        which: drive_to(
+            env, CHORD, m, "desk", stubborn, start=start, options=DriveOptions(map_steer=0.8)
+        )["driven"]
         for which, m in (("branches", chord_map), ("first branch", old))
     }
     assert drives == {
@@ -227,11 +248,13 @@ def test_the_maps_steering_is_refused_out_of_range_or_from_a_map_without_it(chor
     env = make_network_env("hline", CHORD, max_steps=10)
     act = command_expert(env)
     with pytest.raises(ValueError, match=r"map_steer must be in \[0, 1\]; got 1.5"):
-        drive_to(env, CHORD, chord_map, "cabinet", act, map_steer=1.5)
+        DriveOptions(map_steer=1.5)
     old = dataclasses.replace(chord_map, steering=None)  # a map made before maps kept it
     with pytest.raises(ValueError, match="map_steer > 0 needs a map that holds"):
-        drive_to(env, CHORD, old, "cabinet", act, map_steer=0.5)
-    assert drive_to(env, CHORD, old, "cabinet", act, max_steps=5)["steps"] == 5  # without: fine
+        drive_to(env, CHORD, old, "cabinet", act, options=DriveOptions(map_steer=0.5))
+    assert (
+        drive_to(env, CHORD, old, "cabinet", act, options=DriveOptions(max_steps=5))["steps"] == 5
+    )  # without: fine
     with pytest.raises(ValueError, match="this map holds no steering"):
         Navigator(old, "cabinet").prior_steering()
     env.close()
@@ -448,11 +471,14 @@ def test_a_policy_that_sees_two_hashes_a_frame_navigates_on_a_map_of_one(tmp_pat
     assert network_map.hashes.shape[1:] == one  # the map holds one hash a frame
     goal = network_map.places[0].name
     # the policy gets its two hashes (a wrong shape would fail its CNN), the navigator the newest
-    result = navigate(run, network_map, goal, max_steps=20, symmetric=True)
+    result = navigate(run, network_map, goal, options=DriveOptions(max_steps=20, symmetric=True))
     assert result["steps"] >= 1 and len(result["trail"]) == result["steps"] + 1
     with pytest.raises(ValueError, match=r"as many hashes a frame.*1 \(frame_stack\).*2"):
         navigate(
-            [run, _dagger_run(tmp_path / "single", 128, CHORD)], network_map, goal, max_steps=5
+            [run, _dagger_run(tmp_path / "single", 128, CHORD)],
+            network_map,
+            goal,
+            options=DriveOptions(max_steps=5),
         )
 
 

@@ -13,11 +13,11 @@ from privnav.sim.network import (
     NETWORKS,
     UNTAPED_HEAD_M,
     Edge,
-    EdgeTracker,
     RoadNetwork,
     network_of,
 )
 from privnav.sim.rooms import RoomDistribution, random_scene, room_ids
+from privnav.sim.route import EdgeTracker
 from privnav.sim.track import Track, TrackConfig
 
 

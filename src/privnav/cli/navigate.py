@@ -96,11 +96,11 @@ def cmd_navigate(args: argparse.Namespace) -> None:
         args.to,
         start=start,
         seed=args.seed,
+        options=settings.drive_options(
+            throttle_scale=args.throttle_scale, map_steer_follow_only=args.map_steer_follow_only
+        ),
         on_decision=say,
         room=room,
-        **settings.drive_options(),
-        throttle_scale=args.throttle_scale,
-        map_steer_follow_only=args.map_steer_follow_only,
     )
     verdict = "reached" if result["success"] else "NOT reached"
     print(
@@ -127,10 +127,9 @@ def cmd_navigate(args: argparse.Namespace) -> None:
     print(f"wrote {picture} and {out / f'{stem}.json'}")
 
 
-def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    """Add this module's commands to the ``privnav`` parser (light imports only)."""
+def _driver_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """``privnav driver``."""
     from privnav.driver import RECIPE
-    from privnav.sim.network import NETWORKS
 
     p = sub.add_parser(
         "driver",
@@ -179,6 +178,13 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         help="what the settings were chosen on, the config, figures (repeatable)",
     )
     p.set_defaults(func=cmd_driver)
+
+
+def _navmap_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """``privnav navmap``."""
+    from privnav.driver import RECIPE
+    from privnav.sim.network import NETWORKS
+
     p = sub.add_parser(
         "navmap", help="drive every edge of a road network once; store its hashes as a map"
     )
@@ -207,6 +213,12 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         help="the run's own room with this network taped in it",
     )
     p.set_defaults(func=cmd_navmap)
+
+
+def _navigate_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """``privnav navigate``."""
+    from privnav.driver import RECIPE
+
     p = sub.add_parser(
         "navigate", help="drive a command-conditioned run to a named place, from hashes only"
     )
@@ -274,3 +286,10 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         help="folder for the route's picture and JSON (default: runs/navigate/<driver's name>)",
     )
     p.set_defaults(func=cmd_navigate)
+
+
+def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add this module's commands to the ``privnav`` parser (light imports only)."""
+    _driver_parser(sub)
+    _navmap_parser(sub)
+    _navigate_parser(sub)

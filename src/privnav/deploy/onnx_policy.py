@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -126,6 +127,65 @@ def _driver_module(actors: list[Any], mirror: Any | None, steer_gain: float = 1.
     return Driver().eval()
 
 
+def _check_ensemble(run_dir: str | Path, config: Any, ensemble: Sequence[str | Path]) -> None:
+    """Every run of ``ensemble`` sees what ``run_dir``'s policy sees."""
+    from privnav.training.run_env import observation_shape
+    from privnav.training.runs import load_run_config
+
+    def sees(c: Any) -> tuple[Any, ...]:  # what a policy must share to join the ensemble
+        return c.hash, c.task, observation_shape(c), c.env.announce_m
+
+    for other in ensemble:
+        if (theirs := sees(load_run_config(other))) != sees(config):
+            raise ValueError(
+                f"ensemble: {other} must see what {run_dir} sees (hash, task, observation, "
+                f"announce_m {sees(config)}); it has {theirs}"
+            )
+
+
+def _metadata(
+    config: Any,
+    run_dir: str | Path,
+    ensemble: Sequence[str | Path],
+    symmetric: bool,
+    steer_gain: float,
+    map_steer: float,
+    map_side_m: float,
+) -> dict[str, Any]:
+    """The graph's metadata: its sensor, its actions, its commands and how it drives."""
+    import privnav
+    from privnav.sim.network import COMMANDS
+    from privnav.training.run_env import observation_shape
+
+    camera = config.env.scene_config().camera
+    return {
+        "hash": config.hash,
+        "camera_height_px": camera.height_px,
+        "camera_width_px": camera.width_px,
+        "observation_shape": list(observation_shape(config)),
+        "frame_stack": config.env.frame_stack if config.is_room_loop else 1,
+        "action": ["steering (-1 left .. +1 right)", "throttle (0 .. 1)"],
+        "control_hz": camera.fps,
+        # a road-network policy: its command indices, and how far before a junction the
+        # navigator must give the command (the distance it was trained with)
+        **(
+            {"commands": list(COMMANDS), "announce_m": config.env.announce_m}
+            if config.task == "network"
+            else {}
+        ),
+        "privnav_version": privnav.__version__,
+        "run": Path(run_dir).name,
+        # how the graph drives: its policies' actions averaged, each with its mirror's or not
+        "driver": {
+            "runs": [Path(r).name for r in (run_dir, *ensemble)],
+            "symmetric": bool(symmetric),
+            "steer_gain": float(steer_gain),
+            "map_steer": float(map_steer),
+            "map_side_m": float(map_side_m),
+        },
+    }
+
+
 def export_onnx(
     run_dir: str | Path,
     out: str | Path,
@@ -166,8 +226,6 @@ def export_onnx(
     """
     import torch
 
-    import privnav
-    from privnav.sim.network import COMMANDS
     from privnav.training.run_env import observation_shape
     from privnav.training.runs import load_model, load_run_config
 
@@ -181,15 +239,7 @@ def export_onnx(
     if ensemble and checkpoint:
         raise ValueError("checkpoint: one run's checkpoint cannot be exported with an ensemble")
 
-    def sees(c: Any) -> tuple[Any, ...]:  # what a policy must share to join the ensemble
-        return c.hash, c.task, observation_shape(c), c.env.announce_m
-
-    for other in ensemble:
-        if (theirs := sees(load_run_config(other))) != sees(config):
-            raise ValueError(
-                f"ensemble: {other} must see what {run_dir} sees (hash, task, observation, "
-                f"announce_m {sees(config)}); it has {theirs}"
-            )
+    _check_ensemble(run_dir, config, ensemble)
     model = load_model(run_dir, Path(checkpoint) if checkpoint else None)
     actor = _policy_module(model)
     if ensemble or symmetric or steer_gain != 1.0:
@@ -205,33 +255,7 @@ def export_onnx(
     torch.onnx.export(
         actor, example, str(out), input_names=names, output_names=["action"], dynamo=False
     )
-    camera = config.env.scene_config().camera
-    metadata = {
-        "hash": config.hash,
-        "camera_height_px": camera.height_px,
-        "camera_width_px": camera.width_px,
-        "observation_shape": list(observation_shape(config)),
-        "frame_stack": config.env.frame_stack if config.is_room_loop else 1,
-        "action": ["steering (-1 left .. +1 right)", "throttle (0 .. 1)"],
-        "control_hz": camera.fps,
-        # a road-network policy: its command indices, and how far before a junction the
-        # navigator must give the command (the distance it was trained with)
-        **(
-            {"commands": list(COMMANDS), "announce_m": config.env.announce_m}
-            if config.task == "network"
-            else {}
-        ),
-        "privnav_version": privnav.__version__,
-        "run": Path(run_dir).name,
-        # how the graph drives: its policies' actions averaged, each with its mirror's or not
-        "driver": {
-            "runs": [Path(r).name for r in (run_dir, *ensemble)],
-            "symmetric": bool(symmetric),
-            "steer_gain": float(steer_gain),
-            "map_steer": float(map_steer),
-            "map_side_m": float(map_side_m),
-        },
-    }
+    metadata = _metadata(config, run_dir, ensemble, symmetric, steer_gain, map_steer, map_side_m)
     proto = onnx.load(str(out))
     entry = proto.metadata_props.add()
     entry.key, entry.value = METADATA_KEY, json.dumps(metadata)

@@ -7,7 +7,7 @@ junction, given ``announce_m`` before it (:data:`~privnav.sim.network.ANNOUNCE_M
 the env config says otherwise) and held until the car
 is on the new edge. The env plans its own route (a ``route`` reset option, or a random way at
 every junction); the cross-track error, the lane criterion and the reward follow the edge the
-car is actually on (:class:`~privnav.sim.network.EdgeTracker`), so a car that takes the wrong
+car is actually on (:class:`~privnav.sim.route.EdgeTracker`), so a car that takes the wrong
 branch is not penalised for the lane, only reported (``info["edge"]``).
 """
 
@@ -26,12 +26,8 @@ from privnav.envs.random_rooms import RandomRoomsEnv
 from privnav.envs.room_loop import RoomLoopEnv
 from privnav.envs.route_adapter import RouteAdapter
 from privnav.hashes import ImageHash
-from privnav.sim.network import (
-    COMMANDS,
-    HOLD_M,
-    EdgeTracker,
-    network_of,
-)
+from privnav.sim.network import COMMANDS, HOLD_M, network_of
+from privnav.sim.route import EdgeTracker
 
 END_MARGIN_M = 1.2
 """Random starts keep this far from a dead end [m]."""

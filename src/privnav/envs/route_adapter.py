@@ -10,7 +10,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from privnav.envs.config import RoomLoopConfig
-from privnav.sim.network import COMMANDS, EdgeTracker, RoadNetwork, RouteExpert
+from privnav.sim.network import COMMANDS, RoadNetwork
+from privnav.sim.route import EdgeTracker, RouteExpert
 from privnav.sim.scene import SceneConfig
 
 

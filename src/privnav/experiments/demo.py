@@ -96,8 +96,8 @@ def navigation_demo(
                 network_map,
                 goal,
                 start=start,
+                options=settings.drive_options(),
                 on_decision=say,
-                **settings.drive_options(),
             )
             result["said"] = said
             draw_route(network_map, result, stem.with_suffix(".png"))

@@ -221,26 +221,14 @@ def suite_tables(run_dirs: list[Path], suite: str) -> list[str]:
     return lines
 
 
-def write_report(
-    root: Path,
-    run_dirs: list[Path],
-    privacy: str | Path | None = None,
-    suite: str | None = None,
-) -> Path:
-    """Write ``root/report.md`` with the table, reward/length curves, positions and validations.
-
-    Args:
-        privacy: a ``privacy.json``; adds the privacy-utility plot (attack SSIM and AUC against
-            navigation coverage, one point per hash).
-        suite: an evaluation suite the runs went through (``suite_<name>.json``); adds its
-            per-hash and per-run tables.
-    """
+def _figures(root: Path, run_dirs: list[Path], rows: list[dict[str, Any]]) -> list[str]:
+    """The reward and length curves and each one-room run's positions under ``root/figures``;
+    the names of the position figures."""
     from privnav.figures.plots import positions_figure, training_curves_figure
     from privnav.sim import map_geometry
 
     figures = root / "figures"
     figures.mkdir(exist_ok=True)
-    rows = [_run_row(d) for d in run_dirs]
     curves = {d.name: read_episodes(d) for d in run_dirs}
     reward_fig = training_curves_figure(
         {n: (c["timestep"], c["reward"]) for n, c in curves.items()}, "mean episode reward"
@@ -267,6 +255,52 @@ def write_report(
         name = f"positions_{run_dir.name}.png"
         fig.savefig(figures / name, dpi=100)
         position_figures.append(name)
+    return position_figures
+
+
+def _privacy_section(root: Path, run_dirs: list[Path], privacy: str | Path) -> list[str]:
+    """The privacy-utility figure (written under ``root/figures``) and table."""
+    from privnav.figures.plots import privacy_utility_figure
+
+    table = json.loads(Path(privacy).read_text())
+    points = privacy_utility_points(table, run_dirs)
+    references = table["references"]
+    fig = privacy_utility_figure(
+        points, references["mean_image"]["psnr"]["estimate"], references["room_chance"]
+    )
+    fig.savefig(root / "figures" / "privacy_utility.png", dpi=110)
+    lines = [
+        "",
+        "## Privacy and utility",
+        "",
+        "![privacy-utility](figures/privacy_utility.png)",
+        "",
+        "| hash | inversion PSNR (dB) | room re-id top-1 | paired person AUC | navigation coverage | success |",
+        "|---|---:|---:|---:|---:|---|",
+    ]
+    return lines + [
+        f"| `{p['hash']}` | {_num(p['psnr'])} | {_num(p['reid'])} | {_num(p['paired_auc'])} | "
+        f"{p['coverage']:.2f} | {'yes' if p['success'] else 'no'} |"
+        for p in points
+    ]
+
+
+def write_report(
+    root: Path,
+    run_dirs: list[Path],
+    privacy: str | Path | None = None,
+    suite: str | None = None,
+) -> Path:
+    """Write ``root/report.md`` with the table, reward/length curves, positions and validations.
+
+    Args:
+        privacy: a ``privacy.json``; adds the privacy-utility plot (attack SSIM and AUC against
+            navigation coverage, one point per hash).
+        suite: an evaluation suite the runs went through (``suite_<name>.json``); adds its
+            per-hash and per-run tables.
+    """
+    rows = [_run_row(d) for d in run_dirs]
+    position_figures = _figures(root, run_dirs, rows)
     wall = read_json(root, "timing.json").get("wall_time_s", float("nan")) / 60
     lines = [
         f"# Experiment `{root.name}`",
@@ -306,31 +340,7 @@ def write_report(
     if suite is not None:
         lines += ["", *suite_tables(run_dirs, suite)]
     if privacy is not None:
-        from privnav.figures.plots import privacy_utility_figure
-
-        table = json.loads(Path(privacy).read_text())
-        points = privacy_utility_points(table, run_dirs)
-        references = table["references"]
-        fig = privacy_utility_figure(
-            points, references["mean_image"]["psnr"]["estimate"], references["room_chance"]
-        )
-        fig.savefig(figures / "privacy_utility.png", dpi=110)
-        lines += [
-            "",
-            "## Privacy and utility",
-            "",
-            "![privacy-utility](figures/privacy_utility.png)",
-            "",
-        ]
-        lines += [
-            "| hash | inversion PSNR (dB) | room re-id top-1 | paired person AUC | navigation coverage | success |",
-            "|---|---:|---:|---:|---:|---|",
-        ]
-        lines += [
-            f"| `{p['hash']}` | {_num(p['psnr'])} | {_num(p['reid'])} | {_num(p['paired_auc'])} | "
-            f"{p['coverage']:.2f} | {'yes' if p['success'] else 'no'} |"
-            for p in points
-        ]
+        lines += _privacy_section(root, run_dirs, privacy)
     (root / "results.json").write_text(json.dumps(rows, indent=2, default=float) + "\n")
     report = root / "report.md"
     report.write_text("\n".join(lines) + "\n")

@@ -14,7 +14,8 @@ split by the data's flow:
   map's frames (cosine similarity of standardised hashes), the shortest way to the goal over
   the graph (networkx), the command of the next junction from ``announce_m`` before it, and
   the map's steering under its belief. numpy and networkx only: it runs on a car.
-* :mod:`~privnav.navigation.drivers`: policies driving as one (ensemble, mirror, gain).
+* :mod:`~privnav.navigation.drivers`: policies driving as one (ensemble, mirror, gain) and
+  :class:`DriveOptions`, how a drive goes.
 * :mod:`~privnav.navigation.drive`: :func:`navigate` and :func:`drive_to`, a route driven in
   the simulator with the navigator's commands until it announces arrival.
 * :mod:`~privnav.navigation.figures`: :func:`draw_route`.
@@ -24,6 +25,7 @@ from __future__ import annotations
 
 from privnav.navigation.drive import drive_to, navigate
 from privnav.navigation.drivers import (
+    DriveOptions,
     command_expert,
     ensemble_predict,
     mirror_averaged,
@@ -72,6 +74,7 @@ __all__ = [
     "TAIL_M",
     "WRAP_M",
     "Decision",
+    "DriveOptions",
     "Navigator",
     "NetworkMap",
     "Place",

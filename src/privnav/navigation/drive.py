@@ -4,12 +4,14 @@ map's steering is blended in; the outcome of the route."""
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from privnav.navigation.drivers import (
+    DriveOptions,
     ensemble_predict,
     mirror_averaged,
     with_steer_gain,
@@ -21,56 +23,10 @@ from privnav.navigation.navigator import Navigator
 from privnav.sim.network import ANNOUNCE_M, COMMANDS, HOLD_M
 
 
-def navigate(
-    run_dir: str | Path | Sequence[str | Path],
-    network_map: NetworkMap,
-    goal: str,
-    start: tuple[str, float] | None = None,
-    seed: int = 0,
-    max_steps: int = 3000,
-    on_decision: Any = None,
-    scene_overrides: Mapping[str, Any] | None = None,
-    room: Mapping[str, Any] | None = None,
-    distribution: Mapping[str, Any] | None = None,
-    odometry: bool = False,
-    navigator_options: Mapping[str, Any] | None = None,
-    symmetric: bool = False,
-    steer_gain: float = 1.0,
-    throttle_scale: float = 1.0,
-    map_steer: float = 0.0,
-    map_steer_follow_only: bool = False,
-) -> dict[str, Any]:
-    """Drive ``run_dir``'s policy to ``goal`` from ``start`` (edge, metres; else a seeded random
-    point), the navigator commanding it, in the map's room (``room``: the env fields and room id
-    the car is in, refused when they are not the map's). Stops when the navigator announces
-    arrival, on a collision or leaving the lane, or after ``max_steps``. ``odometry``: the
-    navigator's motion model moves at the car's own forward speed (its wheels', not its
-    pixels) instead of the mapping drive's. ``navigator_options``: :class:`Navigator`'s
-    keyword arguments (``arrive_frames``, ``arrive_past_m``). ``symmetric``: the policy drives
-    averaged with its own mirror image (:func:`mirror_averaged`). Several runs (``run_dir`` a
-    list) drive as one ensemble: each frame their actions are averaged
-    (:func:`ensemble_predict`; with ``symmetric``, each policy's and its mirror's, one batch
-    of two a policy). ``steer_gain``: the driver's steering is multiplied by it and clipped to
-    [-1, 1] (:func:`with_steer_gain`). ``throttle_scale``: its throttle multiplied by it
-    (:func:`with_throttle_scale`; below 1 the car drives slower than it was trained to).
-    ``map_steer``: the steering (after those) becomes ``(1 - map_steer) * steering +
-    map_steer * prior``, the prior being the mapping expert's steering where the navigator
-    believes the car is (:meth:`Navigator.prior_steering`; the map must hold steering),
-    toward the commanded branch before a decision on maps that hold ``branch_steering``
-    (others steer toward the edge's first branch, the one the mapping drive took);
-    ``map_steer_follow_only``: only while the command is ``follow``. A
-    policy trained with ``env.frame_stack`` > 1 sees that many hashes a frame, as in training;
-    the navigator localises the newest.
+def _check_runs(runs: list[str | Path], network_map: NetworkMap) -> Any:
+    """The runs' configs, checked to drive as one on ``network_map``; the first run's config."""
+    from privnav.training.runs import load_run_config
 
-    Returns the outcome: ``success`` (stopped within :data:`GOAL_M` of the goal, by the
-    intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
-    driven edges, junction decisions, localisation errors, steps and the trail.
-    """
-    import torch
-
-    from privnav.training.runs import load_model, load_run_config
-
-    runs = [run_dir] if isinstance(run_dir, (str, Path)) else list(run_dir)
     if not runs:
         raise ValueError("run_dir: expected a run, or a non-empty list of runs; got none")
     configs = [load_run_config(run) for run in runs]
@@ -95,22 +51,57 @@ def navigate(
                 f"an ensemble's runs must see as many hashes a frame: {run} "
                 f"{other.env.frame_stack} (frame_stack), {runs[0]} {config.env.frame_stack}"
             )
-    if not steer_gain > 0:
-        raise ValueError(f"steer_gain must be > 0; got {steer_gain!r}")
-    if not 0 < throttle_scale <= 1:
-        raise ValueError(f"throttle_scale must be in (0, 1]; got {throttle_scale!r}")
-    _check_map_steer(map_steer, network_map)
+    return config
+
+
+def navigate(
+    run_dir: str | Path | Sequence[str | Path],
+    network_map: NetworkMap,
+    goal: str,
+    start: tuple[str, float] | None = None,
+    seed: int = 0,
+    options: DriveOptions | None = None,
+    on_decision: Any = None,
+    room: Mapping[str, Any] | None = None,
+    scene_overrides: Mapping[str, Any] | None = None,
+    distribution: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Drive ``run_dir``'s policy to ``goal`` from ``start`` (edge, metres; else a seeded random
+    point), the navigator commanding it, in the map's room (``room``: the env fields and room id
+    the car is in, refused when they are not the map's; ``scene_overrides``: the same room with
+    people in it, say; ``distribution``: a split room drawn with other light). Stops when the
+    navigator announces arrival, on a collision or leaving the lane, or after
+    ``options.max_steps``. Several runs (``run_dir`` a list) drive as one ensemble: each frame
+    their actions are averaged (:func:`ensemble_predict`; with ``options.symmetric``, each
+    policy's and its mirror's, one batch of two a policy). ``options``: how it drives
+    (:class:`DriveOptions`: mirror averaging, steering gain, throttle, map steering, odometry).
+    ``on_decision(step, decision)`` hears each of the navigator's announcements. A policy
+    trained with ``env.frame_stack`` > 1 sees that many hashes a frame, as in training; the
+    navigator localises the newest.
+
+    Returns the outcome: ``success`` (stopped within :data:`GOAL_M` of the goal, by the
+    intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
+    driven edges, junction decisions, localisation errors, steps and the trail.
+    """
+    import torch
+
+    from privnav.training.runs import load_model
+
+    options = options or DriveOptions()
+    runs = [run_dir] if isinstance(run_dir, (str, Path)) else list(run_dir)
+    config = _check_runs(runs, network_map)
+    _check_map_steer(options.map_steer, network_map)
     models = [load_model(run) for run in runs]
     room = dict(room if room is not None else network_map.room)
     network_map.check_room(room)
-    if scene_overrides:  # the same room with people in it, say
+    if scene_overrides:
         room["scene"] = _merge(room.get("scene") or {}, scene_overrides)
-    if distribution:  # a split room drawn with other light (the same room otherwise)
+    if distribution:
         room["distribution"] = dict(distribution)
     env = make_network_env(
         config.hash,
         room,
-        max_steps=max_steps,
+        max_steps=options.max_steps,
         announce_m=config.env.announce_m,
         frame_stack=config.env.frame_stack,
     )
@@ -118,42 +109,100 @@ def navigate(
 
     predict = ensemble_predict(models)
     act: Any = lambda obs, info: predict(obs)  # noqa: E731
-    if symmetric:
+    if options.symmetric:
         from privnav.training.dagger_data import Mirror
 
         act = mirror_averaged(predict, Mirror(config))
-    if steer_gain != 1.0:
-        act = with_steer_gain(act, steer_gain)
-    if throttle_scale != 1.0:
-        act = with_throttle_scale(act, throttle_scale)
+    if options.steer_gain != 1.0:
+        act = with_steer_gain(act, options.steer_gain)
+    if options.throttle_scale != 1.0:
+        act = with_throttle_scale(act, options.throttle_scale)
     try:
-        return drive_to(
-            env,
-            room,
-            network_map,
-            goal,
-            act,
-            start,
-            seed,
-            max_steps,
-            on_decision,
-            odometry,
-            navigator_options,
-            map_steer,
-            map_steer_follow_only,
-        )
+        return drive_to(env, room, network_map, goal, act, start, seed, options, on_decision)
     finally:
         env.close()
 
 
 def _check_map_steer(map_steer: float, network_map: NetworkMap) -> None:
-    if not 0.0 <= map_steer <= 1.0:
-        raise ValueError(f"map_steer must be in [0, 1]; got {map_steer!r}")
     if map_steer > 0 and network_map.steering is None:
         raise ValueError(
             "map_steer > 0 needs a map that holds the expert's steering; this map was made "
             "before maps kept it: make it again (privnav navmap)"
         )
+
+
+@dataclass
+class _Trip:
+    """What a drive records frame by frame."""
+
+    trail: list[Any]
+    errors: list[float] = field(default_factory=list)
+    near_junction: list[float] = field(default_factory=list)
+    said: list[tuple[int, str]] = field(default_factory=list)
+    max_cte: float = 0.0
+    hit: str = "none"
+    arrived: bool = False
+    steps: int = 0
+
+
+def _blend_map_steering(
+    action: Any, navigator: Navigator, command: str, options: DriveOptions
+) -> Any:
+    """The driver's action, its steering blended toward the map's (``options.map_steer``)."""
+    if options.map_steer <= 0 or (options.map_steer_follow_only and command != "follow"):
+        return action
+    action = np.array(action, np.float32, copy=True)
+    prior = navigator.prior_steering()
+    action[0] = np.clip((1.0 - options.map_steer) * action[0] + options.map_steer * prior, -1, 1)
+    return action
+
+
+def _drive(
+    env: Any,
+    network_map: NetworkMap,
+    navigator: Navigator,
+    act: Any,
+    obs: Any,
+    info: dict[str, Any],
+    options: DriveOptions,
+    on_decision: Any,
+) -> tuple[_Trip, dict[str, Any]]:
+    """Frame by frame until the navigator announces arrival, the episode ends or
+    ``options.max_steps``; the trip and the last info."""
+    network = env.unwrapped.network
+    trip = _Trip(trail=[info["pos"]])
+    # odometry: map frames moved in one frame at 1 m/s (the map was driven a frame apart)
+    pace = env.unwrapped.dt_s / network_map.frame_m if options.odometry else 0.0
+    for trip.steps in range(1, options.max_steps + 1):
+        # the mapping drive's pace, or the car's own up to the motion kernel's reach (4 frames)
+        advance = min(4.0, max(0.0, info["forward_vel"]) * pace) if options.odometry else 1.0
+        # the newest hash (a policy trained with frame_stack > 1 sees the last few, oldest first)
+        decision = navigator.step(obs["hash"][-len(network_map.hashes[0]) :], advance)
+        if decision.announcement:
+            trip.said.append((trip.steps, decision.announcement))
+            if on_decision is not None:
+                on_decision(trip.steps, decision)
+        true_edge = network.edges[info["edge"]]
+        est = network.edges[decision.edge].pose_at(decision.s_m)[:2]
+        error = float(np.hypot(est[0] - info["pos"][0], est[1] - info["pos"][1]))
+        trip.errors.append(error)
+        to_end = true_edge.length_m - info["edge_s"]
+        # near a junction: a fixed 1.5 m before it (whatever the policy's announce_m) or HOLD_M past
+        if (true_edge.successors and to_end < ANNOUNCE_M) or info["edge_s"] < HOLD_M:
+            trip.near_junction.append(error)
+        if decision.arrived:
+            trip.arrived = True
+            break
+        obs = {**obs, "command": COMMANDS.index(decision.command)}
+        action = _blend_map_steering(act(obs, info), navigator, decision.command, options)
+        obs, _, terminated, truncated, info = env.step(action)
+        trip.trail.append(info["pos"])
+        trip.max_cte = max(trip.max_cte, abs(info["cte"]))
+        if info["hit"] != "none":
+            trip.hit = info["hit"]
+        if terminated or truncated:
+            break
+    return trip, info
 
 
 def drive_to(
@@ -164,19 +213,17 @@ def drive_to(
     act: Any,
     start: tuple[str, float] | None = None,
     seed: int = 0,
-    max_steps: int = 3000,
+    options: DriveOptions | None = None,
     on_decision: Any = None,
-    odometry: bool = False,
-    navigator_options: Mapping[str, Any] | None = None,
-    map_steer: float = 0.0,
-    map_steer_follow_only: bool = False,
 ) -> dict[str, Any]:
     """:func:`navigate`'s drive with any driver ``act(obs, info) -> action`` (``obs`` carries
-    the navigator's command) in a road-network ``env`` of ``room`` (``map_steer``: as in
-    :func:`navigate`, and ``map_steer_follow_only``)."""
+    the navigator's command) in a road-network ``env`` of ``room``, by ``options`` (its
+    map steering, odometry, navigator settings and step limit; the driver's own settings are
+    already in ``act``)."""
     from privnav.evaluation.evaluate import SUCCESS_CTE_M
 
-    _check_map_steer(map_steer, network_map)
+    options = options or DriveOptions()
+    _check_map_steer(options.map_steer, network_map)
     env.reset(options=reset_options(room))  # into the map's room (a split env may be elsewhere)
     network = env.unwrapped.network
     goal_place = network_map.place(goal)
@@ -189,83 +236,47 @@ def drive_to(
     obs, info = env.reset(seed=seed, options=reset_options(room, edge=start[0], s_m=start[1]))
     # commands as far before a junction as the env gives them (the policy's training distance)
     navigator = Navigator(
-        network_map, goal, announce_m=env.unwrapped.config.announce_m, **(navigator_options or {})
+        network_map, goal, announce_m=env.unwrapped.config.announce_m, **options.navigator
     )
-    goal_xy = np.array(network.edges[goal_place.edge].pose_at(goal_place.s_m)[:2])
-    trail, errors, near_junction, said = [info["pos"]], [], [], []
-    max_cte, hit, arrived, steps = 0.0, "none", False, 0
-    # odometry: map frames moved in one frame at 1 m/s (the map was driven a frame apart)
-    pace = env.unwrapped.dt_s / network_map.frame_m if odometry else 0.0
-    for steps in range(1, max_steps + 1):
-        # the mapping drive's pace, or the car's own up to the motion kernel's reach (4 frames)
-        advance = min(4.0, max(0.0, info["forward_vel"]) * pace) if odometry else 1.0
-        # the newest hash (a policy trained with frame_stack > 1 sees the last few, oldest first)
-        decision = navigator.step(obs["hash"][-len(network_map.hashes[0]) :], advance)
-        if decision.announcement:
-            said.append((steps, decision.announcement))
-            if on_decision is not None:
-                on_decision(steps, decision)
-        true_edge = network.edges[info["edge"]]
-        est = network.edges[decision.edge].pose_at(decision.s_m)[:2]
-        error = float(np.hypot(est[0] - info["pos"][0], est[1] - info["pos"][1]))
-        errors.append(error)
-        to_end = true_edge.length_m - info["edge_s"]
-        # near a junction: a fixed 1.5 m before it (whatever the policy's announce_m) or HOLD_M past
-        if (true_edge.successors and to_end < ANNOUNCE_M) or info["edge_s"] < HOLD_M:
-            near_junction.append(error)
-        if decision.arrived:
-            arrived = True
-            break
-        obs = {**obs, "command": COMMANDS.index(decision.command)}
-        action = act(obs, info)
-        prior_on = not map_steer_follow_only or decision.command == "follow"
-        if map_steer > 0 and prior_on:  # toward the expert's steering where it is believed to be
-            action = np.array(action, np.float32, copy=True)
-            prior = navigator.prior_steering()
-            action[0] = np.clip((1.0 - map_steer) * action[0] + map_steer * prior, -1.0, 1.0)
-        obs, _, terminated, truncated, info = env.step(action)
-        trail.append(info["pos"])
-        max_cte = max(max_cte, abs(info["cte"]))
-        if info["hit"] != "none":
-            hit = info["hit"]
-        if terminated or truncated:
-            break
+    trip, info = _drive(env, network_map, navigator, act, obs, info, options, on_decision)
     driven = list(info["edges_driven"])
     tracker = env.unwrapped.tracker
     if not tracker.committed:  # just past a junction: the branch it is on so far
         driven.append(tracker.edge)
+    goal_xy = np.array(network.edges[goal_place.edge].pose_at(goal_place.s_m)[:2])
     distance = float(np.hypot(*(np.asarray(info["pos"]) - goal_xy)))
     success = (
-        arrived
+        trip.arrived
         and distance <= GOAL_M
         and driven == intended
-        and max_cte <= SUCCESS_CTE_M
-        and hit == "none"
+        and trip.max_cte <= SUCCESS_CTE_M
+        and trip.hit == "none"
     )
     return {
         "goal": goal,
         "start": [start[0], round(float(start[1]), 3)],
         "success": bool(success),
-        "arrived": arrived,
+        "arrived": trip.arrived,
         "distance_to_goal_m": round(distance, 3),
         "intended": intended,
         "driven": driven,
         "junctions": _junction_decisions(intended, driven),
-        "max_abs_cte_m": round(max_cte, 4),
-        "hit": hit,
+        "max_abs_cte_m": round(trip.max_cte, 4),
+        "hit": trip.hit,
         "ended_on": [info["edge"], round(float(info["edge_s"]), 2)],
         "ended_near_junction": bool(
             info["edge_s"] < HOLD_M + 0.5
             or network.edges[info["edge"]].length_m - info["edge_s"] < ANNOUNCE_M
         ),
-        "steps": steps,
-        "time_s": round(steps / 15.0, 2),
-        "localisation_within_0.5m": round(float(np.mean(np.asarray(errors) <= 0.5)), 4),
+        "steps": trip.steps,
+        "time_s": round(trip.steps / 15.0, 2),
+        "localisation_within_0.5m": round(float(np.mean(np.asarray(trip.errors) <= 0.5)), 4),
         "localisation_near_junctions_within_0.5m": round(
-            float(np.mean(np.asarray(near_junction) <= 0.5)) if near_junction else 1.0, 4
+            float(np.mean(np.asarray(trip.near_junction) <= 0.5)) if trip.near_junction else 1.0,
+            4,
         ),
-        "announcements": said,
-        "trail": [[round(float(x), 3), round(float(y), 3)] for x, y in trail],
+        "announcements": trip.said,
+        "trail": [[round(float(x), 3), round(float(y), 3)] for x, y in trip.trail],
     }
 
 

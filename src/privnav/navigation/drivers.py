@@ -4,12 +4,57 @@ throttle scale; and the privileged expert that obeys the navigator's commands.""
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from privnav.sim.network import COMMANDS
+
+
+@dataclass(frozen=True)
+class DriveOptions:
+    """How a drive to a place goes (:func:`~privnav.navigation.drive.navigate`,
+    :func:`~privnav.navigation.drive.drive_to`).
+
+    Raises:
+        ValueError: a setting out of its range (the message names it).
+    """
+
+    max_steps: int = 3000
+    """The drive stops after this many frames (15 a second) if nothing else stopped it."""
+    odometry: bool = False
+    """The navigator's motion model moves at the car's own forward speed (its wheels', not its
+    pixels) instead of the mapping drive's."""
+    navigator: Mapping[str, Any] = field(default_factory=dict)
+    """:class:`~privnav.navigation.navigator.Navigator`'s keyword arguments (``arrive_frames``,
+    ``arrive_past_m``)."""
+    symmetric: bool = False
+    """Each policy drives averaged with its own mirror image (:func:`mirror_averaged`)."""
+    steer_gain: float = 1.0
+    """The driver's steering is multiplied by it and clipped to [-1, 1] (:func:`with_steer_gain`)."""
+    throttle_scale: float = 1.0
+    """Its throttle is multiplied by it (:func:`with_throttle_scale`; below 1 the car drives
+    slower than it was trained to)."""
+    map_steer: float = 0.0
+    """The steering (after the gain) becomes ``(1 - map_steer) * steering + map_steer * prior``,
+    the prior being the mapping expert's steering where the navigator believes the car is
+    (:meth:`~privnav.navigation.navigator.Navigator.prior_steering`; the map must hold
+    steering), toward the commanded branch before a decision on maps that hold
+    ``branch_steering``."""
+    map_steer_follow_only: bool = False
+    """Blend the map's steering in only while the command is ``follow``."""
+
+    def __post_init__(self) -> None:
+        if self.max_steps < 1:
+            raise ValueError(f"max_steps must be >= 1; got {self.max_steps!r}")
+        if not self.steer_gain > 0:
+            raise ValueError(f"steer_gain must be > 0; got {self.steer_gain!r}")
+        if not 0 < self.throttle_scale <= 1:
+            raise ValueError(f"throttle_scale must be in (0, 1]; got {self.throttle_scale!r}")
+        if not 0.0 <= self.map_steer <= 1.0:
+            raise ValueError(f"map_steer must be in [0, 1]; got {self.map_steer!r}")
 
 
 def ensemble_predict(models: Sequence[Any]) -> Any:

@@ -3,11 +3,13 @@ branch approaches), the camera's hashes kept, never a frame."""
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from privnav.navigation.map import NetworkMap, Place
 from privnav.sim.network import COMMANDS, HOLD_M
@@ -75,6 +77,67 @@ def named_places(env: Any) -> tuple[Place, ...]:
     return tuple(places + [place for _, place in sorted(best.values(), key=lambda p: p[1].name)])
 
 
+def _expert_pass(
+    env: Any,
+    room: Mapping[str, Any],
+    lookahead_m: float,
+    throttle: float,
+    k: int,
+    route: list[str],
+    start_m: float,
+    offset_m: float = 0.0,
+) -> tuple[list[Any], list[float], list[float]]:
+    """The expert along ``route`` from ``start_m`` on its first edge (``offset_m`` beside the
+    centreline) until past its junction: each frame's hash, metres along the edge and steering."""
+    options = reset_options(room, route=route, s_m=start_m, lateral_m=offset_m)
+    obs, info = env.reset(seed=k, options=options)
+    expert = env.unwrapped.route_expert(lookahead_m, throttle, offset_m)
+    hashes, s_m, steering = [], [], []
+    while True:
+        action = expert.act(info["pos"], info["yaw"])
+        hashes.append(obs["hash"])
+        s_m.append(info["edge_s"])
+        steering.append(action[0])
+        obs, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated or env.unwrapped.tracker.junctions_passed:
+            return hashes, s_m, steering
+
+
+def _branch_steering(
+    network: Any,
+    frames: dict[str, NDArray[np.intp]],
+    s_all: NDArray[np.float64],
+    steer_all: NDArray[np.float32],
+    drive: Callable[..., tuple[list[Any], list[float], list[float]]],
+) -> NDArray[np.float32]:
+    """Per map frame and command, the expert's steering: the drive's own, but over the last
+    :data:`TAIL_M` of a decision edge toward the branch each command names (driven again) and
+    over each branch's first :data:`~privnav.sim.network.HOLD_M` as on the commanded branch."""
+    names = list(frames)
+    columns = [np.repeat(steer_all[frames[name], None], len(COMMANDS), 1) for name in names]
+    for k, name in enumerate(names):
+        junction = network.junctions.get(name)
+        if junction is None or not junction.is_decision:
+            continue
+        edge = network.edges[name]
+        on = frames[name]
+        tail = s_all[on] >= edge.length_m - TAIL_M
+        for successor, command in junction.commands.items():
+            column = COMMANDS.index(command)
+            if successor != edge.successors[0]:  # the mapping drive went the first way
+                start_m = max(0.0, edge.length_m - TAIL_M - SETTLE_M)
+                _, branch_s, branch_steer = drive(k, [name, successor], start_m)
+                columns[k][tail, column] = np.interp(s_all[on][tail], branch_s, branch_steer)
+            target = frames[successor]
+            for sibling in junction.commands:  # just past it, on either branch
+                sibling_s = s_all[frames[sibling]]
+                head = sibling_s < HOLD_M
+                columns[names.index(sibling)][head, column] = np.interp(
+                    sibling_s[head], s_all[target], steer_all[target]
+                )
+    return np.concatenate(columns)
+
+
 def build_network_map(
     hash: str | None,
     room: Mapping[str, Any],
@@ -102,60 +165,19 @@ def build_network_map(
     try:
         network = env.unwrapped.network
         names = list(network.edges)
-
-        def drive(
-            k: int, route: list[str], start_m: float, offset_m: float = 0.0
-        ) -> tuple[list[Any], ...]:
-            """The expert along ``route`` from ``start_m`` on its first edge (``offset_m`` beside
-            the centreline) until past its junction: each frame's hash, metres along the edge
-            and steering."""
-            options = reset_options(room, route=route, s_m=start_m, lateral_m=offset_m)
-            obs, info = env.reset(seed=k, options=options)
-            expert = env.unwrapped.route_expert(lookahead_m, throttle, offset_m)
-            hashes, s_m, steering = [], [], []
-            while True:
-                action = expert.act(info["pos"], info["yaw"])
-                hashes.append(obs["hash"])
-                s_m.append(info["edge_s"])
-                steering.append(action[0])
-                obs, _, terminated, truncated, info = env.step(action)
-                if terminated or truncated or env.unwrapped.tracker.junctions_passed:
-                    return hashes, s_m, steering
-
+        drive = functools.partial(_expert_pass, env, room, lookahead_m, throttle)
         # each edge is mapped on into its first successor (the loop's continuation)
         routes = {n: [n, *network.edges[n].successors[:1]] for n in names}
-        hashes, edge_index, s_m, steering, columns = [], [], [], [], []
+        hashes, edge_index, s_m, steering = [], [], [], []
         for k, name in enumerate(names):
             edge_hashes, edge_s, edge_steering = drive(k, routes[name], 0.0)
             hashes += edge_hashes
             edge_index += [k] * len(edge_hashes)
             s_m += edge_s
             steering += edge_steering
-            columns.append(
-                np.repeat(np.asarray(edge_steering, np.float32)[:, None], len(COMMANDS), 1)
-            )
         s_all, steer_all = np.asarray(s_m), np.asarray(steering, np.float32)
         frames = {name: np.flatnonzero(np.asarray(edge_index) == k) for k, name in enumerate(names)}
-        for k, name in enumerate(names):
-            junction = network.junctions.get(name)
-            if junction is None or not junction.is_decision:
-                continue
-            edge = network.edges[name]
-            on = frames[name]
-            tail = s_all[on] >= edge.length_m - TAIL_M
-            for successor, command in junction.commands.items():
-                column = COMMANDS.index(command)
-                if successor != edge.successors[0]:  # the drive above went the first way
-                    start_m = max(0.0, edge.length_m - TAIL_M - SETTLE_M)
-                    _, branch_s, branch_steer = drive(k, [name, successor], start_m)
-                    columns[k][tail, column] = np.interp(s_all[on][tail], branch_s, branch_steer)
-                target = frames[successor]
-                for sibling in junction.commands:  # just past it, on either branch
-                    sibling_s = s_all[frames[sibling]]
-                    head = sibling_s < HOLD_M
-                    columns[names.index(sibling)][head, column] = np.interp(
-                        sibling_s[head], s_all[target], steer_all[target]
-                    )
+        branch_steering = _branch_steering(network, frames, s_all, steer_all, drive)
         side_hashes = np.empty((len(side_m), len(hashes), *np.shape(hashes[0])), np.uint8)
         for i, offset in enumerate(side_m):
             for k, name in enumerate(names):
@@ -183,7 +205,7 @@ def build_network_map(
             room=dict(room),
             network=network.name,
             steering=steer_all,
-            branch_steering=np.concatenate(columns),
+            branch_steering=branch_steering,
             side_m=side_m,
             side_hashes=side_hashes if side_m else None,
         )

@@ -62,93 +62,119 @@ class BuiltScene:
     obstacles: list[Obstacle]
 
 
-def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
-    """MJCF and textures of the room: floor with the taped track, four walls, furniture, car."""
-    rng = np.random.default_rng([scene.seed, 3])
-    rich = scene.texture_richness
-    obstacles = place_obstacles(scene, track)
-    hx, hy, hz = scene.room_x_m / 2, scene.room_y_m / 2, scene.wall_height_m / 2
-    textures = {
-        FLOOR: floor_texture(
-            rng,
-            track,
-            (scene.room_x_m, scene.room_y_m),
-            scene.floor_px_per_m,
-            rich,
-            base=scene.floor_rgb,
-            tape_edge_rgb=scene.tape_edge_rgb,
-            tape_centre_rgb=scene.tape_centre_rgb,
+@dataclasses.dataclass
+class _Parts:
+    """The MJCF pieces of a room as they are made: textures (by name), assets and geoms."""
+
+    textures: dict[str, NDArray[np.uint8]]
+    assets: list[str]
+    geoms: list[str]
+
+    def textured_plane(self, name: str, image: NDArray[np.uint8], material: str) -> None:
+        """A texture of ``image``'s size and its material (``material``: its extra attributes)."""
+        self.textures[name] = image
+        rows, cols = image.shape[:2]
+        self.assets.append(
+            f'<texture name="{name}" type="2d" builtin="flat" rgb1="1 1 1" '
+            f'width="{cols}" height="{rows}"/>'
         )
-    }
+        self.assets.append(f'<material name="{name}" texture="{name}" {material}/>')
+
+
+Wall = tuple[str, tuple[float, float, float], tuple[float, float, float], float]
+"""(name, centre, inward normal, half length along the wall)."""
+
+
+def _floor(scene: SceneConfig, track: Track, rng: np.random.Generator) -> _Parts:
+    hx, hy = scene.room_x_m / 2, scene.room_y_m / 2
+    image = floor_texture(
+        rng,
+        track,
+        (scene.room_x_m, scene.room_y_m),
+        scene.floor_px_per_m,
+        scene.texture_richness,
+        base=scene.floor_rgb,
+        tape_edge_rgb=scene.tape_edge_rgb,
+        tape_centre_rgb=scene.tape_centre_rgb,
+    )
+    parts = _Parts({}, [], [])
+    parts.textured_plane(FLOOR, image, 'texrepeat="1 1" specular="0" reflectance="0"')
+    # A plane's third size is its rendering grid spacing: 0.1 m drew thousands of quads
+    # (1.44 ms/frame); 10 m draws one (0.72 ms), with no visible difference (no shadows).
+    parts.geoms.append(
+        f'<geom name="{FLOOR}" type="plane" size="{_f((hx, hy, 10.0))}" material="{FLOOR}" '
+        'contype="0" conaffinity="0"/>'
+    )
+    return parts
+
+
+def _walls(scene: SceneConfig, rng: np.random.Generator, parts: _Parts) -> list[Wall]:
+    rich = scene.texture_richness
+    hx, hy, hz = scene.room_x_m / 2, scene.room_y_m / 2, scene.wall_height_m / 2
     wall_px_per_m = 64
     wall_bases = [(206, 196, 176), (180, 196, 206), (214, 200, 190), (190, 206, 184)]
     if rich == 0:
         wall_bases = [(200, 200, 200)] * 4
     wall_bases = [_tint(base, scene.wall_tint) for base in wall_bases]
-    # (name, centre, inward normal, half length along the wall)
-    walls = [
+    walls: list[Wall] = [
         (WALLS[0], (0.0, hy, hz), (0.0, -1.0, 0.0), hx),
         (WALLS[1], (hx, 0.0, hz), (-1.0, 0.0, 0.0), hy),
         (WALLS[2], (0.0, -hy, hz), (0.0, 1.0, 0.0), hx),
         (WALLS[3], (-hx, 0.0, hz), (1.0, 0.0, 0.0), hy),
     ]
-    assets = [
-        f'<texture name="{FLOOR}" type="2d" builtin="flat" rgb1="1 1 1" '
-        f'width="{textures[FLOOR].shape[1]}" height="{textures[FLOOR].shape[0]}"/>',
-        f'<material name="{FLOOR}" texture="{FLOOR}" texrepeat="1 1" specular="0" reflectance="0"/>',
-    ]
-    # A plane's third size is its rendering grid spacing: 0.1 m drew thousands of quads
-    # (1.44 ms/frame); 10 m draws one (0.72 ms), with no visible difference (no shadows).
-    geoms = [
-        f'<geom name="{FLOOR}" type="plane" size="{_f((hx, hy, 10.0))}" material="{FLOOR}" '
-        'contype="0" conaffinity="0"/>'
-    ]
     for (name, centre, normal, half_len), base in zip(walls, wall_bases, strict=True):
         size_px = (round(2 * hz * wall_px_per_m), round(2 * half_len * wall_px_per_m))
-        textures[name] = wall_texture(rng, size_px, rich, base)
         x_axis = (-normal[1], normal[0], 0.0)  # up × normal: horizontal, along the wall
-        assets.append(
-            f'<texture name="{name}" type="2d" builtin="flat" rgb1="1 1 1" '
-            f'width="{size_px[1]}" height="{size_px[0]}"/>'
+        parts.textured_plane(
+            name, wall_texture(rng, size_px, rich, base), 'texrepeat="1 1" specular="0"'
         )
-        assets.append(f'<material name="{name}" texture="{name}" texrepeat="1 1" specular="0"/>')
-        geoms.append(
+        parts.geoms.append(
             f'<geom name="{name}" type="plane" pos="{_f(centre)}" size="{_f((half_len, hz, 10.0))}" '
             f'xyaxes="{_f(x_axis)} 0 0 1" material="{name}" contype="0" conaffinity="1"/>'
         )
+    return walls
+
+
+def _furniture(obstacles: list[Obstacle], rich: float, parts: _Parts) -> None:
     for i, obstacle in enumerate(obstacles):
         pattern = "checker" if rich > 0 and i % 3 == 0 else "flat"
         rgb2 = np.asarray(obstacle.rgb) * (1 - 0.35 * rich)
-        assets.append(
+        parts.assets.append(
             f'<texture name="tex_{obstacle.name}" type="2d" builtin="{pattern}" width="64" '
             f'height="64" rgb1="{_f(obstacle.rgb)}" rgb2="{_f(rgb2)}"/>'
         )
-        assets.append(
+        parts.assets.append(
             f'<material name="mat_{obstacle.name}" texture="tex_{obstacle.name}" '
             'texrepeat="2 2" specular="0.1"/>'
         )
-        kind_size = obstacle.size
-        geoms.append(
-            f'<geom name="{obstacle.name}" type="{obstacle.kind}" size="{_f(kind_size)}" '
+        parts.geoms.append(
+            f'<geom name="{obstacle.name}" type="{obstacle.kind}" size="{_f(obstacle.size)}" '
             f'pos="{_f((obstacle.x_m, obstacle.y_m, obstacle.half_height_m))}" '
             f'euler="0 0 {obstacle.yaw_rad:.6g}" material="mat_{obstacle.name}" '
             'contype="0" conaffinity="1"/>'
         )
-    if scene.person:
-        px, py = person_pose(scene, track)
-        shirt = _f(rng.uniform(0.1, 0.9, 3))
-        trousers = _f(rng.uniform(0.05, 0.5, 3))
-        common = f'group="{PERSON_GEOM_GROUP}" contype="0" conaffinity="1"'
-        geoms += [
-            f'<geom name="{PERSON_GEOM_PREFIX}_leg_left" type="capsule" size="0.07" '
-            f'fromto="{_f((px, py - 0.1, 0.07))} {_f((px, py - 0.1, 0.85))}" rgba="{trousers} 1" {common}/>',
-            f'<geom name="{PERSON_GEOM_PREFIX}_leg_right" type="capsule" size="0.07" '
-            f'fromto="{_f((px, py + 0.1, 0.07))} {_f((px, py + 0.1, 0.85))}" rgba="{trousers} 1" {common}/>',
-            f'<geom name="{PERSON_GEOM_PREFIX}_body" type="capsule" size="0.18" '
-            f'fromto="{_f((px, py, 0.95))} {_f((px, py, 1.4))}" rgba="{shirt} 1" {common}/>',
-            f'<geom name="{PERSON_GEOM_PREFIX}_head" type="sphere" size="0.12" '
-            f'pos="{_f((px, py, 1.68))}" rgba="0.9 0.72 0.6 1" {common}/>',
-        ]
+
+
+def _person(scene: SceneConfig, track: Track, rng: np.random.Generator) -> list[str]:
+    px, py = person_pose(scene, track)
+    shirt = _f(rng.uniform(0.1, 0.9, 3))
+    trousers = _f(rng.uniform(0.05, 0.5, 3))
+    common = f'group="{PERSON_GEOM_GROUP}" contype="0" conaffinity="1"'
+    return [
+        f'<geom name="{PERSON_GEOM_PREFIX}_leg_left" type="capsule" size="0.07" '
+        f'fromto="{_f((px, py - 0.1, 0.07))} {_f((px, py - 0.1, 0.85))}" rgba="{trousers} 1" {common}/>',
+        f'<geom name="{PERSON_GEOM_PREFIX}_leg_right" type="capsule" size="0.07" '
+        f'fromto="{_f((px, py + 0.1, 0.07))} {_f((px, py + 0.1, 0.85))}" rgba="{trousers} 1" {common}/>',
+        f'<geom name="{PERSON_GEOM_PREFIX}_body" type="capsule" size="0.18" '
+        f'fromto="{_f((px, py, 0.95))} {_f((px, py, 1.4))}" rgba="{shirt} 1" {common}/>',
+        f'<geom name="{PERSON_GEOM_PREFIX}_head" type="sphere" size="0.12" '
+        f'pos="{_f((px, py, 1.68))}" rgba="0.9 0.72 0.6 1" {common}/>',
+    ]
+
+
+def _posters(
+    scene: SceneConfig, walls: list[Wall], rng: np.random.Generator, parts: _Parts
+) -> None:
     for i, word in enumerate(scene.word_posters):  # low on the walls, where a car camera looks
         _, centre, normal, half_len = walls[int(rng.integers(4))]
         along = (-normal[1], normal[0], 0.0)
@@ -160,15 +186,14 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
             0.32,  # 12-52 cm above the floor: in view of a camera 16 cm high from ~1 m away
         )
         name = f"{POSTER_GEOM_PREFIX}_{i}"
-        textures[name] = word_texture(word)
-        assets.append(
-            f'<texture name="{name}" type="2d" builtin="flat" rgb1="1 1 1" width="256" height="128"/>'
-        )
-        assets.append(f'<material name="{name}" texture="{name}" texrepeat="1 1" specular="0"/>')
-        geoms.append(
+        parts.textured_plane(name, word_texture(word), 'texrepeat="1 1" specular="0"')
+        parts.geoms.append(
             f'<geom name="{name}" type="plane" pos="{_f(pos)}" size="0.4 0.2 1" '
             f'xyaxes="{_f(along)} 0 0 1" material="{name}" contype="0" conaffinity="0"/>'
         )
+
+
+def _walkers(scene: SceneConfig, track: Track, rng: np.random.Generator) -> list[str]:
     bodies = []
     for i, path in enumerate(walker_paths(scene, track)):
         wx, wy = path.position(track, 0.0)
@@ -181,43 +206,53 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
             f'<geom type="capsule" size="0.18" fromto="0 0 0.95 0 0 1.4" rgba="{shirt} 1" {common}/>'
             f'<geom type="sphere" size="0.12" pos="0 0 1.68" rgba="0.9 0.72 0.6 1" {common}/></body>'
         )
-    if scene.screen:  # drawn last, so rooms without a screen keep their random stream
-        _, centre, normal, half_len = walls[int(rng.integers(4))]
-        along = (-normal[1], normal[0], 0.0)
-        u = float(rng.uniform(-1, 1)) * (half_len - 0.6)
-        x, y = centre[0] + along[0] * u, centre[1] + along[1] * u
-        geoms.append(  # the TV's dark bezel, just in front of the wall
-            f'<geom name="tv_bezel" type="box" size="0.38 0.23 0.01" '
-            f'pos="{_f((x + normal[0] * 0.015, y + normal[1] * 0.015, 0.3))}" '
-            f'xyaxes="{_f(along)} 0 0 1" rgba="0.05 0.05 0.05 1" contype="0" conaffinity="0"/>'
+    return bodies
+
+
+def _screen(walls: list[Wall], rng: np.random.Generator, parts: _Parts) -> None:
+    _, centre, normal, half_len = walls[int(rng.integers(4))]
+    along = (-normal[1], normal[0], 0.0)
+    u = float(rng.uniform(-1, 1)) * (half_len - 0.6)
+    x, y = centre[0] + along[0] * u, centre[1] + along[1] * u
+    parts.geoms.append(  # the TV's dark bezel, just in front of the wall
+        f'<geom name="tv_bezel" type="box" size="0.38 0.23 0.01" '
+        f'pos="{_f((x + normal[0] * 0.015, y + normal[1] * 0.015, 0.3))}" '
+        f'xyaxes="{_f(along)} 0 0 1" rgba="0.05 0.05 0.05 1" contype="0" conaffinity="0"/>'
+    )
+    for k, picture in enumerate(SCREEN_PICTURES):
+        name = f"{SCREEN_GEOM_PREFIX}_{k}"
+        image = screen_picture(picture)
+        rows, cols = image.shape[:2]
+        parts.textures[name] = image
+        parts.assets.append(
+            f'<texture name="{name}" type="2d" builtin="flat" rgb1="0 0 0" '
+            f'width="{cols}" height="{rows}"/>'
         )
-        for k, picture in enumerate(SCREEN_PICTURES):
-            name = f"{SCREEN_GEOM_PREFIX}_{k}"
-            textures[name] = screen_picture(picture)
-            rows, cols = textures[name].shape[:2]
-            assets.append(
-                f'<texture name="{name}" type="2d" builtin="flat" rgb1="0 0 0" '
-                f'width="{cols}" height="{rows}"/>'
-            )
-            assets.append(
-                f'<material name="{name}" texture="{name}" texrepeat="1 1" specular="0" '
-                'emission="0.6"/>'  # a screen gives light: less dependent on the room's
-            )
-            z = 0.3 if k == 0 else SCREEN_OFF_Z_M
-            geoms.append(
-                f'<geom name="{name}" type="plane" size="0.35 0.2 1" '
-                f'pos="{_f((x + normal[0] * 0.027, y + normal[1] * 0.027, z))}" '
-                f'xyaxes="{_f(along)} 0 0 1" material="{name}" contype="0" conaffinity="0"/>'
-            )
+        parts.assets.append(
+            f'<material name="{name}" texture="{name}" texrepeat="1 1" specular="0" '
+            'emission="0.6"/>'  # a screen gives light: less dependent on the room's
+        )
+        z = 0.3 if k == 0 else SCREEN_OFF_Z_M
+        parts.geoms.append(
+            f'<geom name="{name}" type="plane" size="0.35 0.2 1" '
+            f'pos="{_f((x + normal[0] * 0.027, y + normal[1] * 0.027, z))}" '
+            f'xyaxes="{_f(along)} 0 0 1" material="{name}" contype="0" conaffinity="0"/>'
+        )
+
+
+def _sun(scene: SceneConfig) -> str:
     light = scene.light
-    sun = ""
-    if light.sun > 0:
-        az, el = math.radians(light.sun_azimuth_deg), math.radians(light.sun_elevation_deg)
-        direction = (-math.cos(el) * math.cos(az), -math.cos(el) * math.sin(az), -math.sin(el))
-        sun = (
-            f'<light name="sun" directional="true" castshadow="false" pos="0 0 5" '
-            f'dir="{_f(direction)}" diffuse="{_f((light.sun,) * 3)}" specular="0 0 0"/>'
-        )
+    if light.sun <= 0:
+        return ""
+    az, el = math.radians(light.sun_azimuth_deg), math.radians(light.sun_elevation_deg)
+    direction = (-math.cos(el) * math.cos(az), -math.cos(el) * math.sin(az), -math.sin(el))
+    return (
+        f'<light name="sun" directional="true" castshadow="false" pos="0 0 5" '
+        f'dir="{_f(direction)}" diffuse="{_f((light.sun,) * 3)}" specular="0 0 0"/>'
+    )
+
+
+def _car(scene: SceneConfig) -> str:
     car, cam = scene.car, scene.camera
     chz = car.height_m / 2
     tilt = math.radians(cam.tilt_deg)
@@ -228,6 +263,37 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
         for wx in (-car.wheelbase_m / 2, car.wheelbase_m / 2)
         for wy in (-car.width_m / 2, car.width_m / 2)
     )
+    return f"""<body name="{CAR_BODY}" pos="0 0 {chz + 0.01:.6g}">
+      <freejoint name="{CAR_JOINT}"/>
+      <geom name="{CAR_GEOM}" type="box" size="{_f((car.length_m / 2, car.width_m / 2, chz))}"
+            rgba="0.85 0.15 0.1 1" group="{CAR_GEOM_GROUP}" contype="1" conaffinity="0"/>
+      <geom type="box" size="{_f((car.length_m / 8, car.width_m / 2.5, 0.005))}"
+            pos="{_f((car.length_m / 4, 0, chz + 0.005))}" rgba="1 0.9 0.1 1" group="{CAR_GEOM_GROUP}"
+            contype="0" conaffinity="0"/>
+      {wheels}
+      <camera name="{FRONT_CAMERA}" fovy="{cam.fovy_deg:.6g}"
+              pos="{_f((cam.mount_forward_m, 0, cam.mount_height_m - chz - 0.01))}"
+              xyaxes="0 -1 0 {math.sin(tilt):.6g} 0 {math.cos(tilt):.6g}"/>
+    </body>"""
+
+
+def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
+    """MJCF and textures of the room: floor with the taped track, four walls, furniture, car.
+
+    One random stream draws, in order, the floor, the walls, the person, the posters, the
+    walkers and the screen (drawn last, so that rooms without one keep their stream)."""
+    rng = np.random.default_rng([scene.seed, 3])
+    obstacles = place_obstacles(scene, track)
+    parts = _floor(scene, track, rng)
+    walls = _walls(scene, rng, parts)
+    _furniture(obstacles, scene.texture_richness, parts)
+    if scene.person:
+        parts.geoms += _person(scene, track, rng)
+    _posters(scene, walls, rng, parts)
+    bodies = _walkers(scene, track, rng)
+    if scene.screen:
+        _screen(walls, rng, parts)
+    light = scene.light
     top_span_m = max(scene.room_y_m, scene.room_x_m * 3 / 4) + 0.2
     xml = f"""<mujoco model="privnav_room">
   <compiler angle="radian"/>
@@ -239,26 +305,15 @@ def build_scene(scene: SceneConfig, track: Track) -> BuiltScene:
     <map znear="0.005" zfar="40"/>
   </visual>
   <asset>
-    {chr(10).join(assets)}
+    {chr(10).join(parts.assets)}
   </asset>
   <worldbody>
-    {sun}
-    {chr(10).join(geoms)}
+    {_sun(scene)}
+    {chr(10).join(parts.geoms)}
     {chr(10).join(bodies)}
     <camera name="{TOP_CAMERA}" pos="0 0 8" xyaxes="1 0 0 0 1 0" projection="orthographic" fovy="{top_span_m:.6g}"/>
-    <body name="{CAR_BODY}" pos="0 0 {chz + 0.01:.6g}">
-      <freejoint name="{CAR_JOINT}"/>
-      <geom name="{CAR_GEOM}" type="box" size="{_f((car.length_m / 2, car.width_m / 2, chz))}"
-            rgba="0.85 0.15 0.1 1" group="{CAR_GEOM_GROUP}" contype="1" conaffinity="0"/>
-      <geom type="box" size="{_f((car.length_m / 8, car.width_m / 2.5, 0.005))}"
-            pos="{_f((car.length_m / 4, 0, chz + 0.005))}" rgba="1 0.9 0.1 1" group="{CAR_GEOM_GROUP}"
-            contype="0" conaffinity="0"/>
-      {wheels}
-      <camera name="{FRONT_CAMERA}" fovy="{cam.fovy_deg:.6g}"
-              pos="{_f((cam.mount_forward_m, 0, cam.mount_height_m - chz - 0.01))}"
-              xyaxes="0 -1 0 {math.sin(tilt):.6g} 0 {math.cos(tilt):.6g}"/>
-    </body>
+    {_car(scene)}
   </worldbody>
 </mujoco>
 """
-    return BuiltScene(xml=xml, textures=textures, obstacles=obstacles)
+    return BuiltScene(xml=xml, textures=parts.textures, obstacles=obstacles)

@@ -20,6 +20,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from privnav.sim.curves import closed, dubins_chord, join, loop_between, spur
 from privnav.sim.track import Projection, Track
 
 NetworkName = Literal["loop", "chord", "dock", "eight"]
@@ -42,6 +43,10 @@ STRAIGHT_DEG = 20.0
 """A branch turning less than this over its first :data:`TURN_PROBE_M` counts as straight on."""
 TURN_PROBE_M = 1.0
 """How far into a branch its turn is measured [m]."""
+ANNOUNCE_M = 1.5
+"""A junction's command is given from this far before it [m] (``follow`` before that)."""
+HOLD_M = 1.0
+"""...and held this far past it on the new edge at least (and until the branches are a lane apart)."""
 
 
 class Edge:
@@ -284,23 +289,23 @@ class RoadNetwork:
         name = config.network
         width = config.lane_width_m
         if name == "loop":
-            return cls(name, [Edge("loop", _closed(track.points), ("loop",))], width)
+            return cls(name, [Edge("loop", closed(track.points), ("loop",))], width)
         if name == "eight":
             return cls(name, _eight_edges(track), width)
         side = -1.0 if config.clockwise else 1.0  # the loop's interior lies on this side
         length = track.length_m
         s_a = (config.junction_fraction % 1.0) * length
         if name == "dock":
-            spur = _spur(track, s_a, side, config.branch_radius_m, config.spur_length_m)
-            loop = _loop_between(track, s_a, s_a + length)
-            return cls(name, [Edge("loop", loop, ("loop", "dock")), Edge("dock", spur, ())], width)
+            dock = spur(track, s_a, side, config.branch_radius_m, config.spur_length_m)
+            loop = loop_between(track, s_a, s_a + length)
+            return cls(name, [Edge("loop", loop, ("loop", "dock")), Edge("dock", dock, ())], width)
         s_b = s_a + config.chord_fraction * length
-        chord = _dubins_chord(track, s_a, s_b, side, config.branch_radius_m)
+        chord = dubins_chord(track, s_a, s_b, side, config.branch_radius_m)
         return cls(
             name,
             [
-                Edge("loop-a", _loop_between(track, s_b - length, s_a), ("loop-b", "chord")),
-                Edge("loop-b", _loop_between(track, s_a, s_b), ("loop-a",)),
+                Edge("loop-a", loop_between(track, s_b - length, s_a), ("loop-b", "chord")),
+                Edge("loop-b", loop_between(track, s_a, s_b), ("loop-a",)),
                 Edge("chord", chord, ("loop-a",)),
             ],
             width,
@@ -352,75 +357,6 @@ def network_of(track: Track) -> RoadNetwork:
     return cached
 
 
-def _closed(points: NDArray[np.float64]) -> NDArray[np.float64]:
-    return np.vstack([points, points[:1]])
-
-
-def _loop_between(track: Track, s_from_m: float, s_to_m: float) -> NDArray[np.float64]:
-    n = max(2, round((s_to_m - s_from_m) / track.config.spacing_m) + 1)
-    return np.array([track.pose_at(s)[:2] for s in np.linspace(s_from_m, s_to_m, n)])
-
-
-def _arc(
-    x: float, y: float, heading: float, turn: float, radius: float, spacing: float
-) -> NDArray[np.float64]:
-    """Points of an arc from ``(x, y, heading)`` turning ``turn`` rad (positive: left)."""
-    side = math.copysign(1.0, turn)
-    cx, cy = x - side * radius * math.sin(heading), y + side * radius * math.cos(heading)
-    n = max(2, math.ceil(abs(turn) * radius / spacing) + 1)
-    angles = heading - side * math.pi / 2 + np.linspace(0.0, turn, n)
-    return np.stack([cx + radius * np.cos(angles), cy + radius * np.sin(angles)], 1)
-
-
-def _line(a: NDArray[np.float64], b: NDArray[np.float64], spacing: float) -> NDArray[np.float64]:
-    n = max(2, math.ceil(float(np.linalg.norm(b - a)) / spacing) + 1)
-    return a + np.linspace(0.0, 1.0, n)[:, None] * (b - a)
-
-
-def _join(*parts: NDArray[np.float64]) -> NDArray[np.float64]:
-    out = [parts[0]]
-    for part in parts[1:]:
-        out.append(part[1:] if np.allclose(part[0], out[-1][-1], atol=1e-6) else part)
-    points = np.vstack(out)
-    keep = np.concatenate([[True], np.linalg.norm(np.diff(points, axis=0), axis=1) > 1e-6])
-    return points[keep]
-
-
-def _dubins_chord(
-    track: Track, s_a: float, s_b: float, side: float, radius: float
-) -> NDArray[np.float64]:
-    """Arc - straight - arc from the loop at ``s_a`` to the loop at ``s_b``, both arcs turning
-    toward the interior (``side``: +1 left), leaving and joining with the loop's heading."""
-    spacing = track.config.spacing_m
-    xa, ya, ha = track.pose_at(s_a)
-    xb, yb, hb = track.pose_at(s_b)
-    ca = np.array([xa - side * radius * math.sin(ha), ya + side * radius * math.cos(ha)])
-    cb = np.array([xb - side * radius * math.sin(hb), yb + side * radius * math.cos(hb)])
-    direction = math.atan2(cb[1] - ca[1], cb[0] - ca[0])  # outer tangent: parallel to centres
-    turn_a = math.remainder(direction - ha, 2 * math.pi)
-    turn_b = math.remainder(hb - direction, 2 * math.pi)
-    if side * turn_a < 0:
-        turn_a += side * 2 * math.pi
-    if side * turn_b < 0:
-        turn_b += side * 2 * math.pi
-    first = _arc(xa, ya, ha, turn_a, radius, spacing)
-    last_start = cb + side * radius * np.array([math.sin(direction), -math.cos(direction)])
-    last = _arc(float(last_start[0]), float(last_start[1]), direction, turn_b, radius, spacing)
-    return _join(first, _line(first[-1], last[0], spacing), last)
-
-
-def _spur(
-    track: Track, s_t: float, side: float, radius: float, length_m: float
-) -> NDArray[np.float64]:
-    """A quarter arc off the loop at ``s_t`` toward the interior, then straight to a dead end."""
-    spacing = track.config.spacing_m
-    x, y, heading = track.pose_at(s_t)
-    arc = _arc(x, y, heading, side * math.pi / 2, radius, spacing)
-    end_heading = heading + side * math.pi / 2
-    end = arc[-1] + length_m * np.array([math.cos(end_heading), math.sin(end_heading)])
-    return _join(arc, _line(arc[-1], end, spacing))
-
-
 def _eight_edges(track: Track) -> list[Edge]:
     """The two lobes of the figure-of-eight ``track`` (a self-crossing closed curve), split
     where it crosses itself."""
@@ -432,7 +368,7 @@ def _eight_edges(track: Track) -> list[Edge]:
     crossing = 0.5 * (points[first] + points[second])
     lobe_1 = np.vstack([crossing, points[first + 1 : second], crossing])
     lobe_2 = np.vstack([crossing, points[second + 1 :], points[:first], crossing])
-    return [Edge("lobe-1", _join(lobe_1), ("lobe-2",)), Edge("lobe-2", _join(lobe_2), ("lobe-1",))]
+    return [Edge("lobe-1", join(lobe_1), ("lobe-2",)), Edge("lobe-2", join(lobe_2), ("lobe-1",))]
 
 
 def _split_distance(a: Edge, b: Edge, lane_width_m: float) -> float:
@@ -445,8 +381,10 @@ def _split_distance(a: Edge, b: Edge, lane_width_m: float) -> float:
 
 
 __all__ = [
+    "ANNOUNCE_M",
     "COMMANDS",
     "EDGE_NAMES",
+    "HOLD_M",
     "NETWORKS",
     "Command",
     "Edge",
@@ -455,140 +393,3 @@ __all__ = [
     "RoadNetwork",
     "network_of",
 ]
-
-
-ANNOUNCE_M = 1.5
-"""A junction's command is given from this far before it [m] (``follow`` before that)."""
-HOLD_M = 1.0
-"""...and held this far past it on the new edge at least (and until the branches are a lane apart)."""
-
-
-class EdgeTracker:
-    """Which edge the car is on and how far along it, followed from pose to pose.
-
-    The projection looks only near the last arc length (a figure-of-eight's other lobe crosses
-    this one), and past an edge's end onto its successors: at a decision junction both are
-    candidates, the nearer one is the edge the car is on, and the choice is final once the
-    branches lie a lane apart (:attr:`Junction.split_m`).
-
-    >>> from privnav.sim.track import TrackConfig
-    >>> net = network_of(Track(TrackConfig(network="dock")))
-    >>> tracker = EdgeTracker(net, "loop", net.edges["loop"].length_m - 0.2)
-    >>> for s in np.arange(0.0, 1.55, 0.05):  # the car drives onto the spur
-    ...     _ = tracker.update(*net.edges["dock"].pose_at(s)[:2])
-    >>> tracker.edge, round(tracker.s_m, 2), tracker.committed
-    ('dock', 1.5, True)
-    """
-
-    def __init__(self, network: RoadNetwork, edge: str, s_m: float) -> None:
-        if edge not in network.edges:
-            raise ValueError(f"EdgeTracker: unknown edge {edge!r}; edges: {sorted(network.edges)}")
-        self.network = network
-        self.edge = edge
-        self.s_m = float(s_m)
-        self.previous_edge: str | None = None
-        """The edge before this one (set at every junction)."""
-        self.candidates: dict[str, float] = {}
-        """While the branch taken is not yet known: each candidate edge → arc length on it."""
-        self.at_dead_end = False
-        self.junctions_passed = 0
-        """How many edge ends the car has driven past."""
-
-    @property
-    def committed(self) -> bool:
-        return not self.candidates
-
-    def update(self, x: float, y: float) -> tuple[Projection, float]:
-        """Follow the car to ``(x, y)``: its projection on the edge it is on, and the metres it
-        travelled along the network since the last update."""
-        net = self.network
-        if self.candidates:
-            projections = {
-                name: net.edges[name].project(x, y, near_s_m=s, window_m=0.6)
-                for name, s in self.candidates.items()
-            }
-            travelled = projections[self.edge].s_m - self.candidates[self.edge]
-            self.candidates = {name: p.s_m for name, p in projections.items()}
-            self.edge = min(projections, key=lambda name: abs(projections[name].cte_m))
-            projection = projections[self.edge]
-            self.s_m = projection.s_m
-            split = net.junctions[self.previous_edge].split_m if self.previous_edge else 0.0
-            if self.s_m >= split:
-                self.candidates = {}
-            return projection, travelled
-        edge = net.edges[self.edge]
-        projection = edge.project(x, y, near_s_m=self.s_m, window_m=0.6)
-        travelled = projection.s_m - self.s_m
-        self.s_m = projection.s_m
-        if projection.s_m < edge.length_m:
-            return projection, travelled
-        if not edge.successors:
-            self.at_dead_end = True
-            return projection, travelled
-        overshoot = projection.s_m - edge.length_m
-        self.junctions_passed += 1
-        self.previous_edge = self.edge
-        self.candidates = {name: overshoot for name in edge.successors}
-        self.edge = edge.successors[0]
-        self.s_m = overshoot
-        if len(edge.successors) == 1:
-            self.candidates = {}
-            return net.edges[self.edge].project(x, y, near_s_m=overshoot, window_m=0.6), travelled
-        projection, _ = self.update(x, y)
-        return projection, travelled
-
-
-class RouteExpert:
-    """The privileged driver of a road network: pure pursuit along the edge the car is on and
-    on into the successor ``plan`` names for it (ground truth only, never the camera).
-
-    Args:
-        network: the taped network.
-        wheelbase_m, max_steer_deg: the car's geometry.
-        lookahead_m: distance to the target point [m].
-        throttle: constant throttle in [0, 1].
-        offset_m: drive this far left of the centreline (negative: right) [m].
-    """
-
-    def __init__(
-        self,
-        network: RoadNetwork,
-        wheelbase_m: float,
-        max_steer_deg: float,
-        lookahead_m: float = 0.35,
-        throttle: float = 0.6,
-        offset_m: float = 0.0,
-    ) -> None:
-        self.network = network
-        self.wheelbase_m = wheelbase_m
-        self.max_steer_rad = math.radians(max_steer_deg)
-        self.lookahead_m = lookahead_m
-        self.throttle = throttle
-        self.offset_m = offset_m
-
-    def act(
-        self, pos: tuple[float, float], yaw_rad: float, edge: str, s_m: float, next_edge: str | None
-    ) -> NDArray[np.float32]:
-        """Action ``[steering, throttle]`` (+1 steers right) toward the point ``lookahead_m``
-        ahead of the rear axle along ``edge`` and then ``next_edge`` (``offset_m`` beside it)."""
-        half = 0.5 * self.wheelbase_m
-        rear_x, rear_y = pos[0] - half * math.cos(yaw_rad), pos[1] - half * math.sin(yaw_rad)
-        current = self.network.edges[edge]
-        s = current.project(rear_x, rear_y, near_s_m=s_m, window_m=0.6).s_m + self.lookahead_m
-        if s > current.length_m and next_edge is not None:
-            tx, ty, _ = self.network.edges[next_edge].pose_at(s - current.length_m, self.offset_m)
-        else:
-            tx, ty, _ = current.pose_at(s, self.offset_m)
-            if s > current.length_m:  # a dead end: aim straight on
-                tx, ty = (
-                    tx + (s - current.length_m) * math.cos(current.headings[-1]),
-                    ty + (s - current.length_m) * math.sin(current.headings[-1]),
-                )
-        alpha = math.atan2(ty - rear_y, tx - rear_x) - yaw_rad
-        distance = math.hypot(tx - rear_x, ty - rear_y)
-        delta = math.atan2(2.0 * self.wheelbase_m * math.sin(alpha), distance)
-        steering = float(np.clip(-delta / self.max_steer_rad, -1.0, 1.0))
-        return np.array([steering, self.throttle], dtype=np.float32)
-
-
-__all__ += ["ANNOUNCE_M", "HOLD_M", "EdgeTracker", "RouteExpert"]
