@@ -1,4 +1,4 @@
-"""Inference per frame on one core: hash + policy, SB3/torch against onnxruntime (issue 13).
+"""Inference per frame on one core: hash + policy, SB3/torch against onnxruntime.
 
     python benchmarks/deploy.py [--frames 500]
 

@@ -2,7 +2,7 @@
 
     python benchmarks/env.py [--steps 1500] [--switching-only]
 
-The target (issue 3) is >= 500 steps/s on one core at 120×160 with a line hash: 25× Donkey
+The target is >= 500 steps/s on one core at 120×160 with a line hash: 25× Donkey
 Simulator's 20 Hz. Also prints where a step's time goes, measured with the same env, and the
 cost of a room per episode (``privnav/RandomRooms-v0``, target: within 20 % of the fixed room):
 the expert drives episodes of ``--episode-steps`` steps, in the fixed room and in rooms drawn

@@ -25,10 +25,10 @@ HASH_SPECS = [
     "patch:segment=16,bin=4",
     "random-lines:lines=256",
     "random-circles:circles=256",
-    # grid and band hashes (issue 18): a grid of cells over the lower half, the floor ahead
+    # grid and band hashes: a grid of cells over the lower half, the floor ahead
     "hvline:segment=8,bin=8,grid_rows=2,grid_cols=6,band_top_pct=50",
     "hvline:segment=8,bin=8,grid_rows=2,grid_cols=6,band_top_pct=50,agc=1",
-    # the designed lane hash in grey and on the colour camera (issue 20: RGB frames in)
+    # the designed lane hash in grey and on the colour camera (RGB frames in)
     "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40",
     "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1",
     # the Taras et al. reconstruction-challenge form: 2000 circles, redrawn every frame

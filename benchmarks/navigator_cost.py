@@ -1,4 +1,4 @@
-"""The navigator's cost a frame (issue 20's target: <= 1 ms on one core), with the hash's
+"""The navigator's cost a frame (target: <= 1 ms on one core), with the hash's
 filled bins (``Features.similarity``, the default) and with the dense product over the whole
 map that it replaced, in one run.
 

@@ -128,6 +128,141 @@ def split_update_time(steps: int) -> None:
     venv.close()
 
 
+PROFILES = {
+    "recipe": "configs/navigate.yaml",
+    "thesis": None,  # configs/thesis.yaml's train section, on hline
+    "sac": None,  # configs/sac.yaml's train section, on hline
+}
+"""What ``--profile`` trains: the navigation recipe (DAgger, colour grid hash, road networks),
+the thesis PPO run, or SAC."""
+
+PHASES = [
+    # (label, the functions whose cumulative time it is; nested phases are listed after
+    # the phase that holds them and say so)
+    ("env step (physics, reward, info)", ["privnav/envs/room_loop.py:step"]),
+    ("  of which render", ["privnav/sim/world.py:render_camera"]),
+    ("  of which hash", ["privnav/hashes/base.py:encode"]),
+    (
+        "env reset (a new room: scene, model, renderer)",
+        ["privnav/envs/room_loop.py:reset", "privnav/envs/road_network.py:reset"],
+    ),
+    (
+        "policy inference while collecting",
+        [
+            "privnav/training/dagger.py:_student_actions",
+            "stable_baselines3/common/policies.py:predict",
+            "stable_baselines3/common/policies.py:forward",
+        ],
+    ),
+    ("expert labels", ["privnav/training/dagger.py:labels"]),
+    ("counterfactual labels and rows", ["privnav/training/dagger_data.py:add_alternatives"]),
+    ("dataset append (with mirrors)", ["privnav/training/dagger_data.py:add_rows"]),
+    ("  of which mirror", ["privnav/training/dagger_data.py:obs"]),
+    (
+        "update",
+        [
+            "privnav/training/dagger.py:_update",
+            "stable_baselines3/ppo/ppo.py:train",
+            "stable_baselines3/sac/sac.py:train",
+        ],
+    ),
+    (
+        "  of which densify and tensor",
+        ["privnav/training/dagger_data.py:rows", "privnav/training/dagger.py:_tensor"],
+    ),
+    ("  of which backward", ["torch/_tensor.py:backward"]),
+    (
+        "round save and checkpoints",
+        ["privnav/training/runs.py:save_model", "numpy/lib/_npyio_impl.py:savez"],
+    ),
+    ("validation", ["privnav/training/validation.py:__call__"]),
+]
+
+
+def _profile_code(kind: str, steps: int) -> str:
+    fields: dict[str, object]
+    if kind == "recipe":
+        fields = {"__config__": PROFILES["recipe"]}
+    elif kind == "thesis":
+        fields = {
+            "hash": "hline",
+            "n_envs": 1,
+            "vec_env": "dummy",
+            "torch_threads": 1,
+            "features": "nature",
+            "ppo": {
+                "action": "symmetric",
+                "log_std_init": -1.0,
+                "learning_rate": 1.0e-4,
+                "target_kl": 0.05,
+                "normalize_reward": True,
+            },
+            "env": {"max_cte_m": 0.15},
+        }
+    else:
+        fields = {
+            "hash": "hline",
+            "algo": "sac",
+            "n_envs": 1,
+            "vec_env": "dummy",
+            "torch_threads": 1,
+            "features": "nature",
+        }
+    return f"""
+import cProfile, json, sys, time
+from privnav.config import from_mapping, load_yaml
+from privnav.training.train import TrainConfig, train
+fields = {fields!r}
+if "__config__" in fields:
+    fields = load_yaml(fields["__config__"])
+fields.update(total_steps={steps}, checkpoint_every=10**9)
+config = from_mapping(TrainConfig, fields)
+profile = cProfile.Profile()
+start = time.time()
+profile.enable()
+train(config, sys.argv[1])
+profile.disable()
+profile.dump_stats(sys.argv[2])
+print(json.dumps({{"wall": time.time() - start}}))
+"""
+
+
+def profile_split(kind: str, steps: int) -> None:
+    """Where one training's time goes, phase by phase (cProfile's cumulative times; the
+    profiler itself adds ~10-20 %, so the shares, not the seconds, are the result)."""
+    import pstats
+
+    with tempfile.TemporaryDirectory() as tmp:
+        stats_file = Path(tmp) / "train.prof"
+        out = subprocess.run(
+            [
+                sys.executable,
+                "-c",
+                _profile_code(kind, steps),
+                str(Path(tmp) / "run"),
+                str(stats_file),
+            ],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        wall = json.loads(out.stdout.strip().splitlines()[-1])["wall"]
+        stats = pstats.Stats(str(stats_file)).stats  # type: ignore[attr-defined]
+    cumulative: dict[str, float] = {}
+    for (filename, _, name), (_, _, _, ct, _) in stats.items():
+        short = filename.split("site-packages/")[-1].split("src/")[-1]
+        key = f"{short}:{name}"
+        cumulative[key] = max(cumulative.get(key, 0.0), ct)
+    print(
+        f"\n{kind}: {steps} env steps in {wall:.1f} s under the profiler ({steps / wall:.0f} steps/s)"
+    )
+    print(f"{'phase':52s} {'s':>7s} {'share':>6s}")
+    for label, functions in PHASES:
+        seconds = sum(cumulative.get(f, 0.0) for f in functions)
+        if seconds:
+            print(f"{label:52s} {seconds:7.1f} {seconds / wall:6.0%}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -137,7 +272,17 @@ def main() -> None:
         "--only", default=None, help="run only the cases whose label contains this text"
     )
     parser.add_argument("--split-only", action="store_true", help="only the rollout/update split")
+    parser.add_argument(
+        "--profile",
+        choices=sorted(PROFILES),
+        action="append",
+        help="only where one training's time goes, phase by phase (repeatable)",
+    )
     args = parser.parse_args()
+    if args.profile:
+        for kind in args.profile:
+            profile_split(kind, args.steps)
+        return
     if args.split_only:
         split_update_time(args.steps)
         return

@@ -1,4 +1,4 @@
-# `privnav design configs/design.yaml`: hashes for the lane, found by search (issue 18).
+# `privnav design configs/design.yaml`: hashes for the lane, found by search.
 # Every candidate: DAgger from the expert in 32 train rooms for a short, fixed budget, the best
 # checkpoint on 4 validation rooms x 2 starts (utility), and fast attacks on the privacy
 # dataset's validation rooms (privacy). Test rooms are not touched. Resumable: run it again.

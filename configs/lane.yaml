@@ -1,4 +1,4 @@
-# The test of issue 18: the hashes the design search chose (docs/results/design/front.md) beside
+# The lane test: the hashes the design search chose (docs/results/design/front.md) beside
 # raw frames, every one by the same recipe -- the design's (DAgger from the expert in 32 train
 # rooms, the CIFAR CNN, 10 passes a round) at the generalise budget of 40,960 steps -- 3 seeds,
 # the best checkpoint on 4 validation rooms x 2 starts, then the held-out suite (20 test rooms x 4

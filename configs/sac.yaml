@@ -1,4 +1,4 @@
-# Issue 19's second RL algorithm: SB3's SAC (privnav's SACConfig defaults: batch 64, an update
+# The second RL algorithm: SB3's SAC (privnav's SACConfig defaults: batch 64, an update
 # every 4 env steps, automatic entropy, one CNN shared by actor and critics) on the thesis's
 # room and budget (hline, default room, 75,000 steps, NatureCNN), 3 seeds, beside the PPO
 # ablation of docs/results/ppo_levers/ppo_levers.yaml. Chosen on nothing; results: docs/results/sac/.

@@ -1,4 +1,4 @@
-# The thesis comparison (§5.5) with issue 19's trainer, on 3 seeds: raw frames and the six
+# The thesis comparison (§5.5) with privnav's PPO trainer, on 3 seeds: raw frames and the six
 # thesis hashes (k=16, bin 4), each trained for 151,552 steps; the 75,777-step checkpoint
 # stands for the thesis's 75k run (eval_75777.json) and the final model for its 150k
 # follow-up (§5.5.3; eval.json). Every run is driven from 8 starts in the room it trained in

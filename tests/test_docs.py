@@ -44,6 +44,15 @@ def test_a_pages_links_resolve(page: Path) -> None:
     assert not missing, missing
 
 
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_the_source_files_a_page_names_exist(page: Path) -> None:
+    named = re.findall(
+        r"\b((?:src|benchmarks|tools|configs)/[\w/.-]+\.(?:py|yaml))\b", page.read_text()
+    )
+    missing = sorted({path for path in named if not (ROOT / path).is_file()})
+    assert not missing, missing
+
+
 def _tracked(prefix: str) -> list[Path]:
     import subprocess
 
@@ -66,9 +75,12 @@ def test_results_stay_small_and_hold_no_scripts() -> None:
 
 def test_no_word_of_the_making_reaches_the_product() -> None:
     """Users cannot know what a stop or an issue number was: the README, the docs pages, the
-    package and its CLI help name map formats, configs and dates instead."""
+    package and its CLI help, the configs, benchmarks, tools and model cards name map formats,
+    configs and dates instead."""
     making = re.compile(r"\b(stops? [0-9]+|issue [0-9]+)\b", re.IGNORECASE)
-    files = [*PAGES, *(ROOT / "src" / "privnav").rglob("*.py")]
+    files = [*PAGES, *(ROOT / "src" / "privnav").rglob("*.py"), *(ROOT / "configs").glob("*")]
+    files += [*(ROOT / "benchmarks").glob("*.py"), *(ROOT / "tools").glob("*.py")]
+    files += [*(ROOT / "models").rglob("*.md")]
     found = [
         f"{p.relative_to(ROOT)}: {m.group(0)}"
         for p in files

@@ -3,7 +3,7 @@
     python tools/dagger_dataset.py [--frames 200] [--hash SPEC] [--steps 81920]
 
 Drives the pure-pursuit expert on road networks for ``--frames`` frames of ``--hash`` (default:
-issue 20's colour hash, 126 x 32 x 32), stores them in a :class:`privnav.training.dagger.Dataset` dense
+the colour grid hash, 126 x 32 x 32), stores them in a :class:`privnav.training.dagger_data.Dataset` dense
 and sparse, and prints bytes per sample, what a ``--steps`` run's dataset would hold (with
 counterfactual rows, ~1.16 a step), and the median time to add one step's two rows and to draw a
 256-row minibatch (dense rows, as the update trains on).

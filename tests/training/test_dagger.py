@@ -352,6 +352,70 @@ def test_sparse_rows_give_back_the_dense_rows_they_were_given():
         rows.append(dense[0])
 
 
+@pytest.mark.parametrize("command", [False, True], ids=["cells", "cells+command"])
+def test_the_update_reads_a_sparse_hash_as_the_dense_rows_give_it(command):
+    """The cells' first layer summed over the stored non-zero bins gives the action mean and
+    the gradients of the densified rows (a layout of 2 planes, 2 x 3 cells, 2 kinds, 8 x 8)."""
+    from gymnasium import spaces
+    from stable_baselines3.common.policies import ActorCriticCnnPolicy, MultiInputActorCriticPolicy
+
+    from privnav.training.dagger import _sparse_action_mean, _tensor
+    from privnav.training.dagger_data import Dataset
+    from privnav.training.expert import action_mean
+    from privnav.training.policies import CellGridCNN, CommandCNN
+
+    layout, shape = (2, 2, 3, 2), (24, 8, 8)
+    box = spaces.Box(0, 255, shape, np.uint8)
+    actions = spaces.Box(-1.0, 1.0, (2,), np.float32)
+    torch.manual_seed(0)
+    if command:
+        space = spaces.Dict({"hash": box, "command": spaces.Discrete(4)})
+        kwargs = {"cnn": "cells", "branched": True, "cnn_kwargs": {"layout": layout}}
+        policy = MultiInputActorCriticPolicy(
+            space,
+            actions,
+            lambda _: 1e-3,
+            features_extractor_class=CommandCNN,
+            features_extractor_kwargs=kwargs,
+            net_arch=[],
+        )
+        data = Dataset(64, {"hash": shape, "command": ()}, sparse=True)
+    else:
+        policy = ActorCriticCnnPolicy(
+            box,
+            actions,
+            lambda _: 1e-3,
+            features_extractor_class=CellGridCNN,
+            features_extractor_kwargs={"layout": layout},
+        )
+        data = Dataset(64, shape, sparse=True)
+    rng = np.random.default_rng(1)
+    rows = ((rng.random((40, *shape)) < 0.03) * rng.integers(1, 200, (40, *shape))).astype(np.uint8)
+    rows[3] = 0  # a row without a bin
+    obs = {"hash": rows, "command": rng.integers(0, 4, 40)} if command else rows
+    data.add(obs, np.zeros((40, 2), np.float32))
+    batch = rng.integers(40, size=32)
+    sparse_mean = _sparse_action_mean(policy, data)
+    assert sparse_mean is not None
+    dense = action_mean(policy, _tensor(data.rows(batch)))
+    dense.square().sum().backward()
+    dense_grads = [p.grad.clone() for p in policy.parameters() if p.grad is not None]
+    policy.zero_grad()
+    sparse = sparse_mean(batch)
+    sparse.square().sum().backward()
+    sparse_grads = [p.grad.clone() for p in policy.parameters() if p.grad is not None]
+    torch.testing.assert_close(sparse, dense, rtol=1e-5, atol=1e-6)
+    assert len(sparse_grads) == len(dense_grads) > 4
+    for a, b in zip(sparse_grads, dense_grads, strict=True):
+        torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-5)
+    assert (
+        _sparse_action_mean(
+            policy, Dataset(8, shape if not command else {"hash": shape, "command": ()})
+        )
+        is None
+    )  # dense rows
+
+
 def test_a_sparse_dataset_matches_a_dense_one_and_resumes_from_either(tmp_path):
     from privnav.training.dagger_data import Dataset
 

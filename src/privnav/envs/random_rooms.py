@@ -99,14 +99,20 @@ class RandomRoomsEnv(RoomLoopEnv):
             )
         if room != self.room_id or self.sim is not self._cache.get((room, ())):
             self.room_id, self._untaped = int(room), ()
-            self._use_room(self._scene(self.room_id), self._cache.get((self.room_id, ())))
+            self._use_cached_or_new(())
 
     def _untape(self, edges: tuple[str, ...]) -> None:
         """Drive on in the room now in use with ``edges`` untaped as well (a room of its own,
         compiled and cached as rooms are); the next room drawn is taped as the scene says."""
         self._untaped = tuple(edges)
-        key = (self.room_id, self._untaped)
-        self._use_room(self._scene(self.room_id, self._untaped), self._cache.get(key))
+        self._use_cached_or_new(self._untaped)
+
+    def _use_cached_or_new(self, untaped: tuple[str, ...]) -> None:
+        """Drive in ``self.room_id`` with ``untaped`` edges: its compiled room from the cache
+        (whose scene it keeps: drawing the scene again costs ~0.1-0.6 s), else a new one."""
+        cached = self._cache.get((self.room_id, untaped))
+        scene = cached.scene if cached is not None else self._scene(self.room_id, untaped)
+        self._use_room(scene, cached)
 
     def _info(self, cte: float, hit: str, track_vel: float) -> dict[str, Any]:
         return {**super()._info(cte, hit, track_vel), "room": self.room_id}

@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 from privnav.training.dagger_data import (
     Dataset,
     Mirror,
+    SparseRows,
     add_alternatives,
     add_rows,
     draw_weights,
@@ -167,6 +168,42 @@ class _Drives:
         return dones, step_infos
 
 
+def _sparse_action_mean(policy: Any, data: Dataset) -> Any:
+    """``mean(batch)``: the action mean of the dataset's rows at ``batch``, the hash read from
+    its stored non-zero bins (:meth:`~privnav.training.policies.CellGridCNN.forward_sparse`:
+    the same numbers as densifying the rows, 5-6x faster for the colour grid hash); None where
+    the policy's features or the dataset's storage do not allow it."""
+    import torch
+    from stable_baselines3.common.preprocessing import is_image_space
+
+    from privnav.training.policies import CellGridCNN, CommandCNN
+
+    extractor = policy.pi_features_extractor
+    obs = data.obs
+    if isinstance(obs, dict):
+        store, space = obs.get("hash"), policy.observation_space["hash"]
+        fits = isinstance(extractor, CommandCNN) and isinstance(extractor.cnn, CellGridCNN)
+    else:
+        store, space = obs, policy.observation_space
+        fits = isinstance(extractor, CellGridCNN)
+    if not fits or not isinstance(store, SparseRows) or not policy.share_features_extractor:
+        return None
+    divide = 255.0 if policy.normalize_images and is_image_space(space) else 1.0
+
+    def mean(batch: NDArray[np.int64]) -> Any:
+        counts, flat, value = store.entries(batch)
+        values = torch.as_tensor(value, dtype=torch.float32) / divide  # as SB3 preprocesses
+        if isinstance(obs, dict):
+            n = int(policy.observation_space["command"].n)
+            command = torch.nn.functional.one_hot(torch.as_tensor(obs["command"][batch]), n)
+            features = extractor.forward_sparse(counts, flat, values, command)
+        else:
+            features = extractor.forward_sparse(counts, flat, values)
+        return policy.action_net(policy.mlp_extractor.forward_actor(features))
+
+    return mean
+
+
 def _update(
     policy: Any, optimiser: Any, data: Dataset, config: TrainConfig, rng: Any, new_rows: int
 ) -> list[float]:
@@ -180,13 +217,17 @@ def _update(
     losses = []
     policy.set_training_mode(True)
     draw = draw_weights(data, dagger.command_weight, dagger.steer_weight)
+    sparse_mean = _sparse_action_mean(policy, data)
     for _ in range(math.ceil(dagger.epochs * new_rows / dagger.batch_size)):
         if draw is None:
             batch = rng.integers(data.size, size=dagger.batch_size)
         else:
             batch = rng.choice(data.size, size=dagger.batch_size, p=draw)
         target = torch.as_tensor(policy_targets(policy, data.actions[batch]))
-        mean = action_mean(policy, _tensor(data.rows(batch)))
+        if sparse_mean is not None:
+            mean = sparse_mean(batch)
+        else:
+            mean = action_mean(policy, _tensor(data.rows(batch)))
         loss = torch.nn.functional.mse_loss(mean, target)
         optimiser.zero_grad()
         loss.backward()

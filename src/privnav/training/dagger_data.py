@@ -96,17 +96,25 @@ class SparseRows:
         self._offsets[self.rows + 1 : self.rows + 1 + n] = end + np.cumsum(counts)
         self.rows += n
 
-    def __getitem__(self, index: Any) -> NDArray[np.uint8]:
-        rows = np.arange(self.rows)[index]
-        single = np.ndim(rows) == 0
-        rows = np.atleast_1d(rows)
+    def entries(
+        self, index: Any
+    ) -> tuple[NDArray[np.int64], NDArray[np.uint32], NDArray[np.uint8]]:
+        """The rows at ``index`` (an int array or a slice) as their stored entries: each row's
+        count of non-zero bins, and every entry's flat index into ``shape`` and value, row by
+        row (what a network that reads only the non-zero bins needs; no dense row is made)."""
+        rows = np.atleast_1d(np.arange(self.rows)[index])
         starts, counts = self._offsets[rows], self._offsets[rows + 1] - self._offsets[rows]
         # the position of every stored entry of every wanted row, in row order
         first = np.repeat(np.cumsum(counts) - counts, counts)
         entries = np.arange(counts.sum()) - first + np.repeat(starts, counts)
-        out = np.zeros((len(rows), self._bins), np.uint8)
-        out[np.repeat(np.arange(len(rows)), counts), self._index[entries]] = self._value[entries]
-        out = out.reshape(len(rows), *self.shape)
+        return counts, self._index[entries], self._value[entries]
+
+    def __getitem__(self, index: Any) -> NDArray[np.uint8]:
+        single = np.ndim(np.arange(self.rows)[index]) == 0
+        counts, flat, value = self.entries(index)
+        out = np.zeros((len(counts), self._bins), np.uint8)
+        out[np.repeat(np.arange(len(counts)), counts), flat] = value
+        out = out.reshape(len(counts), *self.shape)
         return out[0] if single else out
 
     def saved(self, start: int) -> dict[str, NDArray[Any]]:

@@ -166,6 +166,57 @@ class CellGridCNN(BaseFeaturesExtractor):
     def forward(self, observations: torch.Tensor) -> torch.Tensor:
         return self.head(self.grid(self.cell(self.cell_inputs(observations))))
 
+    def _bag_tables(self, height: int, width: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """For every flat index into a ``(C, L, L)`` observation: its cell (``row * cols +
+        col``) and its channel among :meth:`cell_inputs`' (cached)."""
+        key = (height, width)
+        if getattr(self, "_tables_key", None) != key:
+            planes, rows, cols, kinds = self.layout
+            channel, i, j = np.unravel_index(
+                np.arange(planes * rows * cols * kinds * height * width),
+                (planes * rows * cols * kinds, height, width),
+            )
+            plane, row, col, kind = np.unravel_index(channel, (planes, rows, cols, kinds))
+            self._tables = (
+                (row * cols + col).astype(np.int64),
+                (((plane * kinds + kind) * height + i) * width + j).astype(np.int64),
+            )
+            self._tables_key = key
+        return self._tables
+
+    def forward_sparse(
+        self, counts: NDArray[np.int64], flat: NDArray[Any], values: torch.Tensor
+    ) -> torch.Tensor:
+        """:meth:`forward` of observations given by their non-zero entries alone: row ``b`` has
+        ``counts[b]`` of them, each a flat index into ``(C, L, L)`` and a value (``values``,
+        as :meth:`forward`'s input would hold it). The cells' first layer, a 1x1 convolution
+        over ~6,000 channels that are ~99 % zeros in a hash, becomes a sum of the weights of
+        the non-zero ones (``embedding_bag``): the same result (to float rounding) and the same
+        gradients, without making the dense rows."""
+        _, rows, cols, _ = self.layout
+        _, height, width = self._observation_space.shape  # type: ignore[misc]
+        cell_of, channel_of = self._bag_tables(height, width)
+        flat = np.asarray(flat, np.int64)
+        n_cells = rows * cols
+        bags = np.repeat(np.arange(len(counts)) * n_cells, counts) + cell_of[flat]
+        order = np.argsort(bags, kind="stable")
+        offsets = np.concatenate(
+            [[0], np.cumsum(np.bincount(bags, minlength=len(counts) * n_cells))[:-1]]
+        )
+        first: nn.Conv2d = self.cell[0]  # type: ignore[assignment]
+        weight = first.weight.view(first.out_channels, -1).t()
+        summed = nn.functional.embedding_bag(
+            torch.as_tensor(channel_of[flat][order]),
+            weight,
+            torch.as_tensor(offsets),
+            mode="sum",
+            per_sample_weights=values[torch.as_tensor(order)],
+        )
+        if first.bias is not None:
+            summed = summed + first.bias
+        hidden = summed.view(len(counts), rows, cols, -1).permute(0, 3, 1, 2)
+        return self.head(self.grid(self.cell[1:](hidden)))
+
 
 FEATURE_EXTRACTORS: dict[str, type[BaseFeaturesExtractor]] = {
     "nature": NatureCNN,
@@ -289,8 +340,25 @@ class CommandCNN(BaseFeaturesExtractor):
             self.head = layers(self.cnn.features_dim + n_commands)
 
     def forward(self, observations: dict[str, torch.Tensor]) -> torch.Tensor:
-        features = self.cnn(observations["hash"])
-        command = observations["command"].float()  # one-hot (B, n_commands)
+        return self._with_command(self.cnn(observations["hash"]), observations["command"])
+
+    def forward_sparse(
+        self,
+        counts: NDArray[np.int64],
+        flat: NDArray[Any],
+        values: torch.Tensor,
+        command: torch.Tensor,
+    ) -> torch.Tensor:
+        """:meth:`forward` with the hash given by its non-zero entries
+        (:meth:`CellGridCNN.forward_sparse`) and the command one-hot."""
+        if not isinstance(self.cnn, CellGridCNN):
+            raise ValueError(
+                f"forward_sparse: needs cnn='cells'; this one is {type(self.cnn).__name__}"
+            )
+        return self._with_command(self.cnn.forward_sparse(counts, flat, values), command)
+
+    def _with_command(self, features: torch.Tensor, command: torch.Tensor) -> torch.Tensor:
+        command = command.float()  # one-hot (B, n_commands)
         if not self.branched:
             out: torch.Tensor = self.head(torch.cat([features, command], dim=1))
             return out
