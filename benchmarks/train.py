@@ -140,8 +140,8 @@ PHASES = [
     # (label, the functions whose cumulative time it is; nested phases are listed after
     # the phase that holds them and say so)
     ("env step (physics, reward, info)", ["privnav/envs/room_loop.py:step"]),
-    ("  of which render", ["privnav/sim/world.py:render_camera"]),
-    ("  of which hash", ["privnav/hashes/base.py:encode"]),
+    ("render (in steps and resets)", ["privnav/sim/world.py:render_camera"]),
+    ("hash (in steps and resets)", ["privnav/hashes/base.py:encode"]),
     (
         "env reset (a new room: scene, model, renderer)",
         ["privnav/envs/room_loop.py:reset", "privnav/envs/road_network.py:reset"],
@@ -263,6 +263,46 @@ def profile_split(kind: str, steps: int) -> None:
             print(f"{label:52s} {seconds:7.1f} {seconds / wall:6.0%}")
 
 
+def recipe_ratio(steps: int) -> None:
+    """The recipe's DAgger env steps/s against its bare env's (the same hash and rooms, the
+    car driven straight at the expert's throttle, resets left out of the clock), one after the
+    other in this run."""
+    import gymnasium as gym
+    import numpy as np
+
+    from privnav.config import from_mapping, load_yaml, to_mapping
+    from privnav.envs import RANDOM_NETWORKS_ID
+    from privnav.training.train import TrainConfig
+
+    fields = load_yaml(PROFILES["recipe"])
+    config = from_mapping(TrainConfig, {**fields, "total_steps": steps, "checkpoint_every": 10**9})
+    env = gym.make(
+        RANDOM_NETWORKS_ID,
+        hash=config.hash,
+        rooms="train",
+        n_rooms=config.rooms,
+        **to_mapping(config.env),
+    )
+    env.reset(seed=0)
+    action = np.array([0.0, 0.6], np.float32)
+    stepping, done = 0.0, 0
+    while done < 2000:
+        start = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(action)
+        stepping += time.perf_counter() - start
+        done += 1
+        if terminated or truncated:
+            env.reset()
+    env.close()
+    bare = done / stepping
+    fields_json = json.dumps({k: v for k, v in fields.items()})
+    trained = run_case(json.loads(fields_json), 1, steps)
+    print(
+        f"\nrecipe: bare env {bare:.0f} steps/s (resets left out); DAgger {trained:.1f} steps/s "
+        f"({steps} steps, resets, labels, updates); ratio {trained / bare:.2f}"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -278,7 +318,13 @@ def main() -> None:
         action="append",
         help="only where one training's time goes, phase by phase (repeatable)",
     )
+    parser.add_argument(
+        "--recipe-ratio", action="store_true", help="only the recipe's DAgger rate over its env's"
+    )
     args = parser.parse_args()
+    if args.recipe_ratio:
+        recipe_ratio(args.steps)
+        return
     if args.profile:
         for kind in args.profile:
             profile_split(kind, args.steps)
