@@ -44,7 +44,7 @@ test:
 
 $(DONKEY_STAMP):
 	$(PYTHON) -m venv $(DONKEY)
-	$(DONKEY)/bin/python -m pip install --quiet "donkeycar==5.3.0" "onnx>=1.17" "onnxruntime>=1.20"
+	$(DONKEY)/bin/python -m pip install --quiet "donkeycar==5.3.0" "onnx>=1.17" "onnxruntime>=1.20" "networkx>=3.2"
 	touch $(DONKEY_STAMP)
 
 bench: $(STAMP)

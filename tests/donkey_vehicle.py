@@ -5,6 +5,7 @@ Run by ``tests/test_deploy.py`` in the separate environment that ``make test`` b
 ``PYTHONPATH``, no torch, no MuJoCo)::
 
     python tests/donkey_vehicle.py POLICY.onnx FRAMES.npy OUT.json
+    python tests/donkey_vehicle.py --navigate POLICY.onnx MAP.npz GOAL FRAMES.npy OUT.json
 
 A camera part replays recorded RGB frames as ``cam/image_array``, the pilot turns each into
 ``pilot/angle`` and ``pilot/throttle``, and a recorder part (the role of donkeycar's tub writer)
@@ -84,5 +85,54 @@ def main(policy: str, frames_path: str, out: str) -> None:
         json.dump(result, handle)
 
 
+class NavRecorder:
+    """The tub writer's place in a navigating vehicle: what the navigator and pilot output."""
+
+    def __init__(self) -> None:
+        self.rows: list[dict[str, Any]] = []
+
+    def run(self, command: str, arrived: bool, angle: float, throttle: float) -> None:
+        self.rows.append(
+            {"command": command, "arrived": bool(arrived), "angle": angle, "throttle": throttle}
+        )
+
+
+def navigate(policy: str, map_path: str, goal: str, frames_path: str, out: str) -> None:
+    """The navigating vehicle: camera -> HashCamera -> NavigatorPart -> HashPilot."""
+    import numpy as np
+    from donkeycar.vehicle import Vehicle
+
+    from privnav.deploy import HashCamera, HashPilot, NavigatorPart
+
+    frames = np.load(frames_path)
+    vehicle = Vehicle()
+    recorder = NavRecorder()
+    vehicle.add(ReplayCamera(frames), outputs=["cam/image_array"])
+    vehicle.add(HashCamera(policy), inputs=["cam/image_array"], outputs=["cam/hash"])
+    vehicle.add(
+        NavigatorPart(map_path, goal=goal, policy=policy),
+        inputs=["cam/hash", "nav/goal"],
+        outputs=["nav/command", "nav/prior_steering", "nav/arrived", "nav/edge", "nav/s_m"],
+    )
+    vehicle.add(
+        HashPilot(policy, from_hash=True),
+        inputs=["cam/hash", "nav/command", "nav/prior_steering", "nav/arrived"],
+        outputs=["pilot/angle", "pilot/throttle"],
+    )
+    vehicle.add(recorder, inputs=["nav/command", "nav/arrived", "pilot/angle", "pilot/throttle"])
+    vehicle.start(rate_hz=100, max_loop_count=len(frames))
+    heavy = ("torch", "mujoco", "gymnasium", "stable_baselines3", "matplotlib")
+    result = {
+        "rows": recorder.rows,
+        "numpy": np.__version__,
+        "heavy_modules": sorted(m for m in sys.modules if m.split(".")[0] in heavy),
+    }
+    with open(out, "w") as handle:
+        json.dump(result, handle)
+
+
 if __name__ == "__main__":
-    main(*sys.argv[1:4])
+    if sys.argv[1] == "--navigate":
+        navigate(*sys.argv[2:7])
+    else:
+        main(*sys.argv[1:4])

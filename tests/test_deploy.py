@@ -331,3 +331,99 @@ def test_an_ensemble_exported_mirror_averaged_drives_as_the_navigator_drives_it(
     assert np.array_equal(bundled.run(["action"], inputs)[0], session.run(["action"], inputs)[0])
     with pytest.raises(ValueError, match=r"ensemble: .* must see what"):
         export_onnx(runs[0], tmp_path / "mixed.onnx", ensemble=[run])  # a loop policy
+
+
+def test_the_pilot_drives_from_the_cameras_hash_as_from_the_frame_and_obeys_the_navigator(
+    network_runs: list[Path], tmp_path: Path
+):
+    """HashCamera hashes the frame once; HashPilot(from_hash=True) gives the frame pilot's
+    action from that hash, blends the map's steering at the driver's weight and stops on
+    arrival."""
+    from privnav.deploy import HashCamera
+
+    run = network_runs[1]
+    path = export_onnx(run, tmp_path / "policy.onnx", map_steer=0.5)
+    env = gym.make("privnav/RoadNetwork-v0", hash=model_hash(run), debug_view=True, **NETWORK)
+    env.reset(seed=0)
+    frame = env.unwrapped.sim.render_camera().copy()
+    env.close()
+    camera = HashCamera(path)
+    hashed = camera.run(frame)
+    assert hashed is not None and hashed.shape != frame.shape and camera.run(None) is None
+    angle, throttle = HashPilot(path).run(frame, "left")
+    pilot = HashPilot(path, from_hash=True)
+    assert np.allclose(pilot.run(hashed, "left"), (angle, throttle), atol=1e-6)
+    assert pilot.map_steer == 0.5  # the driver's weight, from the metadata
+    led, _ = pilot.run(hashed, "left", prior_steering=1.0)
+    assert led == pytest.approx(min(1.0, 0.5 * angle + 0.5), abs=1e-5)
+    assert HashPilot(path, from_hash=True, map_steer=0.0).run(hashed, "left", 1.0)[0] == (
+        pytest.approx(angle, abs=1e-6)
+    )
+    assert pilot.run(hashed, "left", 0.3, arrived=True) == (0.0, 0.0)
+    with pytest.raises(ValueError, match="expected the camera's uint8 hash"):
+        pilot.run(frame, "left")  # a frame where the hash belongs
+    with pytest.raises(ValueError, match=r"trained on 48x64 frames"):
+        camera.run(frame[:40])
+
+
+def test_the_navigator_drives_a_real_donkeycar_vehicle_loop_to_a_place(
+    network_runs: list[Path], tmp_path: Path
+):
+    """camera -> HashCamera -> NavigatorPart -> HashPilot in donkeycar's own loop and
+    environment: the frames of the expert's drive through the junction to a place give the
+    navigator's commands, its arrival and the pilot's stop, with neither torch nor MuJoCo."""
+    import json
+    import os
+    import subprocess
+
+    from privnav.deploy import HashCamera, NavigatorPart
+    from privnav.navigation import build_network_map, command_expert, reset_options
+    from privnav.navigation.map import save_network_map
+    from privnav.sim.network import COMMANDS
+
+    python = os.environ.get("PRIVNAV_DONKEY_PYTHON")
+    if not python:
+        pytest.skip("needs donkeycar's own environment: run `make test` (it builds .venv-donkey)")
+    run = network_runs[1]
+    policy = export_onnx(run, tmp_path / "policy.onnx")
+    network_map = build_network_map(model_hash(run), NETWORK)
+    map_path = save_network_map(network_map, tmp_path / "room.npz")
+    goal = next(p for p in network_map.places if p.edge == "chord")
+    end = network_map.edges["loop-a"]["length_m"]
+    route = {"route": ["loop-a", "chord"], "s_m": end - 2.5}
+    env = gym.make("privnav/RoadNetwork-v0", hash=model_hash(run), debug_view=True, **NETWORK)
+    _, info = env.reset(seed=0, options=reset_options(NETWORK, **route))
+    expert, frames = command_expert(env), []
+    to_chord = {"command": COMMANDS.index(network_map.edges["loop-a"]["commands"]["chord"])}
+    for _ in range(round((2.5 + goal.s_m) / 0.04) + 20):  # about 1 m/s at 15 fps, and past it
+        frames.append(env.unwrapped.sim.render_camera().copy())
+        _, _, terminated, truncated, info = env.step(expert(to_chord, info))
+        if terminated or truncated:
+            break
+    env.close()
+    np.save(tmp_path / "frames.npy", np.stack(frames))
+    tests = Path(__file__).resolve().parent
+    result = subprocess.run(
+        [python, str(tests / "donkey_vehicle.py"), "--navigate", str(policy), str(map_path),
+         goal.name, str(tmp_path / "frames.npy"), str(tmp_path / "out.json")],
+        capture_output=True, text=True, timeout=300,
+        env={**os.environ, "PYTHONPATH": str(tests.parent / "src")},
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr[-3000:]
+    out = json.loads((tmp_path / "out.json").read_text())
+    assert out["numpy"].startswith("1.") and out["heavy_modules"] == []
+    rows = out["rows"]
+    assert len(rows) == len(frames)
+    assert network_map.edges["loop-a"]["commands"]["chord"] in {r["command"] for r in rows}
+    arrived = [k for k, r in enumerate(rows) if r["arrived"]]
+    assert arrived and all(rows[k]["arrived"] for k in range(arrived[0], len(rows)))
+    assert all((r["angle"], r["throttle"]) == (0.0, 0.0) for r in rows[arrived[0] :])
+    camera, part = HashCamera(policy), NavigatorPart(map_path, goal=goal.name, policy=policy)
+    pilot = HashPilot(policy, from_hash=True)
+    for frame, row in zip(frames, rows, strict=True):  # the same numbers as in this process
+        hashed = camera.run(frame)
+        command, prior, done, _, _ = part.run(hashed)
+        assert (command, done) == (row["command"], row["arrived"])
+        assert np.allclose(
+            pilot.run(hashed, command, prior, done), (row["angle"], row["throttle"]), atol=1e-5
+        )

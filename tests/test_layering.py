@@ -97,12 +97,14 @@ def test_lower_layers_never_import_higher_ones(module: str, forbidden: str):
 
 
 def test_the_navigator_and_its_map_import_neither_torch_nor_mujoco_nor_gymnasium() -> None:
-    """So that they run on a car beside donkeycar (numpy and networkx)."""
+    """So that they run on a car beside donkeycar (numpy and networkx): the navigator, its map
+    file, the matchers it scores with (imported when a Navigator is made) and the car parts."""
     import subprocess
     import sys
 
     code = (
-        "import sys, privnav.navigation.navigator, privnav.navigation.map; "
+        "import sys, privnav.navigation.navigator, privnav.navigation.map, "
+        "privnav.waypoints.matchers, privnav.deploy.parts; "
         "print(sorted({m.split('.')[0] for m in sys.modules} & "
         "{'torch', 'mujoco', 'gymnasium', 'stable_baselines3', 'matplotlib'}))"
     )

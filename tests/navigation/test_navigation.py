@@ -519,3 +519,41 @@ def test_arrival_waits_for_the_estimate_to_reach_the_goal_not_leap_past_it(chord
         Navigator(chord_map, place.name, arrive_frames=0)
     with pytest.raises(ValueError, match="arrive_past_m must be > 0"):
         Navigator(chord_map, place.name, arrive_past_m=0.0)
+
+
+def test_the_navigator_part_commands_arrives_and_takes_a_new_goal_while_driving(
+    chord_map, tmp_path
+):
+    """The car part on the map's own hashes, walked along loop-a into the chord: it commands
+    the chord's branch before the junction, says it arrived at the chord's place and holds
+    ``arrived`` (the pilot stops); a new goal while driving clears it and plans again."""
+    from privnav.deploy import NavigatorPart
+
+    path = save_network_map(chord_map, tmp_path / "chord.npz")
+    goal = next(p for p in chord_map.places if p.edge == "chord" and p.s_m > 1.0)
+    other = next(p for p in chord_map.places if p.edge != "chord")
+    said: list[str] = []
+    part = NavigatorPart(path, goal=goal.name, on_announcement=said.append)
+
+    def frames(edge: str, up_to_m: float) -> list[int]:
+        on = np.flatnonzero(chord_map.edge_index == chord_map.edge_names.index(edge))
+        on = on[np.argsort(chord_map.s_m[on])]
+        return [int(k) for k in on if chord_map.s_m[k] <= up_to_m]
+
+    end = chord_map.edges["loop-a"]["length_m"]
+    walk = [k for k in frames("loop-a", end) if chord_map.s_m[k] > end - 3.0]
+    walk += frames("chord", goal.s_m + 0.3)
+    outputs = [part.run(chord_map.hashes[k]) for k in walk]
+    commands = [command for command, *_ in outputs]
+    assert chord_map.edges["loop-a"]["commands"]["chord"] in commands
+    assert outputs[-1][2] is True and outputs[-1][3] == "chord"  # arrived, on the chord
+    assert said[-1] == f"arrived at {goal.name}"
+    prior = outputs[-1][1]
+    assert prior is not None and -1.0 <= prior <= 1.0  # the map's steering
+    again = part.run(chord_map.hashes[walk[-1]])
+    assert again[0] == "follow" and again[2] is True  # arrived holds: the pilot stops
+    moved_on = part.run(chord_map.hashes[walk[-1]], other.name)
+    assert moved_on[2] is False and part.goal == other.name
+    assert part.run(None) == ("follow", None, False, None, None)
+    with pytest.raises(ValueError, match="no place 'moon'"):
+        part.run(chord_map.hashes[walk[-1]], "moon")

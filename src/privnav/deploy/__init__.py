@@ -2,11 +2,14 @@
 
 ``privnav export RUN -o policy.onnx`` writes the deterministic policy (uint8 hash observation →
 steering, throttle) with the hash spec, camera size and privnav version in the file's metadata;
-:class:`HashPilot` reads nothing else. Both need the optional extra: ``pip install "privnav[deploy]"``.
+:class:`HashPilot` reads nothing else. On a road network, :class:`HashCamera` hashes each frame
+once, :class:`NavigatorPart` localises the hash on a map and gives the pilot its command, the
+map's steering and the arrival. Both need the optional extra: ``pip install "privnav[deploy]"``.
 """
 
 from __future__ import annotations
 
 from privnav.deploy.onnx_policy import HashPilot, export_onnx, read_metadata
+from privnav.deploy.parts import HashCamera, NavigatorPart
 
-__all__ = ["HashPilot", "export_onnx", "read_metadata"]
+__all__ = ["HashCamera", "HashPilot", "NavigatorPart", "export_onnx", "read_metadata"]

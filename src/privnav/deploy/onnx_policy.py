@@ -296,13 +296,29 @@ class HashPilot:
     (a name of the metadata's ``commands`` or its index; ``follow`` when none is given)::
 
         V.add(HashPilot("policy.onnx"), inputs=["cam/image_array", "nav/command"], ...)
+
+    Beside :class:`~privnav.deploy.parts.HashCamera` and
+    :class:`~privnav.deploy.parts.NavigatorPart`, ``from_hash=True`` takes the camera's hash
+    instead of the frame, and the navigator's prior steering and arrival (see
+    :mod:`privnav.deploy.parts`).
     """
 
-    def __init__(self, path: str | Path, threads: int = 1) -> None:
+    def __init__(
+        self,
+        path: str | Path,
+        threads: int = 1,
+        from_hash: bool = False,
+        map_steer: float | None = None,
+    ) -> None:
         from privnav.hashes import HashHistory, make_hash
 
         ort = _require("onnxruntime")
         self.metadata = read_metadata(path)
+        self.from_hash = from_hash
+        driver = self.metadata.get("driver", {})
+        self.map_steer = float(driver.get("map_steer", 0.0) if map_steer is None else map_steer)
+        if not 0.0 <= self.map_steer <= 1.0:
+            raise ValueError(f"HashPilot: map_steer must be in [0, 1]; got {self.map_steer!r}")
         self.hash = make_hash(self.metadata["hash"])
         self._history = HashHistory(int(self.metadata.get("frame_stack", 1)))
         self.frame_shape = (self.metadata["camera_height_px"], self.metadata["camera_width_px"])
@@ -312,28 +328,27 @@ class HashPilot:
         self._session = ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
 
     def run(
-        self, image_array: NDArray[np.uint8] | None, command: str | int | None = None
+        self,
+        image_array: NDArray[np.uint8] | None,
+        command: str | int | None = None,
+        prior_steering: float | None = None,
+        arrived: bool | None = None,
     ) -> tuple[float, float]:
-        """One control step: ``cam/image_array`` (H, W, 3) uint8 RGB (and a road-network
-        policy's command) → (angle, throttle).
+        """One control step: ``cam/image_array`` (H, W, 3) uint8 RGB, or with ``from_hash`` the
+        :class:`~privnav.deploy.parts.HashCamera`'s ``cam/hash`` (and a road-network policy's
+        command) → (angle, throttle). With the navigator's ``nav/prior_steering`` the angle
+        becomes ``(1 - map_steer) * angle + map_steer * prior`` (``map_steer``: the driver's,
+        from the metadata, unless given); ``nav/arrived`` stops the car.
 
         ``None`` (the camera has no frame yet) gives (0.0, 0.0): stand still.
 
         Raises:
-            ValueError: a frame of another size than the policy was trained on, or an unknown
-                command.
+            ValueError: a frame of another size than the policy was trained on (or a hash of
+                another shape), or an unknown command.
         """
-        from privnav.hashes import to_grey
-
-        if image_array is None:
+        if image_array is None or arrived:
             return 0.0, 0.0
-        if tuple(np.shape(image_array)[:2]) != self.frame_shape:
-            raise ValueError(
-                f"HashPilot: the policy was trained on {self.frame_shape[0]}x{self.frame_shape[1]} "
-                f"frames; got {np.shape(image_array)}"
-            )
-        frame = np.asarray(image_array)
-        hashed = self.hash.encode(frame if self.hash.reads_colour else to_grey(frame, "HashPilot"))
+        hashed = self._hash_of(image_array)
         inputs: dict[str, Any] = {"observation": self._history.push(hashed)[None]}
         commands = self.metadata.get("commands")
         if commands is not None:
@@ -348,7 +363,31 @@ class HashPilot:
                 )
             inputs["command"] = np.array([int(index)], np.int64)
         (action,) = self._session.run(["action"], inputs)
-        return float(action[0, 0]), float(action[0, 1])
+        angle = float(action[0, 0])
+        if prior_steering is not None and self.map_steer > 0:
+            blended = (1.0 - self.map_steer) * angle + self.map_steer * float(prior_steering)
+            angle = float(np.clip(blended, -1.0, 1.0))
+        return angle, float(action[0, 1])
+
+    def _hash_of(self, image_array: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        from privnav.hashes import to_grey
+
+        if self.from_hash:
+            hashed = np.asarray(image_array)
+            expected = self.hash.output_shape(*self.frame_shape)
+            if hashed.shape != expected or hashed.dtype != np.uint8:
+                raise ValueError(
+                    f"HashPilot(from_hash=True): expected the camera's uint8 hash of shape "
+                    f"{expected}; got {hashed.dtype} {hashed.shape}"
+                )
+            return hashed
+        if tuple(np.shape(image_array)[:2]) != self.frame_shape:
+            raise ValueError(
+                f"HashPilot: the policy was trained on {self.frame_shape[0]}x{self.frame_shape[1]} "
+                f"frames; got {np.shape(image_array)}"
+            )
+        frame = np.asarray(image_array)
+        return self.hash.encode(frame if self.hash.reads_colour else to_grey(frame, "HashPilot"))
 
     def shutdown(self) -> None:
         """donkeycar's part interface: release the session."""

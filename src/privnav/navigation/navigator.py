@@ -106,6 +106,18 @@ class Navigator:
         }
         """Pairs of edges that leave one junction (the branches of a decision)."""
 
+    def set_goal(self, goal: str) -> None:
+        """Drive to another place from now on, keeping where the car is believed to be (a goal
+        changed while driving: the next :meth:`step` plans to it and says so).
+
+        Raises:
+            ValueError: the map has no place of that name (the message lists them).
+        """
+        place = self.map.place(goal)
+        if place != self.goal:
+            self.goal, self._at_goal, self._last_said = place, 0, None
+            self._entered_s = self.s_m  # it has not driven past the new goal on this edge yet
+
     def _scores(self, hash: NDArray[np.uint8]) -> NDArray[np.float32]:
         return self.features.similarity(hash)
 

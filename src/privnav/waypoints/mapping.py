@@ -16,7 +16,6 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
@@ -71,6 +70,8 @@ def drive_lap(
         drive: start, line and speed (see :class:`DriveSpec`).
         policy: observation, info → action; for a trained policy instead of the expert.
     """
+    import gymnasium as gym
+
     from privnav.envs import ROOM_LOOP_ID
     from privnav.sim import PurePursuitDriver
 

@@ -1,0 +1,151 @@
+"""donkeycar parts for navigating from hashes: the camera that hashes, and the navigator.
+
+numpy and networkx only (no torch, no MuJoCo, no Gymnasium): they run beside donkeycar 5.3 on
+the car. In a vehicle (``manage.py``)::
+
+    from privnav.deploy import HashCamera, HashPilot, NavigatorPart
+
+    V.add(HashCamera("driver.onnx"), inputs=["cam/image_array"], outputs=["cam/hash"])
+    V.add(NavigatorPart("room.npz", goal="sofa", policy="driver.onnx"),
+          inputs=["cam/hash", "nav/goal"],
+          outputs=["nav/command", "nav/prior_steering", "nav/arrived", "nav/edge", "nav/s_m"])
+    V.add(HashPilot("driver.onnx", from_hash=True),
+          inputs=["cam/hash", "nav/command", "nav/prior_steering", "nav/arrived"],
+          outputs=["pilot/angle", "pilot/throttle"], run_condition="run_pilot")
+
+The camera's frame goes no further than :class:`HashCamera`: every later part, and anything a
+tub records, sees the hash.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+def _policy_metadata(policy: str | Path | None) -> dict[str, Any]:
+    if policy is None:
+        return {}
+    from privnav.deploy.onnx_policy import read_metadata
+
+    return read_metadata(policy)
+
+
+class HashCamera:
+    """A donkeycar part: ``cam/image_array`` (H, W, 3) uint8 RGB in, ``cam/hash`` out; the frame
+    is hashed at once and dropped (nothing image-sized is kept).
+
+    Args:
+        source: a policy exported by ``privnav export`` (its hash and camera size), or a hash
+            spec (any frame size).
+    """
+
+    def __init__(self, source: str | Path) -> None:
+        from privnav.hashes import make_hash
+
+        self.frame_shape: tuple[int, int] | None = None
+        if str(source).endswith(".onnx"):
+            metadata = _policy_metadata(source)
+            spec = metadata["hash"]
+            self.frame_shape = (metadata["camera_height_px"], metadata["camera_width_px"])
+        else:
+            spec = str(source)
+        self.hash = make_hash(spec)
+
+    def run(self, image_array: NDArray[np.uint8] | None) -> NDArray[np.uint8] | None:
+        """The frame's hash (``None`` while the camera has no frame yet).
+
+        Raises:
+            ValueError: a frame of another size than the policy's camera.
+        """
+        from privnav.hashes import to_grey
+
+        if image_array is None:
+            return None
+        frame = np.asarray(image_array)
+        if self.frame_shape is not None and tuple(frame.shape[:2]) != self.frame_shape:
+            raise ValueError(
+                f"HashCamera: the policy was trained on {self.frame_shape[0]}x"
+                f"{self.frame_shape[1]} frames; got {frame.shape}"
+            )
+        return self.hash.encode(frame if self.hash.reads_colour else to_grey(frame, "HashCamera"))
+
+
+class NavigatorPart:
+    """A donkeycar part: the navigator on a map of hashes. ``cam/hash`` and ``nav/goal`` in;
+    ``nav/command`` (for the pilot), ``nav/prior_steering`` (the map's steering where the car
+    is believed to be; None on a map without it), ``nav/arrived``, and the pose estimate
+    ``nav/edge`` and ``nav/s_m`` out.
+
+    The goal is a place name on the map; it may change while driving (the belief of where the
+    car is stays). With no goal the navigator only localises and commands ``follow``. Once it
+    announces arrival it says ``arrived`` until the goal changes, and :class:`HashPilot`
+    stops the car.
+
+    Args:
+        map_path: a map made by ``privnav navmap`` (of this room, with this hash).
+        goal: the first goal (or None: wait for ``nav/goal``).
+        policy: the exported policy the car drives by: the map must hold its hash, and the
+            commands come as far before a junction as it was trained with.
+        on_announcement: called with what the navigator says when its plan changes.
+    """
+
+    def __init__(
+        self,
+        map_path: str | Path,
+        goal: str | None = None,
+        policy: str | Path | None = None,
+        on_announcement: Any = None,
+    ) -> None:
+        from privnav.navigation.map import load_network_map
+        from privnav.navigation.navigator import Navigator
+        from privnav.sim.network import ANNOUNCE_M
+
+        self.map = load_network_map(map_path)
+        metadata = _policy_metadata(policy)
+        if metadata and metadata["hash"] != self.map.hash:
+            raise ValueError(
+                f"NavigatorPart: the map holds {self.map.hash!r} hashes; the policy sees "
+                f"{metadata['hash']!r}: make the map with the driver's hash (privnav navmap)"
+            )
+        announce_m = float(metadata.get("announce_m", ANNOUNCE_M))
+        first = goal if goal is not None else self.map.places[0].name
+        self.navigator = Navigator(self.map, first, announce_m=announce_m)
+        self.goal = goal
+        self.arrived = False
+        self.on_announcement = on_announcement
+        self.said: list[str] = []
+
+    def run(
+        self, hash: NDArray[np.uint8] | None, goal: str | None = None
+    ) -> tuple[str, float | None, bool, str | None, float | None]:
+        """One control step: (command, prior steering, arrived, edge, metres along it).
+
+        Raises:
+            ValueError: a goal the map has no place of (the message lists them).
+        """
+        if goal is not None and goal != self.goal:
+            self.navigator.set_goal(goal)
+            self.goal, self.arrived = goal, False
+        if hash is None:
+            return "follow", None, self.arrived, None, None
+        if self.goal is None:
+            edge, s_m = self.navigator.localise(hash)
+            return "follow", self._prior(), False, edge, s_m
+        decision = self.navigator.step(hash)
+        if decision.announcement:
+            self.said.append(decision.announcement)
+            if self.on_announcement is not None:
+                self.on_announcement(decision.announcement)
+        self.arrived = self.arrived or decision.arrived
+        command = "follow" if self.arrived else decision.command
+        return command, self._prior(), self.arrived, decision.edge, decision.s_m
+
+    def _prior(self) -> float | None:
+        return self.navigator.prior_steering() if self.map.steering is not None else None
+
+
+__all__ = ["HashCamera", "NavigatorPart"]
