@@ -104,7 +104,7 @@ def test_the_navigator_and_its_map_import_neither_torch_nor_mujoco_nor_gymnasium
 
     code = (
         "import sys, privnav.navigation.navigator, privnav.navigation.map, "
-        "privnav.waypoints.matchers, privnav.deploy.parts; "
+        "privnav.waypoints.matchers, privnav.deploy.parts, privnav.navigation.teach; "
         "print(sorted({m.split('.')[0] for m in sys.modules} & "
         "{'torch', 'mujoco', 'gymnasium', 'stable_baselines3', 'matplotlib'}))"
     )

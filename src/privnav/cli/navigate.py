@@ -49,6 +49,11 @@ def cmd_navmap(args: argparse.Namespace) -> None:
     from privnav.navigation import build_network_map, save_network_map
     from privnav.training.runs import load_run_config
 
+    if args.from_drive is not None or args.graph is not None:
+        _navmap_from_drive(args)
+        return
+    if args.driver is None:
+        raise ValueError("navmap: give a driver (or --from-drive RECORDING --graph GRAPH.yaml)")
     driver = load_driver(args.driver)
     config = load_run_config(driver.members[0])
     room = _room(args, to_mapping(config.env))
@@ -62,6 +67,30 @@ def cmd_navmap(args: argparse.Namespace) -> None:
         f"{f'; side passes at {list(sides)} m' if sides else ''}), edges "
         f"{', '.join(network_map.edge_names)}; places: "
         f"{', '.join(p.name for p in network_map.places)}"
+    )
+
+
+def _navmap_from_drive(args: argparse.Namespace) -> None:
+    from privnav.navigation import save_network_map
+    from privnav.navigation.teach import load_graph, map_from_drive
+
+    if args.from_drive is None or args.graph is None:
+        raise ValueError("navmap: --from-drive RECORDING and --graph GRAPH.yaml go together")
+    network_map = map_from_drive(args.from_drive, load_graph(args.graph))
+    if args.driver is not None:
+        from privnav.driver import load_driver
+
+        driver = load_driver(args.driver)
+        if driver.hash != network_map.hash:
+            raise ValueError(
+                f"the recording holds {network_map.hash!r} hashes; {args.driver} sees "
+                f"{driver.hash!r}: record the drive with the driver's hash"
+            )
+    path = save_network_map(network_map, args.out)
+    print(
+        f"wrote {path}: {len(network_map.s_m)} frames of a taught drive ({network_map.hash}; "
+        f"no frames), edges {', '.join(network_map.edge_names)}; places: "
+        f"{', '.join(p.name for p in network_map.places) or 'none'}"
     )
 
 
@@ -186,14 +215,32 @@ def _navmap_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> 
     from privnav.sim.network import NETWORKS
 
     p = sub.add_parser(
-        "navmap", help="drive every edge of a road network once; store its hashes as a map"
+        "navmap",
+        help="drive every edge of a road network once and store its hashes as a map (or make "
+        "the map from a person's recorded drive)",
     )
     p.add_argument(
         "driver",
+        nargs="?",
         help="a driver (privnav driver; e.g. the shipped one under models/) or a run trained "
-        "with task: network: its hash and room settings",
+        "with task: network: its hash and room settings (with --from-drive: checked against "
+        "the recording's hash)",
     )
     p.add_argument("--out", required=True, help="map file (.npz; never overwritten)")
+    p.add_argument(
+        "--from-drive",
+        metavar="RECORDING",
+        default=None,
+        help="make the map from a person's recorded drive (privnav.deploy.MapRecorder) instead "
+        "of the simulator's: no ground truth; needs --graph",
+    )
+    p.add_argument(
+        "--graph",
+        metavar="GRAPH.yaml",
+        default=None,
+        help="with --from-drive: the taught speed, each edge's successors and commands, and "
+        "the edges in the order driven (privnav.navigation.teach)",
+    )
     p.add_argument(
         "--side-m",
         type=float,

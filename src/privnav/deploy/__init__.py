@@ -10,6 +10,13 @@ map's steering and the arrival. Both need the optional extra: ``pip install "pri
 from __future__ import annotations
 
 from privnav.deploy.onnx_policy import HashPilot, export_onnx, read_metadata
-from privnav.deploy.parts import HashCamera, NavigatorPart
+from privnav.deploy.parts import HashCamera, MapRecorder, NavigatorPart
 
-__all__ = ["HashCamera", "HashPilot", "NavigatorPart", "export_onnx", "read_metadata"]
+__all__ = [
+    "HashCamera",
+    "HashPilot",
+    "MapRecorder",
+    "NavigatorPart",
+    "export_onnx",
+    "read_metadata",
+]

@@ -74,6 +74,88 @@ class HashCamera:
         return self.hash.encode(frame if self.hash.reads_colour else to_grey(frame, "HashCamera"))
 
 
+class MapRecorder:
+    """A donkeycar part for teaching a map: during a person's drive it records, each frame,
+    the camera's hash (``cam/hash``), their steering and throttle (``user/angle``,
+    ``user/throttle``) and their mark (``nav/mark``: ``junction``, ``place NAME`` or ``end``,
+    from a button or a key; None most frames). It never records a frame: a row that is not the
+    camera's hash is refused. :meth:`shutdown` (donkeycar calls it when the drive stops)
+    writes ``path`` whole or not at all, never over another file; ``privnav navmap
+    --from-drive`` makes the map.
+
+    Args:
+        path: the recording to write (``.npz``).
+        source: the policy or hash spec the car's :class:`HashCamera` hashes by.
+        fps: the vehicle loop's rate (metres come from the frame count at the taught speed).
+        camera_px: (height, width) of the camera's frames where ``source`` is a hash spec
+            (a policy says its own; default 120 x 160).
+    """
+
+    def __init__(
+        self,
+        path: str | Path,
+        source: str | Path,
+        fps: float = 15.0,
+        camera_px: tuple[int, int] | None = None,
+    ) -> None:
+        from privnav.navigation.teach import DRIVE_FORMAT
+
+        self.path = Path(path)
+        if self.path.exists():
+            raise FileExistsError(f"{self.path} exists; recordings are never overwritten")
+        camera = HashCamera(source)
+        height, width = camera.frame_shape or camera_px or (120, 160)
+        self.shape = camera.hash.output_shape(height, width)
+        self.header: dict[str, Any] = {
+            "format": DRIVE_FORMAT,
+            "hash": camera.hash.spec,
+            "camera_height_px": height,
+            "camera_width_px": width,
+            "fps": float(fps),
+            "marks": [],
+        }
+        self.hashes: list[NDArray[np.uint8]] = []
+        self.controls: list[tuple[float, float]] = []
+
+    def run(
+        self,
+        hash: NDArray[np.uint8] | None,
+        angle: float | None,
+        throttle: float | None,
+        mark: str | None = None,
+    ) -> None:
+        """Record one frame (a frame without a hash yet is skipped; a mark with it too).
+
+        Raises:
+            ValueError: a row that is not the camera's hash (a frame, say).
+        """
+        if hash is None:
+            return
+        row = np.asarray(hash)
+        if row.shape != self.shape or row.dtype != np.uint8:
+            raise ValueError(
+                f"MapRecorder: records the camera's uint8 hash {self.shape}, never a frame; "
+                f"got {row.dtype} {row.shape}"
+            )
+        if mark:
+            self.header["marks"].append([len(self.hashes), str(mark)])
+        self.hashes.append(row.copy())
+        self.controls.append((float(angle or 0.0), float(throttle or 0.0)))
+
+    def shutdown(self) -> Path:
+        """Write the recording (the drive so far)."""
+        from privnav.waypoints.mapping import write_map_file
+
+        controls = np.asarray(self.controls, np.float32).reshape(-1, 2)
+        return write_map_file(
+            self.path,
+            self.header,
+            hashes=np.stack(self.hashes) if self.hashes else np.zeros((0, *self.shape), np.uint8),
+            angle=controls[:, 0],
+            throttle=controls[:, 1],
+        )
+
+
 class NavigatorPart:
     """A donkeycar part: the navigator on a map of hashes. ``cam/hash`` and ``nav/goal`` in;
     ``nav/command`` (for the pilot), ``nav/prior_steering`` (the map's steering where the car
@@ -148,4 +230,4 @@ class NavigatorPart:
         return self.navigator.prior_steering() if self.map.steering is not None else None
 
 
-__all__ = ["HashCamera", "NavigatorPart"]
+__all__ = ["HashCamera", "MapRecorder", "NavigatorPart"]

@@ -1,0 +1,224 @@
+"""A map taught by one drive: the hashes a person's drive recorded, cut into edges by their
+marks and named by the graph they wrote. No simulator, no ground truth: numpy and yaml only.
+
+The recording (:class:`~privnav.deploy.parts.MapRecorder` writes it) holds, per frame, the
+camera's hash, the person's steering and throttle, and their marks: ``junction`` where one edge
+ends and the next begins, ``place NAME`` beside a place, ``end`` where the drive's mapping
+stops. The graph file says what was driven::
+
+    speed_m_s: 0.6                 # the taught speed: metres come from the frame count
+    edges:                         # each edge once: its successors and the command to each
+      loop-a: {loop-b: straight, chord: left}
+      loop-b: {loop-a: follow}
+      chord: {loop-a: follow}
+    drive: [loop-a, loop-b, loop-a, chord]   # the edges in the order driven, junction to junction
+
+An edge driven again later in the drive is passed through, not mapped twice (its first pass is
+its map). The map's steering is the person's (the navigator's map prior); it holds no branch
+steering and no side passes.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from privnav.navigation.map import NetworkMap, Place
+
+DRIVE_FORMAT = "privnav-drive-1"
+"""The recording's format (its header's ``format``)."""
+MARKS = ("junction", "end")
+"""The marks besides ``place NAME``."""
+
+
+def read_recording(path: str | Path) -> tuple[dict[str, Any], dict[str, NDArray[Any]]]:
+    """A recording's header and arrays (``hashes``, ``angle``, ``throttle``).
+
+    Raises:
+        ValueError: not a recording, or one that holds camera frames (a hash of another shape
+            than its spec gives, a raw hash, or any image array).
+    """
+    from privnav.hashes import make_hash
+
+    with np.load(path, allow_pickle=False) as data:
+        if "header" not in data:
+            raise ValueError(f"{path} is not a privnav drive recording (no header)")
+        header: dict[str, Any] = json.loads(str(data["header"]))
+        arrays = {key: data[key] for key in data.files if key != "header"}
+    if header.get("format") != DRIVE_FORMAT:
+        raise ValueError(f"{path}: expected format {DRIVE_FORMAT!r}; got {header.get('format')!r}")
+    image_hash = make_hash(header["hash"])
+    extra = sorted(set(arrays) - {"hashes", "angle", "throttle"})
+    hashes = arrays.get("hashes")
+    if extra or not image_hash.is_private or hashes is None:
+        raise ValueError(
+            f"{path} holds {extra or 'no hashes' if hashes is None else 'a raw-frame hash'}: a "
+            "recording keeps the camera's private hashes only; record it again with MapRecorder"
+        )
+    height, width = header["camera_height_px"], header["camera_width_px"]
+    expected = image_hash.output_shape(height, width)
+    if hashes.dtype != np.uint8 or hashes.shape[1:] != expected:
+        raise ValueError(
+            f"{path}: its {hashes.dtype} rows of {hashes.shape[1:]} are not {header['hash']} "
+            f"hashes of {height}x{width} frames {expected}: frames, or another camera"
+        )
+    return header, arrays
+
+
+def _segments(marks: list[tuple[int, str]], n_frames: int, drive: list[str]) -> list[range]:
+    """The recording's frames cut at its ``junction`` marks, up to ``end``: one range an edge of
+    ``drive``."""
+    cuts = sorted(frame for frame, mark in marks if mark == "junction")
+    ends = [frame for frame, mark in marks if mark == "end"]
+    if len(ends) > 1:
+        raise ValueError(
+            f"the recording has {len(ends)} 'end' marks (frames {ends}): keep one, where the "
+            "mapping drive stops"
+        )
+    stop = ends[0] if ends else n_frames
+    cuts = [c for c in cuts if c < stop]
+    if len(cuts) != len(drive) - 1:
+        raise ValueError(
+            f"the recording has {len(cuts)} junction marks; the graph's drive of {len(drive)} "
+            f"edges ({' > '.join(drive)}) needs {len(drive) - 1}: re-drive it, marking each "
+            "junction once as the car reaches it (or fix the graph's drive)"
+        )
+    bounds = [0, *cuts, stop]
+    segments = [range(a, b) for a, b in itertools.pairwise(bounds)]
+    for name, frames in zip(drive, segments, strict=True):
+        if len(frames) < 2:
+            raise ValueError(
+                f"edge {name!r} holds {len(frames)} frame(s) between its marks: a junction "
+                "marked twice? re-drive it with one mark at each junction"
+            )
+    return segments
+
+
+def _check_graph(graph: Mapping[str, Any]) -> tuple[dict[str, dict[str, str]], list[str], float]:
+    from privnav.sim.network import COMMANDS
+
+    edges = {
+        str(k): {str(s): str(c) for s, c in (v or {}).items()} for k, v in graph["edges"].items()
+    }
+    drive = [str(e) for e in graph["drive"]]
+    speed = float(graph["speed_m_s"])
+    if not speed > 0:
+        raise ValueError(f"graph: speed_m_s must be > 0 m/s; got {speed!r}")
+    for name, successors in edges.items():
+        for successor, command in successors.items():
+            if successor not in edges:
+                raise ValueError(f"graph: edge {name!r} leads to {successor!r}, which has no entry")
+            if command not in COMMANDS:
+                raise ValueError(
+                    f"graph: edge {name!r} to {successor!r}: command must be one of {COMMANDS}; "
+                    f"got {command!r}"
+                )
+        commands = list(successors.values())
+        if len(successors) > 1 and (len(set(commands)) < len(commands) or "follow" in commands):
+            raise ValueError(
+                f"graph: the junction at the end of {name!r} must name each way by its own turn "
+                f"(left, right, straight); got {successors}"
+            )
+        if len(successors) == 1 and commands != ["follow"]:
+            raise ValueError(
+                f"graph: the junction at the end of {name!r} has one way only ({successors}): "
+                "a junction needs two ways, or that way's command is follow"
+            )
+    missing = [name for name in edges if name not in drive]
+    if missing:
+        raise ValueError(f"graph: edge(s) {missing} never driven: drive them and add them to drive")
+    for a, b in itertools.pairwise(drive):
+        if b not in edges.get(a, {}):
+            raise ValueError(
+                f"graph: the drive goes from {a!r} to {b!r}, which the graph does not join: "
+                "the graph and the marks disagree"
+            )
+    return edges, drive, speed
+
+
+def map_from_drive(recording: str | Path, graph: Mapping[str, Any]) -> NetworkMap:
+    """The map of a taught drive (see the module docstring).
+
+    Raises:
+        ValueError: a recording with frames in it; marks that do not cut the drive into its
+            edges (missing or duplicated); an edge of the graph never driven; a junction with
+            one way; a drive the graph does not join; a place marked twice. Each message says
+            what to re-drive or fix.
+    """
+    header, arrays = read_recording(recording)
+    edges, drive, speed = _check_graph(graph)
+    hashes, angle = arrays["hashes"], arrays["angle"]
+    marks = [(int(frame), str(mark)) for frame, mark in header["marks"]]
+    for frame, mark in marks:
+        if mark not in MARKS and not mark.startswith("place "):
+            raise ValueError(f"mark {mark!r} at frame {frame}: expected {MARKS} or 'place NAME'")
+    segments = _segments(marks, len(hashes), drive)
+    frame_m = speed / float(header["fps"])
+    names = list(edges)
+    first_pass = {name: drive.index(name) for name in names}
+    keep, edge_index, s_m = [], [], []
+    for k, name in enumerate(names):
+        frames = list(segments[first_pass[name]])
+        keep += frames
+        edge_index += [k] * len(frames)
+        s_m += [i * frame_m for i in range(len(frames))]
+    places: list[Place] = []
+    for frame, mark in marks:
+        if not mark.startswith("place "):
+            continue
+        name = mark[len("place ") :].strip()
+        if any(p.name == name for p in places):
+            raise ValueError(f"place {name!r} is marked twice: keep one mark a place")
+        for edge in names:
+            on = segments[first_pass[edge]]
+            if frame in on:
+                places.append(Place(name, edge, (frame - on.start) * frame_m))
+                break
+        else:
+            raise ValueError(
+                f"place {name!r} (frame {frame}) lies on no edge's first pass: mark it while "
+                "mapping that edge"
+            )
+    mapped = {
+        name: {
+            "length_m": round(len(segments[first_pass[name]]) * frame_m, 4),
+            "successors": list(edges[name]),
+            "commands": dict(edges[name]) if len(edges[name]) > 1 else {},
+        }
+        for name in names
+    }
+    return NetworkMap(
+        hash=header["hash"],
+        hashes=hashes[keep],
+        edge_index=np.asarray(edge_index, np.int64),
+        s_m=np.asarray(s_m, np.float64),
+        edges=mapped,
+        places=tuple(places),
+        room={"taught": Path(recording).name},
+        network="taught",
+        steering=np.asarray(angle, np.float32)[keep],
+    )
+
+
+def load_graph(path: str | Path) -> dict[str, Any]:
+    """A graph file (YAML: ``speed_m_s``, ``edges``, ``drive``).
+
+    Raises:
+        ValueError: a missing key (names it).
+    """
+    import yaml
+
+    graph = yaml.safe_load(Path(path).read_text()) or {}
+    missing = [key for key in ("speed_m_s", "edges", "drive") if key not in graph]
+    if missing:
+        raise ValueError(f"{path}: the graph needs {missing} (see privnav.navigation.teach)")
+    return dict(graph)
+
+
+__all__ = ["DRIVE_FORMAT", "MARKS", "load_graph", "map_from_drive", "read_recording"]
