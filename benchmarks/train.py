@@ -263,18 +263,18 @@ def profile_split(kind: str, steps: int) -> None:
             print(f"{label:52s} {seconds:7.1f} {seconds / wall:6.0%}")
 
 
-def recipe_ratio(steps: int) -> None:
+def recipe_ratio(steps: int, overrides: list[str]) -> None:
     """The recipe's DAgger env steps/s against its bare env's (the same hash and rooms, the
     car driven straight at the expert's throttle, resets left out of the clock), one after the
     other in this run."""
     import gymnasium as gym
     import numpy as np
 
-    from privnav.config import from_mapping, load_yaml, to_mapping
+    from privnav.config import apply_overrides, from_mapping, load_yaml, to_mapping
     from privnav.envs import RANDOM_NETWORKS_ID
     from privnav.training.train import TrainConfig
 
-    fields = load_yaml(PROFILES["recipe"])
+    fields = apply_overrides(load_yaml(PROFILES["recipe"]), overrides)
     config = from_mapping(TrainConfig, {**fields, "total_steps": steps, "checkpoint_every": 10**9})
     env = gym.make(
         RANDOM_NETWORKS_ID,
@@ -321,9 +321,16 @@ def main() -> None:
     parser.add_argument(
         "--recipe-ratio", action="store_true", help="only the recipe's DAgger rate over its env's"
     )
+    parser.add_argument(
+        "--override",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="with --recipe-ratio: a change to the recipe (e.g. env.episodes_per_room=4)",
+    )
     args = parser.parse_args()
     if args.recipe_ratio:
-        recipe_ratio(args.steps)
+        recipe_ratio(args.steps, args.override)
         return
     if args.profile:
         for kind in args.profile:

@@ -92,6 +92,25 @@ def test_random_rooms_env_draws_a_room_per_episode_and_takes_one_by_id():
     env.close()
 
 
+def test_episodes_per_room_keeps_a_room_that_many_episodes_then_draws_the_next():
+    def rooms(k: int, episodes: int = 12) -> list[int]:
+        env = gym.make(
+            RANDOM_ROOMS_ID, hash="hline", rooms="val", n_rooms=6, scene=SMALL, episodes_per_room=k
+        )
+        drawn = [env.reset(seed=3)[1]["room"]]
+        drawn += [env.reset()[1]["room"] for _ in range(episodes - 1)]
+        env.close()
+        return drawn
+
+    every, thirds = rooms(1), rooms(3)
+    assert len(set(every)) > 2  # a room an episode, as before
+    for block in range(4):  # the same room for 3 episodes, then the next draw
+        assert len(set(thirds[3 * block : 3 * block + 3])) == 1
+    assert set(thirds) <= set(room_ids("val", 6)) and len(set(thirds)) > 1  # the same rooms
+    with pytest.raises(ValueError, match="episodes_per_room must be an int >= 1; got 0"):
+        gym.make(RANDOM_ROOMS_ID, hash="hline", rooms="val", n_rooms=2, episodes_per_room=0)
+
+
 def test_a_training_distribution_shapes_the_rooms_and_leaves_the_default_ones_alone():
     from privnav.sim.rooms import RoomDistribution
     from privnav.training.run_env import make_env

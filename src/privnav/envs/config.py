@@ -82,6 +82,11 @@ class RoomLoopConfig:
     the entries of tight bends, where the steering must change and policies leave the lane),
     instead of anywhere by length; 0: anywhere (no draw: earlier runs' starts unchanged). Not
     for road networks (``junction_starts`` there)."""
+    episodes_per_room: int = 1
+    """Rooms drawn per episode (``privnav/RandomRooms-v0``, ``privnav/RandomNetworks-v0``): a
+    new room is drawn every this many episodes (each from a new random start), from the same
+    rooms with the same odds; 1: every episode (earlier runs' rooms unchanged). A room costs
+    ~1.5 s to build; an episode of the navigation recipe is at most 300 steps."""
     announce_m: float = ANNOUNCE_M
     """Road networks: a junction's command is given from this far before it [m] (``follow``
     before that), in training and by the navigator that drives the trained policy. The route
@@ -131,6 +136,12 @@ class RoomLoopConfig:
         if not 0.0 <= self.bend_starts <= 1.0:
             raise ValueError(
                 f"RoomLoopEnv: bend_starts must be in [0, 1]; got {self.bend_starts!r}"
+            )
+        if isinstance(self.episodes_per_room, bool) or not (
+            isinstance(self.episodes_per_room, int) and self.episodes_per_room >= 1
+        ):
+            raise ValueError(
+                f"RoomLoopEnv: episodes_per_room must be an int >= 1; got {self.episodes_per_room!r}"
             )
         if not 0.0 < self.announce_m <= 10.0:
             raise ValueError(

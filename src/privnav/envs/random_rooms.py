@@ -62,6 +62,8 @@ class RandomRoomsEnv(RoomLoopEnv):
         self._cache: OrderedDict[tuple[int, tuple[str, ...]], RoomSim] = OrderedDict()
         """Compiled rooms by (room id, the edges :meth:`_untape` left without tape)."""
         self._untaped: tuple[str, ...] = ()
+        self._episodes_left = 0
+        """Episodes still to drive in the room in use before the next is drawn."""
         self.room_id = self.room_ids[0]
         super().__init__(hash=hash, render_mode=render_mode, debug_view=debug_view, **kwargs)
 
@@ -90,13 +92,18 @@ class RandomRoomsEnv(RoomLoopEnv):
 
     def _reset_room(self, options: dict[str, Any]) -> None:
         room = options.pop("room", None)
-        if room is None:
+        if room is None and self._episodes_left > 0:  # episodes_per_room > 1: stay a while
+            room = self.room_id
+        elif room is None:
             room = self.room_ids[int(self.np_random.integers(len(self.room_ids)))]
         elif room not in self.room_ids:
             raise ValueError(
                 f"RandomRoomsEnv.reset: room {room!r} is not one of the {len(self.room_ids)} "
                 f"{self.split} rooms ({self.room_ids[0]}..{self.room_ids[-1]})"
             )
+        if room != self.room_id or self._episodes_left <= 0:
+            self._episodes_left = self.config.episodes_per_room
+        self._episodes_left -= 1
         if room != self.room_id or self.sim is not self._cache.get((room, ())):
             self.room_id, self._untaped = int(room), ()
             self._use_cached_or_new(())
