@@ -13,7 +13,8 @@ stops. The graph file says what was driven::
       chord: {loop-a: follow}
     drive: [loop-a, loop-b, loop-a, chord]   # the edges in the order driven, junction to junction
 
-An edge driven again later in the drive is passed through, not mapped twice (its first pass is
+The drive starts where its first edge starts (at a junction, or at a dead end's far end). An
+edge driven again later in the drive is passed through, not mapped twice (its first pass is
 its map). The map's steering is the person's (the navigator's map prior); it holds no branch
 steering and no side passes.
 """
