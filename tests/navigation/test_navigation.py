@@ -557,3 +557,39 @@ def test_the_navigator_part_commands_arrives_and_takes_a_new_goal_while_driving(
     assert part.run(None) == ("follow", None, False, None, None)
     with pytest.raises(ValueError, match="no place 'moon'"):
         part.run(chord_map.hashes[walk[-1]], "moon")
+
+
+def test_the_navigator_part_follows_a_list_of_turns_and_stops_after_the_last(chord_map, tmp_path):
+    """A goal as the community asks for it: the turns at each junction. The map's own hashes
+    walked along loop-a's end, the chord and loop-a again: the first junction's turn is the
+    chord's, and after the last turn the car stops before the next junction."""
+    from privnav.deploy import NavigatorPart
+
+    path = save_network_map(chord_map, tmp_path / "chord.npz")
+    junction = chord_map.edges["loop-a"]["commands"]
+    to_chord = junction["chord"]
+    (tmp_path / "turns.txt").write_text(f"# to the chord\n{to_chord}\n")
+    part = NavigatorPart(path, goal=str(tmp_path / "turns.txt"))
+
+    def frames(edge: str, start_m: float = 0.0) -> list[int]:
+        on = np.flatnonzero(chord_map.edge_index == chord_map.edge_names.index(edge))
+        on = on[np.argsort(chord_map.s_m[on])]
+        return [int(k) for k in on if chord_map.s_m[k] >= start_m]
+
+    end = chord_map.edges["loop-a"]["length_m"]
+    walk = frames("loop-a", end - 3.0) + frames("chord") + frames("loop-a")
+    outputs = [part.run(chord_map.hashes[k]) for k in walk]
+    commands = [command for command, *_ in outputs]
+    assert to_chord in commands[: len(frames("loop-a", end - 3.0))]
+    stop = next(k for k, out in enumerate(outputs) if out[2])
+    assert stop > len(walk) - len(frames("loop-a")) and outputs[stop][3] == "loop-a"
+    assert outputs[stop][4] > end - 2.0  # before loop-a's junction, the second time
+    assert part.said[-1] == "all 1 of the turns taken: stopped"
+    other = next(c for c in ("left", "right", "straight") if c not in junction.values())
+    (tmp_path / "wrong.txt").write_text(f"{other}\n")
+    wrong = NavigatorPart(path, goal=str(tmp_path / "wrong.txt"))
+    stopped = [wrong.run(chord_map.hashes[k]) for k in frames("loop-a", end - 3.0)]
+    assert stopped[-1][2] and wrong.said[-1].startswith(f"no {other} at the junction ahead")
+    (tmp_path / "bad.txt").write_text("left\nbackwards\n")
+    with pytest.raises(ValueError, match="line 2: a turn must be one of"):
+        NavigatorPart(path, goal=str(tmp_path / "bad.txt"))

@@ -34,6 +34,32 @@ def _policy_metadata(policy: str | Path | None) -> dict[str, Any]:
     return read_metadata(policy)
 
 
+TURNS = ("left", "right", "straight")
+
+
+def _is_turns(goal: str) -> bool:
+    return str(goal).endswith(".txt")
+
+
+def read_turns(path: str | Path) -> list[str]:
+    """A goal's turns: one of :data:`TURNS` a line (blank lines and ``#`` comments skipped).
+
+    Raises:
+        ValueError: an unknown turn (names its line), or no turn at all.
+    """
+    turns = []
+    for number, line in enumerate(Path(path).read_text().splitlines(), 1):
+        turn = line.split("#", 1)[0].strip().lower()
+        if not turn:
+            continue
+        if turn not in TURNS:
+            raise ValueError(f"{path} line {number}: a turn must be one of {TURNS}; got {turn!r}")
+        turns.append(turn)
+    if not turns:
+        raise ValueError(f"{path} lists no turn; one of {TURNS} a line")
+    return turns
+
+
 class HashCamera:
     """A donkeycar part: ``cam/image_array`` (H, W, 3) uint8 RGB in, ``cam/hash`` out; the frame
     is hashed at once and dropped (nothing image-sized is kept).
@@ -162,8 +188,11 @@ class NavigatorPart:
     is believed to be; None on a map without it), ``nav/arrived``, and the pose estimate
     ``nav/edge`` and ``nav/s_m`` out.
 
-    The goal is a place name on the map; it may change while driving (the belief of where the
-    car is stays). With no goal the navigator only localises and commands ``follow``. Once it
+    The goal is a place name on the map, or a text file of turns (``left``, ``right`` or
+    ``straight``, one a line, one for each decision junction in the order the car meets them;
+    the car stops before the junction after the last); it may change while driving (the belief
+    of where the car is stays). With no goal the navigator only localises and commands
+    ``follow``. Once it
     announces arrival it says ``arrived`` until the goal changes, and :class:`HashPilot`
     stops the car.
 
@@ -194,10 +223,15 @@ class NavigatorPart:
                 f"{metadata['hash']!r}: make the map with the driver's hash (privnav navmap)"
             )
         announce_m = float(metadata.get("announce_m", ANNOUNCE_M))
-        first = goal if goal is not None else self.map.places[0].name
+        first = goal if goal is not None and not _is_turns(goal) else self.map.places[0].name
         self.navigator = Navigator(self.map, first, announce_m=announce_m)
-        self.goal = goal
+        self.goal: str | None = None
+        self.turns: list[str] | None = None
+        """The turns of a goal given as a list of them (None: a place, or no goal)."""
+        self._turns_done = 0
         self.arrived = False
+        if goal is not None:
+            self._set_goal(goal)
         self.on_announcement = on_announcement
         self.said: list[str] = []
 
@@ -210,14 +244,18 @@ class NavigatorPart:
             ValueError: a goal the map has no place of (the message lists them).
         """
         if goal is not None and goal != self.goal:
-            self.navigator.set_goal(goal)
-            self.goal, self.arrived = goal, False
+            self._set_goal(goal)
         if hash is None:
             return "follow", None, self.arrived, None, None
         if self.goal is None:
             edge, s_m = self.navigator.localise(hash)
             return "follow", self._prior(), False, edge, s_m
-        decision = self.navigator.step(hash)
+        if self.turns is not None:
+            decision, self._turns_done = self.navigator.step_turns(
+                hash, self.turns, self._turns_done
+            )
+        else:
+            decision = self.navigator.step(hash)
         if decision.announcement:
             self.said.append(decision.announcement)
             if self.on_announcement is not None:
@@ -226,8 +264,16 @@ class NavigatorPart:
         command = "follow" if self.arrived else decision.command
         return command, self._prior(), self.arrived, decision.edge, decision.s_m
 
+    def _set_goal(self, goal: str) -> None:
+        if _is_turns(goal):
+            self.turns, self._turns_done = read_turns(goal), 0
+        else:
+            self.navigator.set_goal(goal)
+            self.turns = None
+        self.goal, self.arrived = goal, False
+
     def _prior(self) -> float | None:
         return self.navigator.prior_steering() if self.map.steering is not None else None
 
 
-__all__ = ["HashCamera", "MapRecorder", "NavigatorPart"]
+__all__ = ["TURNS", "HashCamera", "MapRecorder", "NavigatorPart", "read_turns"]

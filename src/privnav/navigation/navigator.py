@@ -118,6 +118,36 @@ class Navigator:
             self.goal, self._at_goal, self._last_said = place, 0, None
             self._entered_s = self.s_m  # it has not driven past the new goal on this edge yet
 
+    def step_turns(
+        self, hash: NDArray[np.uint8], turns: list[str], done: int, advance: float = 1.0
+    ) -> tuple[Decision, int]:
+        """The decision for this frame when the route is a list of turns, one for each decision
+        junction in the order the car meets them, instead of a goal (``done``: the turns taken
+        so far; returns the decision and the turns taken now). The turn is commanded from
+        ``announce_m`` before its junction and held past it; after the last turn the car stops
+        before the next junction (``arrived``), and it stops where a turn names no way."""
+        previous_edge = self.edge
+        edge, s = self.localise(hash, advance)
+        if self.moved_on and previous_edge is not None:
+            ways = self.map.edges[previous_edge]["successors"]
+            if edge in ways and len(ways) > 1:
+                done += 1  # through a decision junction
+        spec = self.map.edges[edge]
+        held = self._command if s < HOLD_M else "follow"
+        if spec["length_m"] - s > self.announce_m or len(spec["successors"]) < 2:
+            return self._decide(held, False, None), done
+        if done >= len(turns):
+            return self._decide("follow", True, f"all {len(turns)} of the turns taken: stopped"), done
+        turn = turns[done]
+        if turn not in spec["commands"].values():
+            ways = ", ".join(sorted(spec["commands"].values()))
+            return self._decide(
+                "follow", True, f"no {turn} at the junction ahead ({ways}): stopped"
+            ), done
+        return self._decide(
+            turn, False, f"{turn} at the junction ahead ({done + 1} of {len(turns)})"
+        ), done
+
     def _scores(self, hash: NDArray[np.uint8]) -> NDArray[np.float32]:
         return self.features.similarity(hash)
 
