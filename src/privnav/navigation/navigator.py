@@ -137,7 +137,9 @@ class Navigator:
         if spec["length_m"] - s > self.announce_m or len(spec["successors"]) < 2:
             return self._decide(held, False, None), done
         if done >= len(turns):
-            return self._decide("follow", True, f"all {len(turns)} of the turns taken: stopped"), done
+            return self._decide(
+                "follow", True, f"all {len(turns)} of the turns taken: stopped"
+            ), done
         turn = turns[done]
         if turn not in spec["commands"].values():
             ways = ", ".join(sorted(spec["commands"].values()))
