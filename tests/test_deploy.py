@@ -171,15 +171,32 @@ def test_training_on_carracing_through_hash_observation_produces_a_model(tmp_pat
     assert json.loads((run / "eval.json").read_text())["n_episodes"] == 1
 
 
+def _in_donkey_env(python: str, tmp_path: Path, *args: str) -> dict:
+    """``tests/donkey_vehicle.py ARGS OUT.json`` in donkeycar's own environment, privnav from
+    source on its path; what it wrote."""
+    import json
+    import os
+    import subprocess
+
+    tests = Path(__file__).resolve().parent
+    result = subprocess.run(
+        [python, str(tests / "donkey_vehicle.py"), *args, str(tmp_path / "out.json")],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**os.environ, "PYTHONPATH": str(tests.parent / "src")},
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    return json.loads((tmp_path / "out.json").read_text())
+
+
 def test_the_pilot_drives_a_real_donkeycar_vehicle_loop_without_torch_or_mujoco(
     run: Path, tmp_path: Path
 ):
     """donkeycar 5.3 pins numpy < 2, so it lives in an environment of its own (``make test``
     builds ``.venv-donkey`` and names its python in PRIVNAV_DONKEY_PYTHON): privnav's hash and
     deploy modules must import there from source, without torch, MuJoCo or Gymnasium."""
-    import json
     import os
-    import subprocess
 
     python = os.environ.get("PRIVNAV_DONKEY_PYTHON")
     if not python:
@@ -187,15 +204,7 @@ def test_the_pilot_drives_a_real_donkeycar_vehicle_loop_without_torch_or_mujoco(
     policy = export_onnx(run, tmp_path / "policy.onnx")
     frames, _ = _recorded(10)
     np.save(tmp_path / "frames.npy", np.stack(frames))
-    tests = Path(__file__).resolve().parent
-    result = subprocess.run(
-        [python, str(tests / "donkey_vehicle.py"), str(policy), str(tmp_path / "frames.npy"),
-         str(tmp_path / "out.json")],
-        capture_output=True, text=True, timeout=300,
-        env={**os.environ, "PYTHONPATH": str(tests.parent / "src")},
-    )  # fmt: skip
-    assert result.returncode == 0, result.stderr[-3000:]
-    out = json.loads((tmp_path / "out.json").read_text())
+    out = _in_donkey_env(python, tmp_path, str(policy), str(tmp_path / "frames.npy"))
     assert out["numpy"].startswith("1.") and out["heavy_modules"] == []
     assert out["recorded_types"] == ["float"]  # only the pilot's two numbers reach the recorder
     from privnav.hashes import make_hash
@@ -372,9 +381,7 @@ def test_the_navigator_drives_a_real_donkeycar_vehicle_loop_to_a_place(
     """camera -> HashCamera -> NavigatorPart -> HashPilot in donkeycar's own loop and
     environment: the frames of the expert's drive through the junction to a place give the
     navigator's commands, its arrival and the pilot's stop, with neither torch nor MuJoCo."""
-    import json
     import os
-    import subprocess
 
     from privnav.deploy import HashCamera, NavigatorPart
     from privnav.navigation import build_network_map, command_expert, reset_options
@@ -402,15 +409,8 @@ def test_the_navigator_drives_a_real_donkeycar_vehicle_loop_to_a_place(
             break
     env.close()
     np.save(tmp_path / "frames.npy", np.stack(frames))
-    tests = Path(__file__).resolve().parent
-    result = subprocess.run(
-        [python, str(tests / "donkey_vehicle.py"), "--navigate", str(policy), str(map_path),
-         goal.name, str(tmp_path / "frames.npy"), str(tmp_path / "out.json")],
-        capture_output=True, text=True, timeout=300,
-        env={**os.environ, "PYTHONPATH": str(tests.parent / "src")},
-    )  # fmt: skip
-    assert result.returncode == 0, result.stderr[-3000:]
-    out = json.loads((tmp_path / "out.json").read_text())
+    args = [str(policy), str(map_path), goal.name, str(tmp_path / "frames.npy")]
+    out = _in_donkey_env(python, tmp_path, "--navigate", *args)
     assert out["numpy"].startswith("1.") and out["heavy_modules"] == []
     rows = out["rows"]
     assert len(rows) == len(frames)

@@ -22,7 +22,6 @@ steering and no side passes.
 from __future__ import annotations
 
 import itertools
-import json
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -46,14 +45,9 @@ def read_recording(path: str | Path) -> tuple[dict[str, Any], dict[str, NDArray[
             than its spec gives, a raw hash, or any image array).
     """
     from privnav.hashes import make_hash
+    from privnav.waypoints.mapping import read_map_file
 
-    with np.load(path, allow_pickle=False) as data:
-        if "header" not in data:
-            raise ValueError(f"{path} is not a privnav drive recording (no header)")
-        header: dict[str, Any] = json.loads(str(data["header"]))
-        arrays = {key: data[key] for key in data.files if key != "header"}
-    if header.get("format") != DRIVE_FORMAT:
-        raise ValueError(f"{path}: expected format {DRIVE_FORMAT!r}; got {header.get('format')!r}")
+    header, arrays = read_map_file(path, DRIVE_FORMAT)  # the map files' format, another kind
     image_hash = make_hash(header["hash"])
     extra = sorted(set(arrays) - {"hashes", "angle", "throttle"})
     hashes = arrays.get("hashes")
