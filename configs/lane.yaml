@@ -1,10 +1,13 @@
-# The lane test: the hashes the design search chose (docs/results/design/front.md) beside
-# raw frames, every one by the same recipe -- the design's (DAgger from the expert in 32 train
-# rooms, the CIFAR CNN, 10 passes a round) at the generalise budget of 40,960 steps -- 3 seeds,
+# The lane recipe: follow the tape round a loop in rooms no training used, with no map. The
+# navigation recipe (configs/navigate.yaml) applied to the loops (privnav/RandomRooms-v0): DAgger
+# from the expert in 256 training rooms, the colour grid hash read cell by cell (`features:
+# cells`), mirrored samples, 4 passes a round and 300-step training episodes. Raw 64x64 frames go
+# beside it by the same recipe (their network is the CIFAR CNN: raw frames have no cells). 3 seeds,
 # the best checkpoint on 4 validation rooms x 2 starts, then the held-out suite (20 test rooms x 4
-# starts, plain, mirrored, dim, bright, people). Chosen on validation rooms only; the test rooms
-# are first driven here. Results: docs/results/lane/.
-name: lane
+# starts; plain, mirrored, dim, bright, people). Chosen on validation rooms only; the test rooms are
+# first driven by the suite. Results: docs/results/lane-recipe/.
+#   privnav experiment configs/lane.yaml
+name: lane-recipe
 steps: 40960
 seeds: [0, 1, 2]
 parallel: 2
@@ -13,19 +16,16 @@ eval_max_steps: 1500
 suite: heldout
 train:
   algo: dagger
-  rooms: 32
+  rooms: 256
   val_rooms: 4
   val_every: 8192
   val_starts: 2
   n_envs: 2
   vec_env: dummy
   torch_threads: 1
-  features: cifar
-  checkpoint_every: 10000
-  dagger: {steps_per_round: 2048, epochs: 10, batch_size: 256, probe_steps: 512, probe_rooms: 4}
+  checkpoint_every: 8192
+  env: {max_steps: 300}
+  dagger: {steps_per_round: 2048, mirror: true}
 runs:
-  # the front's most useful hash: validation success 0.50, room re-id 0.32, ridge +1.25 dB, person AUC 0.55
-  - {name: lane-useful, hash: "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40"}
-  # the front's most private hash that still drove validation rooms: 0.25, 0.27, +0.57 dB, 0.50
-  - {name: lane-private, hash: "hvline:segment=4,bin=8,grid_rows=2,grid_cols=7,band_top_pct=50"}
-  - {name: raw, hash: "none:height=64,width=64"}
+  - {name: colour, hash: "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1", train: {features: cells}}
+  - {name: raw, hash: "none:height=64,width=64", train: {features: cifar}}

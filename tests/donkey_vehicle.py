@@ -6,8 +6,11 @@ Run by ``tests/test_deploy.py`` in the separate environment that ``make test`` b
 
     python tests/donkey_vehicle.py POLICY.onnx FRAMES.npy OUT.json
     python tests/donkey_vehicle.py --navigate POLICY.onnx MAP.npz GOAL FRAMES.npy OUT.json
+    python tests/donkey_vehicle.py --sim PORT POLICY.onnx STEPS OUT.json
 
-A camera part replays recorded RGB frames as ``cam/image_array``, the pilot turns each into
+With ``--sim`` the camera is a car in ``privnav sim-server`` (another process, privnav's own
+environment): the loop is closed, the pilot's outputs drive the car the next frame comes from.
+Otherwise a camera part replays recorded RGB frames as ``cam/image_array``, the pilot turns each into
 ``pilot/angle`` and ``pilot/throttle``, and a recorder part (the role of donkeycar's tub writer)
 keeps what reaches it. OUT.json holds the recorded actions, what the recorder was handed, the
 numpy version and which heavy modules were loaded.
@@ -131,8 +134,56 @@ def navigate(policy: str, map_path: str, goal: str, frames_path: str, out: str) 
         json.dump(result, handle)
 
 
+class SimRecorder:
+    """The tub writer's place in a vehicle driving in ``privnav sim-server``."""
+
+    def __init__(self) -> None:
+        self.rows: list[dict[str, Any]] = []
+        self.hashes: list[Any] = []
+
+    def run(self, hashed: Any, pos: Any, cte: float, angle: float, throttle: float) -> None:
+        self.hashes.append(hashed)
+        self.rows.append({"pos": list(pos), "cte": cte, "angle": angle, "throttle": throttle})
+
+
+def drive_sim(port: str, policy: str, steps: str, out: str) -> None:
+    """SimCamera -> HashCamera -> HashPilot, the pilot's outputs back to the car."""
+    import numpy as np
+    from donkeycar.vehicle import Vehicle
+
+    from privnav.deploy import HashCamera, HashPilot, SimCamera
+
+    vehicle = Vehicle()
+    recorder = SimRecorder()
+    vehicle.add(
+        SimCamera(port=int(port)),
+        inputs=["pilot/angle", "pilot/throttle"],
+        outputs=["cam/image_array", "sim/pos", "sim/cte", "sim/hit"],
+    )
+    vehicle.add(HashCamera(policy), inputs=["cam/image_array"], outputs=["cam/hash"])
+    vehicle.add(
+        HashPilot(policy, from_hash=True),
+        inputs=["cam/hash"],
+        outputs=["pilot/angle", "pilot/throttle"],
+    )
+    vehicle.add(
+        recorder, inputs=["cam/hash", "sim/pos", "sim/cte", "pilot/angle", "pilot/throttle"]
+    )
+    vehicle.start(rate_hz=200, max_loop_count=int(steps))
+    np.save(out + ".hashes.npy", np.stack(recorder.hashes))
+    heavy = ("torch", "mujoco", "gymnasium", "stable_baselines3", "matplotlib")
+    result = {
+        "rows": recorder.rows,
+        "heavy_modules": sorted(m for m in sys.modules if m.split(".")[0] in heavy),
+    }
+    with open(out, "w") as handle:
+        json.dump(result, handle)
+
+
 if __name__ == "__main__":
     if sys.argv[1] == "--navigate":
         navigate(*sys.argv[2:7])
+    elif sys.argv[1] == "--sim":
+        drive_sim(*sys.argv[2:6])
     else:
         main(*sys.argv[1:4])

@@ -114,9 +114,10 @@ def test_every_command_module_adds_its_commands_and_each_has_help():
         "privacy",
         "waypoints",
         "export",
+        "sim-server",
         "reproduce",
     }
-    assert len(GROUPS) == 10
+    assert len(GROUPS) == 11
     for name, sub in choices.items():
         assert sub.format_help().startswith("usage: privnav " + name), name
 

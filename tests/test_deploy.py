@@ -217,6 +217,46 @@ def test_the_pilot_drives_a_real_donkeycar_vehicle_loop_without_torch_or_mujoco(
     assert np.allclose(out["actions"], expected, atol=1e-5)
 
 
+def test_a_donkeycar_vehicle_drives_a_car_in_the_sim_server_of_another_process(
+    run: Path, tmp_path: Path
+):
+    """The car side in donkeycar's environment, the room in privnav's, a socket between them:
+    the pilot's outputs drive the car whose next frame the camera hashes."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    python = os.environ.get("PRIVNAV_DONKEY_PYTHON")
+    if not python:
+        pytest.skip("needs donkeycar's own environment: run `make test` (it builds .venv-donkey)")
+    policy = export_onnx(run, tmp_path / "policy.onnx")
+    server = subprocess.Popen(
+        [sys.executable, "-m", "privnav.cli", "sim-server", "--port", "0", "--camera", "48x64"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+    )
+    try:
+        line = server.stdout.readline()  # type: ignore[union-attr]
+        assert "privnav sim-server: loop on 127.0.0.1:" in line, line
+        port = line.strip().rsplit(":", 1)[1]
+        out = _in_donkey_env(python, tmp_path, "--sim", port, str(policy), "40")
+    finally:
+        server.terminate()
+        server.wait(timeout=30)
+    assert out["heavy_modules"] == []
+    rows = out["rows"]
+    assert len(rows) == 40
+    hashes = np.load(tmp_path / "out.json.hashes.npy")
+    assert hashes.shape == (40, *read_metadata(policy)["observation_shape"])
+    pilot = HashPilot(policy, from_hash=True)  # the actions are the pilot's, for those hashes
+    assert np.allclose([[r["angle"], r["throttle"]] for r in rows], [pilot.run(h) for h in hashes])
+    driven = np.abs(np.diff([r["pos"] for r in rows], axis=0)).sum()
+    assert driven > 0.02 and np.mean([r["throttle"] for r in rows]) > 0  # by the pilot's throttle
+    assert json.dumps(rows).count("image") == 0  # no frame reached the recorder
+
+
 NETWORK = {"scene": {**SMALL["scene"], "track": {"network": "chord"}}}
 
 

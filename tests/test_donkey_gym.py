@@ -1,14 +1,16 @@
-"""gym-donkeycar's env through shimmy and HashObservation, without the Donkey Simulator.
+"""gym-donkeycar's own ``DonkeyEnv``, unmodified, against privnav's room over a real socket.
 
-gym-donkeycar 1.0 (the version on PyPI) speaks the old ``gym`` API and, in ``__init__``, starts
-a Unity process and blocks until that simulator connects over TCP. The test keeps
-gym-donkeycar's own ``DonkeyEnv`` (its spaces, reset, step, frame skip) and replaces only the two
-simulator-side objects: the Unity process, and the socket link, by a stand-in that serves
-frames rendered by privnav's room at the Donkey camera's 120x160 RGB.
+gym-donkeycar 1.0 (the version on PyPI) speaks the old ``gym`` API, listens on a port and starts
+the simulator binary that ``DONKEY_SIM_PATH`` names; here that binary is ``privnav-donkey-sim``,
+which connects back and serves privnav's room with the Donkey Simulator's messages. The thesis's
+pipeline (gym-donkeycar, a hash wrapper, Stable-Baselines3 PPO) then trains on it.
 """
 
 from __future__ import annotations
 
+import shutil
+import socket
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -21,66 +23,51 @@ donkey_env = pytest.importorskip("gym_donkeycar.envs.donkey_env")
 shimmy = pytest.importorskip("shimmy")
 
 
-class NoUnity:
-    def start(self, *args: Any, **kwargs: Any) -> None: ...
-
-    def quit(self) -> None: ...
-
-
-class RoomSimLink:
-    """Stands in for ``DonkeyUnitySimContoller``: frames from privnav's room, not from Unity."""
-
-    served: list[np.ndarray] = []  # noqa: RUF012 (the test reads what was served)
-
-    def __init__(self, level: int, time_step: float = 0.05, port: int = 9091) -> None:
-        from privnav.sim import SceneConfig, Track
-        from privnav.sim.world import RoomSim
-
-        scene = SceneConfig()  # its camera is the Donkey camera: 120x160 RGB
-        self.track = Track(scene.track)
-        self.sim = RoomSim(scene)
-        self.actions: list[np.ndarray] = []
-        self.s_m = 0.0
-
-    def get_sensor_size(self) -> tuple[int, int, int]:
-        return (120, 160, 3)
-
-    def wait_until_loaded(self) -> None: ...
-
-    def reset(self) -> None:
-        self.s_m = 0.0
-        self.sim.set_car_pose(*self.track.pose_at(self.s_m))
-
-    def take_action(self, action: np.ndarray) -> None:
-        """Moves the car along the lane by its throttle (the dynamics are Unity's, not tested)."""
-        self.actions.append(np.asarray(action))
-        self.s_m += 0.1 * float(action[1])
-        self.sim.set_car_pose(*self.track.pose_at(self.s_m))
-
-    def observe(self) -> tuple[np.ndarray, float, bool, dict[str, Any]]:
-        frame = self.sim.render_camera()
-        RoomSimLink.served.append(frame)
-        return frame, 1.0, False, {"cte": 0.0}
+def _free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return int(sock.getsockname()[1])
 
 
-def test_hash_observation_wraps_gym_donkeycar_through_shimmy(monkeypatch: pytest.MonkeyPatch):
-    monkeypatch.setattr(donkey_env, "DonkeyUnityProcess", NoUnity)
-    monkeypatch.setattr(donkey_env, "DonkeyUnitySimContoller", RoomSimLink)
-    monkeypatch.setattr(donkey_env.time, "sleep", lambda s: None)  # reset waits 1 s for Unity
-    legacy = donkey_env.GeneratedTrackEnv()  # gym-donkeycar's own class, old gym API
-    env = HashObservation(shimmy.GymV21CompatibilityV0(env=legacy), "hline")
+@pytest.fixture
+def donkey(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> Any:
+    """gym-donkeycar's ``GeneratedRoadsEnv`` (level 0: privnav's loop room), its simulator the
+    ``privnav-donkey-sim`` binary in a process of its own."""
+    binary = shutil.which("privnav-donkey-sim")
+    if binary is None:
+        pytest.skip("privnav-donkey-sim is not installed (pip install -e .)")
+    monkeypatch.chdir(tmp_path)  # the binary's log file: unitylog.txt, as Unity's
+    monkeypatch.setenv("DONKEY_SIM_PATH", binary)
+    monkeypatch.setenv("DONKEY_SIM_PORT", str(_free_port()))
+    monkeypatch.setenv("DONKEY_SIM_HEADLESS", "1")
+    monkeypatch.setenv("PRIVNAV_SIM_SCENES", "loop")
+    legacy = donkey_env.GeneratedRoadsEnv()
+    yield legacy
+    legacy.close()  # kills the simulator process, as it kills Unity
 
+
+def test_gym_donkeycar_drives_privnav_room_over_a_socket_and_ppo_trains_on_its_hash(donkey: Any):
+    from stable_baselines3 import PPO
+
+    env = HashObservation(shimmy.GymV21CompatibilityV0(env=donkey), "hline")
     assert env.observation_space.shape == (1, 64, 64) and env.observation_space.dtype == np.uint8
-    assert env.action_space.shape == (2,) and env.action_space.high[1] == legacy.THROTTLE_MAX
+    assert env.action_space.shape == (2,) and env.action_space.high[1] == donkey.THROTTLE_MAX
     hline = make_hash("hline")
     obs, info = env.reset(seed=0)
-    first = RoomSimLink.served[-1]
-    assert first.shape == (120, 160, 3) and np.array_equal(obs, hline.encode(to_grey(first)))
-    obs, reward, terminated, truncated, info = env.step(np.array([0.1, 0.3], dtype=np.float32))
-    # the frame skip of 2 reached the link; the last frame served is the one hashed
-    assert len(legacy.viewer.actions) == 2 and reward == 1.0 and not (terminated or truncated)
-    assert not np.array_equal(RoomSimLink.served[-1], first)  # the car moved: another frame
-    assert np.array_equal(obs, hline.encode(to_grey(RoomSimLink.served[-1])))
-    assert info == {"cte": 0.0}  # nothing image-like leaves through info
-    env.close()
-    legacy.viewer.sim.close()
+    first = donkey.viewer.handler.image_array  # the frame the simulator sent, decoded by gym
+    assert first.shape == (120, 160, 3) and first.dtype == np.uint8 and first.std() > 5
+    assert np.array_equal(obs, hline.encode(to_grey(first)))
+    for _ in range(5):
+        obs, _, _, _, info = env.step(np.array([0.0, 0.5], np.float32))
+    frame = donkey.viewer.handler.image_array
+    assert not np.array_equal(frame, first)  # the car moved: another frame
+    assert np.array_equal(obs, hline.encode(to_grey(frame)))
+    assert set(info) == {"pos", "cte", "speed", "hit"}  # gym-donkeycar's info: no image in it
+    assert info["speed"] > 0.2 and info["hit"] == "none"
+    assert abs(float(np.hypot(info["pos"][0], info["pos"][2]))) > 0
+
+    model = PPO("CnnPolicy", env, n_steps=32, batch_size=16, n_epochs=1, seed=0, device="cpu")
+    model.learn(total_timesteps=64)
+    assert model.num_timesteps >= 64
+    action, _ = model.predict(obs, deterministic=True)
+    assert action.shape == (2,)

@@ -1,7 +1,7 @@
 """The ``privnav`` command: parses arguments and calls the library. Nothing imports this package.
 
 One module per command group (``show``, ``train``, ``evaluate``, ``experiment``, ``design``,
-``privacy``, ``waypoints``, ``navigate``, ``export``, ``reproduce``), each with ``add_parsers(sub)`` and one ``cmd_*`` function per
+``privacy``, ``waypoints``, ``navigate``, ``export``, ``sim_server``, ``reproduce``), each with ``add_parsers(sub)`` and one ``cmd_*`` function per
 command. Building the parser imports only configs and constants (no torch, Stable-Baselines3,
 MuJoCo or the privacy attacks), so ``privnav --help`` answers at once; each ``cmd_*`` imports
 the library code it calls.
@@ -22,12 +22,14 @@ from privnav.cli import (
     privacy,
     reproduce,
     show,
+    sim_server,
     train,
     waypoints,
 )
 
 GROUPS = (
-    show, train, evaluate, experiment, design, privacy, waypoints, navigate, export, reproduce,
+    show, train, evaluate, experiment, design, privacy, waypoints, navigate, export, sim_server,
+    reproduce,
 )  # fmt: skip
 """The command modules, in the order ``privnav --help`` lists their commands."""
 

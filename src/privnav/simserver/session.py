@@ -1,0 +1,176 @@
+"""A client's session with the simulator: the scene it loaded and the car's episode in it."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from privnav.simserver.protocol import PROTOCOL_VERSION, check_scene, encode_image, error_message
+
+log = logging.getLogger(__name__)
+
+
+def make_scene_env(name: str, camera_px: tuple[int, int] = (120, 160), **fields: Any) -> Any:
+    """The env of scene ``name`` with raw grey observations (the server renders the RGB frame
+    itself), a ``camera_px`` (height, width) camera, and no lane limit or time limit: the
+    client decides when an episode ends."""
+    import gymnasium as gym
+
+    import privnav.envs  # noqa: F401  (registers the envs)
+    from privnav.sim.rooms import SPLIT_OFFSETS, split_of
+
+    check_scene(name)
+    camera = {"camera": {"height_px": camera_px[0], "width_px": camera_px[1]}}
+    fields = {"max_cte_m": 1e3, "max_steps": 10**9, "scene": camera, **fields}
+    if name in ("loop", "plain"):
+        return gym.make("privnav/RoomLoop-v0", hash=None, preset=_preset(name), **fields)
+    if name.startswith("loop-"):
+        room_id = int(name.removeprefix("loop-"))
+        split = split_of(room_id)
+        return gym.make(
+            "privnav/RandomRooms-v0",
+            hash=None,
+            rooms=split,
+            n_rooms=room_id - SPLIT_OFFSETS[split] + 1,
+            cache_size=1,
+            **fields,
+        )
+    from privnav.navigation.mapping import make_network_env
+
+    return make_network_env(None, {"room": int(name)}, **fields)
+
+
+def _preset(name: str) -> str:
+    return "plain" if name == "plain" else "default"
+
+
+@dataclass
+class DonkeySession:
+    """One client's session: the scene it loaded, and the car's episode in it."""
+
+    scenes: Sequence[str]
+    seed: int = 0
+    camera_px: tuple[int, int] = (120, 160)
+    env: Any = None
+    scene: str | None = None
+    steps: int = 0
+    control: tuple[float, float] = (0.0, 0.0)
+    info: dict[str, Any] = field(default_factory=dict)
+    _envs: dict[str, Any] = field(default_factory=dict)
+    _episodes: int = 0
+
+    def greeting(self) -> list[dict[str, Any]]:
+        return [{"msg_type": "scene_selection_ready", "loaded": "1"}]
+
+    def handle(self, message: dict[str, Any]) -> list[dict[str, Any]]:
+        """The replies to one client message; a message it cannot act on gets an ``error``."""
+        kind = message.get("msg_type")
+        handler = self._HANDLERS.get(kind) if isinstance(kind, str) else None
+        if handler is None:
+            return [
+                error_message(
+                    f"unknown msg_type {kind!r}; expected one of {sorted(self._HANDLERS)}"
+                )
+            ]
+        try:
+            return handler(self, message)
+        except (KeyError, TypeError, ValueError) as error:
+            return [error_message(f"{kind}: {error}")]
+
+    def _scene_names(self, message: dict[str, Any]) -> list[dict[str, Any]]:
+        return [{"msg_type": "scene_names", "scene_names": list(self.scenes)}]
+
+    def _load_scene(self, message: dict[str, Any]) -> list[dict[str, Any]]:
+        name = message["scene_name"]
+        if name not in self.scenes:
+            raise ValueError(f"scene_name {name!r} is not served; served: {list(self.scenes)}")
+        if name not in self._envs:
+            log.info("building scene %s", name)
+            self._envs[name] = make_scene_env(name, self.camera_px)
+        self.env, self.scene = self._envs[name], name
+        self._reset()
+        return [{"msg_type": "car_loaded"}]
+
+    def _reset_car(self, message: dict[str, Any]) -> list[dict[str, Any]]:
+        self._require_scene()
+        self._reset()
+        return [self.telemetry()]
+
+    def _control(self, message: dict[str, Any]) -> list[dict[str, Any]]:
+        self._require_scene()
+        steering = float(message["steering"])
+        throttle = float(message["throttle"])
+        if not (np.isfinite(steering) and np.isfinite(throttle)):
+            raise ValueError(f"steering and throttle must be finite; got {steering}, {throttle}")
+        self.control = (float(np.clip(steering, -1, 1)), float(np.clip(throttle, 0, 1)))
+        _, _, _, _, self.info = self.env.step(np.array(self.control, dtype=np.float32))
+        self.steps += 1
+        return [self.telemetry()]
+
+    def _exit_scene(self, message: dict[str, Any]) -> list[dict[str, Any]]:
+        self.env = self.scene = None
+        return self.greeting()
+
+    def _protocol(self, message: dict[str, Any]) -> list[dict[str, Any]]:
+        return [{"msg_type": "protocol_version", "version": PROTOCOL_VERSION}]
+
+    def _ignore(self, message: dict[str, Any]) -> list[dict[str, Any]]:
+        return []
+
+    _HANDLERS = {  # noqa: RUF012 (a class-level table of methods)
+        "get_scene_names": _scene_names,
+        "load_scene": _load_scene,
+        "reset_car": _reset_car,
+        "control": _control,
+        "exit_scene": _exit_scene,
+        "get_protocol_version": _protocol,
+        "car_config": _ignore,
+        "cam_config": _ignore,
+        "quit_app": _ignore,
+    }
+
+    def _require_scene(self) -> None:
+        if self.env is None:
+            raise ValueError("no scene loaded: send load_scene first")
+
+    def _reset(self) -> None:
+        options = {"start": 0.0} if not self.scene or not self.scene.isdigit() else {}
+        seed = self.seed if self._episodes == 0 else None
+        _, self.info = self.env.reset(seed=seed, options=options)
+        self._episodes += 1
+        self.steps, self.control = 0, (0.0, 0.0)
+
+    def telemetry(self) -> dict[str, Any]:
+        room = self.env.unwrapped
+        frame = room.sim.render_camera()  # the server is the camera: this frame is what it sends
+        x, y = self.info.get("pos", (0.0, 0.0))
+        return {
+            "msg_type": "telemetry",
+            "image": encode_image(frame),
+            "pos_x": float(x),
+            "pos_y": 0.0,
+            "pos_z": float(y),
+            "yaw": float(self.info.get("yaw", 0.0)),
+            "speed": float(self.info.get("speed", 0.0)),
+            "cte": float(self.info.get("cte", 0.0)),
+            "hit": str(self.info.get("hit", "none")),
+            "steering_angle": self.control[0],
+            "throttle": self.control[1],
+            "time": self.steps / 15.0,
+            "scene": self.scene,
+        }
+
+    def leave(self) -> None:
+        """The client has gone: the next one loads a scene and starts a new episode."""
+        self.env = self.scene = None
+        self._episodes = max(self._episodes, 1)
+
+    def close(self) -> None:
+        for env in self._envs.values():
+            env.close()
+        self._envs.clear()
+        self.env = self.scene = None

@@ -1,0 +1,122 @@
+"""privnav's room behind the Donkey Simulator protocol, over real sockets: what a car sees, and
+how the server copes with bad messages, a dropped client and a second client."""
+
+from __future__ import annotations
+
+import json
+import socket
+import threading
+from typing import Any
+
+import numpy as np
+import pytest
+
+from privnav.deploy.sim_link import SimCamera, decode_image
+from privnav.simserver import MessageReader, check_scene, serve
+
+
+def test_the_reader_splits_objects_sent_back_to_back_in_pieces_and_skips_bad_ones():
+    reader = MessageReader()
+    assert reader.feed(b'{"msg_type": "a"}{"msg_type": "b"}\n{"msg_type": "c", "x": "{\\"') == [
+        {"msg_type": "a"},
+        {"msg_type": "b"},
+    ]
+    assert reader.errors == []  # the third is not complete yet
+    assert reader.feed(b'}"}  junk {"bad": } {"msg_type": "d"}') == [
+        {"msg_type": "c", "x": '{"}'},
+        {"msg_type": "d"},
+    ]
+    assert len(reader.errors) == 2
+    assert "junk" in reader.errors[0] and "malformed JSON" in reader.errors[1]
+
+
+def test_a_scene_name_that_is_no_room_is_refused_naming_the_forms():
+    assert check_scene("loop-2000003") == "loop-2000003" and check_scene("2000001") == "2000001"
+    with pytest.raises(ValueError, match=r"'kitchen'.*'loop', 'plain', 'loop-N'.*'N'"):
+        check_scene("kitchen")
+
+
+class Client:
+    """A raw protocol client: sends JSON, reads the server's newline-ended messages."""
+
+    def __init__(self, port: int) -> None:
+        self.sock = socket.create_connection(("127.0.0.1", port), timeout=60)
+        self.reader = MessageReader()
+        self.pending: list[dict[str, Any]] = []
+
+    def send(self, raw: bytes | dict[str, Any]) -> None:
+        self.sock.sendall(raw if isinstance(raw, bytes) else json.dumps(raw).encode())
+
+    def next(self) -> dict[str, Any]:
+        while not self.pending:
+            data = self.sock.recv(1 << 16)
+            if not data:
+                return {"msg_type": "<closed>"}
+            self.pending.extend(self.reader.feed(data))
+        return self.pending.pop(0)
+
+
+@pytest.fixture
+def server() -> Any:
+    """``serve`` on a free port in a thread, for at most 3 clients."""
+    ports: list[int] = []
+    ready = threading.Event()
+
+    def on_ready(port: int) -> None:
+        ports.append(port)
+        ready.set()
+
+    thread = threading.Thread(
+        target=serve,
+        kwargs={"scenes": ["loop"], "port": 0, "max_clients": 3, "ready": on_ready},
+        daemon=True,
+    )
+    thread.start()
+    assert ready.wait(30)
+    yield ports[0]
+    thread.join(timeout=1)
+
+
+def test_the_server_survives_bad_messages_a_dropped_car_and_a_second_car(server: int):
+    first = Client(server)
+    assert first.next()["msg_type"] == "scene_selection_ready"
+    first.send(b'not json {"bad": }')
+    errors = [first.next(), first.next()]
+    assert [e["msg_type"] for e in errors] == ["error", "error"]
+    assert "not JSON" in errors[0]["error"] and "malformed" in errors[1]["error"]
+    first.send({"msg_type": "teleport"})
+    assert "unknown msg_type 'teleport'" in first.next()["error"]
+    first.send({"msg_type": "control", "steering": 0, "throttle": 0.5})
+    assert "send load_scene first" in first.next()["error"]
+    first.send({"msg_type": "get_scene_names"})
+    assert first.next() == {"msg_type": "scene_names", "scene_names": ["loop"]}
+    first.send({"msg_type": "load_scene", "scene_name": "kitchen"})
+    assert "'kitchen' is not served" in first.next()["error"]
+
+    second = Client(server)  # while the first drives: refused, the first unharmed
+    assert second.next()["msg_type"] == "busy" and second.next()["msg_type"] == "<closed>"
+
+    first.send({"msg_type": "load_scene", "scene_name": "loop"})
+    assert first.next()["msg_type"] == "car_loaded"
+    first.send({"msg_type": "reset_car"})
+    start = first.next()
+    assert start["msg_type"] == "telemetry" and start["time"] == 0.0
+    for _ in range(6):  # back to back, as gym-donkeycar sends them
+        first.send({"msg_type": "control", "steering": "0.0", "throttle": "0.6", "brake": "0.0"})
+    moved = [first.next() for _ in range(6)][-1]
+    assert moved["time"] == pytest.approx(6 / 15) and moved["throttle"] == 0.6
+    assert np.hypot(moved["pos_x"] - start["pos_x"], moved["pos_z"] - start["pos_z"]) > 0.05
+    first.send({"msg_type": "control", "steering": "nan", "throttle": 0.5})
+    assert "finite" in first.next()["error"]
+    frame = decode_image(moved["image"])
+    assert frame.shape == (120, 160, 3) and frame.dtype == np.uint8 and frame.std() > 5
+    first.sock.close()  # dropped mid-episode
+
+    camera = SimCamera(port=server)  # the next car: a fresh episode where the first began
+    image, pos, _, hit = camera.run(None, None)
+    assert camera.telemetry["time"] == 0.0 and hit == "none"
+    assert pos == pytest.approx((start["pos_x"], start["pos_z"]), abs=1e-6)
+    assert np.array_equal(image, decode_image(start["image"]))
+    image, pos, _, _ = camera.run(0.0, 0.6)
+    assert camera.steps == 1 and camera.telemetry["time"] == pytest.approx(1 / 15)
+    camera.shutdown()
