@@ -33,7 +33,7 @@ def _median_us(fn, inputs) -> float:
 
 def main() -> None:
     from privnav.deploy import HashPilot, export_onnx
-    from privnav.deploy.onnx_policy import _policy_module
+    from privnav.deploy.export import _policy_module
     from privnav.hashes import make_hash, to_grey
     from privnav.training.runs import load_model
     from privnav.training.train import train

@@ -83,7 +83,8 @@ def test_the_cycle_finder_finds_a_cycle():
         ("privnav.evaluation", "privnav.experiments"),
         ("privnav.figures", "privnav.training"),  # figures take data
         ("privnav.navigation.navigator", "privnav.training"),  # it runs on a car
-        ("privnav.deploy.parts", "privnav.envs"),  # so do the car parts
+        ("privnav.deploy.parts", "privnav.training"),  # so do the car parts
+        ("privnav.deploy.pilot", "privnav.training"),
         ("privnav.deploy.sim_link", "privnav.envs"),
         ("privnav.simserver.protocol", "privnav.envs"),  # the car's side of the socket
     ],

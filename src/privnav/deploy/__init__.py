@@ -11,8 +11,9 @@ sim-server``, so that the same parts run against privnav's room from another pro
 
 from __future__ import annotations
 
-from privnav.deploy.onnx_policy import HashPilot, export_onnx, read_metadata
+from privnav.deploy.export import export_onnx
 from privnav.deploy.parts import HashCamera, MapRecorder, NavigatorPart
+from privnav.deploy.pilot import HashPilot, read_metadata
 from privnav.deploy.sim_link import SimCamera
 
 __all__ = [

@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 def _policy_metadata(policy: str | Path | None) -> dict[str, Any]:
     if policy is None:
         return {}
-    from privnav.deploy.onnx_policy import read_metadata
+    from privnav.deploy.pilot import read_metadata
 
     return read_metadata(policy)
 
@@ -170,7 +170,7 @@ class MapRecorder:
 
     def shutdown(self) -> Path:
         """Write the recording (the drive so far)."""
-        from privnav.waypoints.mapping import write_map_file
+        from privnav.waypoints.mapfile import write_map_file
 
         controls = np.asarray(self.controls, np.float32).reshape(-1, 2)
         return write_map_file(

@@ -129,7 +129,7 @@ def _describe(room: Mapping[str, Any]) -> str:
 
 def save_network_map(network_map: NetworkMap, path: str | Path) -> Path:
     """Write ``path`` (``.npz`` with a JSON header); never overwrites."""
-    from privnav.waypoints.mapping import write_map_file
+    from privnav.waypoints.mapfile import write_map_file
 
     header = {
         "format": MAP_FORMAT,
@@ -161,7 +161,7 @@ def save_network_map(network_map: NetworkMap, path: str | Path) -> Path:
 
 def load_network_map(path: str | Path) -> NetworkMap:
     """Read a map written by :func:`save_network_map`."""
-    from privnav.waypoints.mapping import read_map_file
+    from privnav.waypoints.mapfile import read_map_file
 
     header, arrays = read_map_file(path, MAP_FORMAT)
     return NetworkMap(

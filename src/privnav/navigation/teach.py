@@ -45,7 +45,7 @@ def read_recording(path: str | Path) -> tuple[dict[str, Any], dict[str, NDArray[
             than its spec gives, a raw hash, or any image array).
     """
     from privnav.hashes import make_hash
-    from privnav.waypoints.mapping import read_map_file
+    from privnav.waypoints.mapfile import read_map_file
 
     header, arrays = read_map_file(path, DRIVE_FORMAT)  # the map files' format, another kind
     image_hash = make_hash(header["hash"])

@@ -9,9 +9,6 @@ car's odometry (distance travelled per frame, as wheel encoders measure it). The
 from __future__ import annotations
 
 import dataclasses
-import json
-import os
-import tempfile
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -19,7 +16,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from privnav.hashes import make_hash
+from privnav.waypoints.mapfile import read_map_file, write_map_file
 from privnav.waypoints.places import Waypoint
 
 MAP_FORMAT = "privnav place map v1"
@@ -143,45 +140,6 @@ def save_map(place_map: PlaceMap, path: str | Path) -> Path:
         "waypoints": [dataclasses.asdict(w) for w in place_map.waypoints],
     }
     return write_map_file(path, header, hashes=place_map.hashes, s_m=place_map.s_m)
-
-
-def write_map_file(path: str | Path, header: dict[str, Any], **arrays: NDArray[Any]) -> Path:
-    """A map file: ``arrays`` and a JSON ``header`` (plus ``contains_raw_frames``, from its
-    ``hash``) in one compressed ``.npz``; never overwrites. The file appears whole or not at
-    all: it is written beside ``path`` and linked into place, so a reader (another benchmark
-    that wants the same map) never opens half a map, and a failed write leaves nothing."""
-    path = Path(path)
-    taken = f"{path} exists; maps are never overwritten, choose another path"
-    if path.exists():  # before the work of writing it
-        raise FileExistsError(taken)
-    # a hash map holds no frame; the raw baseline's (``none:...``) holds thumbnails
-    header = {**header, "contains_raw_frames": not make_hash(header["hash"]).is_private}
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.name}.", suffix=".part") as f:
-        np.savez_compressed(f, allow_pickle=False, header=np.array(json.dumps(header)), **arrays)
-        f.flush()
-        try:
-            os.link(f.name, path)  # fails if another writer got there first: never overwrites
-        except FileExistsError:
-            raise FileExistsError(taken) from None
-    return path
-
-
-def read_map_file(path: str | Path, expected_format: str) -> tuple[dict[str, Any], dict[str, Any]]:
-    """The header and arrays of a map file written by :func:`write_map_file`.
-
-    Raises:
-        ValueError: no header, or another format than ``expected_format``.
-    """
-    with np.load(path, allow_pickle=False) as data:
-        if "header" not in data:
-            raise ValueError(f"{path} is not a privnav map (no header)")
-        header: dict[str, Any] = json.loads(str(data["header"]))
-        if header.get("format") != expected_format:
-            raise ValueError(
-                f"{path}: expected format {expected_format!r}; got {header.get('format')!r}"
-            )
-        return header, {key: data[key] for key in data.files if key != "header"}
 
 
 def load_map(path: str | Path) -> PlaceMap:
