@@ -30,7 +30,7 @@ def taught(tmp_path_factory):
     network = env.unwrapped.network
     recorder = MapRecorder(folder / "drive.npz", "hline", camera_px=(48, 64))
     expert = command_expert(env)
-    edge, passed, speeds, place_s = info["edge"], 0, [], None
+    edge, passed, speeds, place_s, full = info["edge"], 0, [], None, []
     chord_m = network.edges["chord"].length_m
     for _ in range(5000):
         mark = None
@@ -43,6 +43,7 @@ def taught(tmp_path_factory):
         action = expert(obs, info)
         recorder.run(obs["hash"], float(action[0]), float(action[1]), mark)
         speeds.append(info["forward_vel"])
+        full.append(info["forward_vel"] / max(float(action[1]), 1e-3))  # speed per throttle
         if mark == "end":
             break
         obs, _, terminated, truncated, info = env.step(action)
@@ -59,6 +60,7 @@ def taught(tmp_path_factory):
             for name in network.edges
         },
         "drive": DRIVE,
+        "full_throttle_m_s": float(np.median(full[20:])),
     }
     (folder / "graph.yaml").write_text(yaml.safe_dump(graph))
     return path, folder / "graph.yaml", place_s
@@ -81,6 +83,39 @@ def test_a_map_taught_by_one_drive_holds_its_edges_places_and_the_persons_steeri
     with np.load(path) as saved:
         assert set(saved.files) == {"header", "hashes", "angle", "throttle"}
         assert json.loads(str(saved["header"]))["contains_raw_frames"] is False
+
+
+def test_metres_can_come_from_the_throttle_and_a_second_pass_becomes_a_side_pass(taught, tmp_path):
+    path, graph_file, place_s = taught
+    graph = load_graph(graph_file)
+    by_throttle = {**graph, "metres": "throttle", "speed_m_s": graph["full_throttle_m_s"]}
+    network_map = map_from_drive(path, by_throttle)
+    env = make_network_env("hline", CHORD)
+    network = env.unwrapped.network
+    env.close()
+    for name in network.edges:
+        taught_m, true_m = network_map.edges[name]["length_m"], network.edges[name].length_m
+        assert abs(taught_m - true_m) < 0.15 * true_m, (name, taught_m, true_m)
+    assert abs(network_map.places[0].s_m - place_s) < 0.2
+    with pytest.raises(ValueError, match="metres must be one of"):
+        map_from_drive(path, {**graph, "metres": "wheels"})
+
+    # the same drive again as a pass: each map frame finds itself at the same fraction
+    passed = map_from_drive(path, graph, passes=[path])
+    assert passed.side_m == (0.0,) and passed.side_hashes is not None
+    assert np.array_equal(passed.side_hashes[0], passed.hashes)
+    # a pass whose marks came a frame late still lines up within a frame or two of the edge
+    with np.load(path) as data:
+        marks = json.loads(str(data["header"]))["marks"]
+    late = _rewrite(path, tmp_path / "late.npz", header={"marks": [[f + 1, m] for f, m in marks]})
+    shifted = map_from_drive(path, graph, passes=[late])
+    assert shifted.side_hashes is not None and shifted.side_hashes.shape == (
+        1,
+        *passed.hashes.shape,
+    )
+    other = _rewrite(path, tmp_path / "other.npz", header={"camera_width_px": 80})
+    with pytest.raises(ValueError, match=r"camera_width_px 80 is not the drive.s 64"):
+        map_from_drive(path, graph, passes=[other])
 
 
 def test_the_navigator_reaches_a_taught_place_through_the_junction(taught):
@@ -148,6 +183,10 @@ def test_navmap_makes_the_map_from_a_recorded_drive(taught, tmp_path, capsys):
     path, graph_file, _ = taught
     out = tmp_path / "taught.npz"
     args = ["navmap", "--from-drive", str(path), "--graph", str(graph_file), "--out", str(out)]
+    assert main([*args, "--pass", str(path)]) == 0
+    assert "1 side passes), edges" in capsys.readouterr().out
+    assert load_network_map(out).side_hashes is not None
+    out.unlink()
     assert main(args) == 0
     assert "places: desk" in capsys.readouterr().out
     assert load_network_map(out).places[0].name == "desk"

@@ -76,7 +76,7 @@ def _navmap_from_drive(args: argparse.Namespace) -> None:
 
     if args.from_drive is None or args.graph is None:
         raise ValueError("navmap: --from-drive RECORDING and --graph GRAPH.yaml go together")
-    network_map = map_from_drive(args.from_drive, load_graph(args.graph))
+    network_map = map_from_drive(args.from_drive, load_graph(args.graph), args.passes or ())
     if args.driver is not None:
         from privnav.driver import load_driver
 
@@ -89,7 +89,7 @@ def _navmap_from_drive(args: argparse.Namespace) -> None:
     path = save_network_map(network_map, args.out)
     print(
         f"wrote {path}: {len(network_map.s_m)} frames of a taught drive ({network_map.hash}; "
-        f"no frames), edges {', '.join(network_map.edge_names)}; places: "
+        f"no frames; {len(network_map.side_m)} side passes), edges {', '.join(network_map.edge_names)}; places: "
         f"{', '.join(p.name for p in network_map.places) or 'none'}"
     )
 
@@ -240,6 +240,15 @@ def _navmap_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> 
         default=None,
         help="with --from-drive: the taught speed, each edge's successors and commands, and "
         "the edges in the order driven (privnav.navigation.teach)",
+    )
+    p.add_argument(
+        "--pass",
+        dest="passes",
+        metavar="RECORDING",
+        action="append",
+        default=None,
+        help="with --from-drive: another recording of the same drive (repeatable), kept as a "
+        "side pass: the place's template is the mean over the passes",
     )
     p.add_argument(
         "--side-m",

@@ -7,6 +7,8 @@ ends and the next begins, ``place NAME`` beside a place, ``end`` where the drive
 stops. The graph file says what was driven::
 
     speed_m_s: 0.6                 # the taught speed: metres come from the frame count
+    metres: frames                 # or throttle: speed_m_s is the speed at full throttle, and a
+                                   # frame's metres are speed_m_s x its throttle / fps
     edges:                         # each edge once: its successors and the command to each
       loop-a: {loop-b: straight, chord: left}
       loop-b: {loop-a: follow}
@@ -16,13 +18,16 @@ stops. The graph file says what was driven::
 The drive starts where its first edge starts (at a junction, or at a dead end's far end). An
 edge driven again later in the drive is passed through, not mapped twice (its first pass is
 its map). The map's steering is the person's (the navigator's map prior); it holds no branch
-steering and no side passes.
+steering. Further recordings of the same drive (``passes``: the person drives it again, off to
+one side or wandering) become the map's side passes: each map frame takes the frame of each
+pass at the same fraction of its edge, and the navigator matches a place by the mean over its
+passes. Their offsets are unknown (``side_m`` 0.0).
 """
 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +40,8 @@ DRIVE_FORMAT = "privnav-drive-1"
 """The recording's format (its header's ``format``)."""
 MARKS = ("junction", "end")
 """The marks besides ``place NAME``."""
+METRES = ("frames", "throttle")
+"""How a taught drive's metres are counted (the graph's ``metres``)."""
 
 
 def read_recording(path: str | Path) -> tuple[dict[str, Any], dict[str, NDArray[Any]]]:
@@ -98,6 +105,9 @@ def _segments(marks: list[tuple[int, str]], n_frames: int, drive: list[str]) -> 
 def _check_graph(graph: Mapping[str, Any]) -> tuple[dict[str, dict[str, str]], list[str], float]:
     from privnav.sim.network import COMMANDS
 
+    if graph.get("metres", "frames") not in METRES:
+        raise ValueError(f"graph: metres must be one of {METRES}; got {graph.get('metres')!r}")
+
     edges = {
         str(k): {str(s): str(c) for s, c in (v or {}).items()} for k, v in graph["edges"].items()
     }
@@ -137,32 +147,82 @@ def _check_graph(graph: Mapping[str, Any]) -> tuple[dict[str, dict[str, str]], l
     return edges, drive, speed
 
 
-def map_from_drive(recording: str | Path, graph: Mapping[str, Any]) -> NetworkMap:
-    """The map of a taught drive (see the module docstring).
-
-    Raises:
-        ValueError: a recording with frames in it; marks that do not cut the drive into its
-            edges (missing or duplicated); an edge of the graph never driven; a junction with
-            one way; a drive the graph does not join; a place marked twice. Each message says
-            what to re-drive or fix.
-    """
+def _cut(
+    recording: str | Path, drive: list[str], names: list[str]
+) -> tuple[dict[str, Any], dict[str, NDArray[Any]], list[tuple[int, str]], dict[str, range]]:
+    """A recording's header, arrays and marks, and each edge's frames on its first pass."""
     header, arrays = read_recording(recording)
-    edges, drive, speed = _check_graph(graph)
-    hashes, angle = arrays["hashes"], arrays["angle"]
     marks = [(int(frame), str(mark)) for frame, mark in header["marks"]]
     for frame, mark in marks:
         if mark not in MARKS and not mark.startswith("place "):
             raise ValueError(f"mark {mark!r} at frame {frame}: expected {MARKS} or 'place NAME'")
-    segments = _segments(marks, len(hashes), drive)
-    frame_m = speed / float(header["fps"])
+    segments = _segments(marks, len(arrays["hashes"]), drive)
+    return header, arrays, marks, {name: segments[drive.index(name)] for name in names}
+
+
+def _metres(graph: Mapping[str, Any], header: dict[str, Any], throttle: NDArray[Any]) -> Any:
+    """Each frame's metres driven (to the next frame), by the graph's ``metres``."""
+    frame_m = float(graph["speed_m_s"]) / float(header["fps"])
+    if graph.get("metres", "frames") == "throttle":
+        return frame_m * np.clip(np.asarray(throttle, np.float64), 0.0, 1.0)
+    return np.full(len(throttle), frame_m)
+
+
+def _along(metres: Any, frames: range) -> Any:
+    """Metres along the edge of each of ``frames`` (the first at 0)."""
+    steps = metres[frames.start : frames.stop]
+    return np.concatenate([[0.0], np.cumsum(steps[:-1])])
+
+
+def map_from_drive(
+    recording: str | Path, graph: Mapping[str, Any], passes: Sequence[str | Path] = ()
+) -> NetworkMap:
+    """The map of a taught drive (see the module docstring), with ``passes`` (recordings of the
+    same drive again) as its side passes.
+
+    Raises:
+        ValueError: a recording with frames in it; marks that do not cut the drive into its
+            edges (missing or duplicated); an edge of the graph never driven; a junction with
+            one way; a drive the graph does not join; a place marked twice; a pass of another
+            hash or camera. Each message says what to re-drive or fix.
+    """
+    edges, drive, _ = _check_graph(graph)
     names = list(edges)
-    first_pass = {name: drive.index(name) for name in names}
+    header, arrays, marks, first = _cut(recording, drive, names)
+    metres = _metres(graph, header, arrays["throttle"])
     keep, edge_index, s_m = [], [], []
     for k, name in enumerate(names):
-        frames = list(segments[first_pass[name]])
-        keep += frames
-        edge_index += [k] * len(frames)
-        s_m += [i * frame_m for i in range(len(frames))]
+        keep += list(first[name])
+        edge_index += [k] * len(first[name])
+        s_m += list(_along(metres, first[name]))
+    places = _places(marks, first, metres, names)
+    mapped = {
+        name: {
+            "length_m": round(float(metres[first[name].start : first[name].stop].sum()), 4),
+            "successors": list(edges[name]),
+            "commands": dict(edges[name]) if len(edges[name]) > 1 else {},
+        }
+        for name in names
+    }
+    side = [_side_pass(p, graph, header, drive, names, first, metres) for p in passes]
+    return NetworkMap(
+        hash=header["hash"],
+        hashes=arrays["hashes"][keep],
+        edge_index=np.asarray(edge_index, np.int64),
+        s_m=np.asarray(s_m, np.float64),
+        edges=mapped,
+        places=tuple(places),
+        room={"taught": Path(recording).name},
+        network="taught",
+        steering=np.asarray(arrays["angle"], np.float32)[keep],
+        side_m=(0.0,) * len(side),
+        side_hashes=np.stack(side) if side else None,
+    )
+
+
+def _places(
+    marks: list[tuple[int, str]], first: dict[str, range], metres: Any, names: list[str]
+) -> list[Place]:
     places: list[Place] = []
     for frame, mark in marks:
         if not mark.startswith("place "):
@@ -171,34 +231,44 @@ def map_from_drive(recording: str | Path, graph: Mapping[str, Any]) -> NetworkMa
         if any(p.name == name for p in places):
             raise ValueError(f"place {name!r} is marked twice: keep one mark a place")
         for edge in names:
-            on = segments[first_pass[edge]]
+            on = first[edge]
             if frame in on:
-                places.append(Place(name, edge, (frame - on.start) * frame_m))
+                places.append(Place(name, edge, float(_along(metres, on)[frame - on.start])))
                 break
         else:
             raise ValueError(
                 f"place {name!r} (frame {frame}) lies on no edge's first pass: mark it while "
                 "mapping that edge"
             )
-    mapped = {
-        name: {
-            "length_m": round(len(segments[first_pass[name]]) * frame_m, 4),
-            "successors": list(edges[name]),
-            "commands": dict(edges[name]) if len(edges[name]) > 1 else {},
-        }
-        for name in names
-    }
-    return NetworkMap(
-        hash=header["hash"],
-        hashes=hashes[keep],
-        edge_index=np.asarray(edge_index, np.int64),
-        s_m=np.asarray(s_m, np.float64),
-        edges=mapped,
-        places=tuple(places),
-        room={"taught": Path(recording).name},
-        network="taught",
-        steering=np.asarray(angle, np.float32)[keep],
-    )
+    return places
+
+
+def _side_pass(
+    recording: str | Path,
+    graph: Mapping[str, Any],
+    header: dict[str, Any],
+    drive: list[str],
+    names: list[str],
+    first: dict[str, range],
+    metres: Any,
+) -> NDArray[np.uint8]:
+    """A pass's hash for every map frame: its frame at the same fraction of the edge."""
+    pass_header, arrays, _, pass_first = _cut(recording, drive, names)
+    for key in ("hash", "camera_height_px", "camera_width_px"):
+        if pass_header[key] != header[key]:
+            raise ValueError(
+                f"pass {recording}: its {key} {pass_header[key]!r} is not the drive's "
+                f"{header[key]!r}: record every pass with the same camera and hash"
+            )
+    pass_metres = _metres(graph, pass_header, arrays["throttle"])
+    rows = []
+    for name in names:
+        at = _along(metres, first[name])
+        on = _along(pass_metres, pass_first[name])
+        fraction = at / max(at[-1], 1e-9)
+        nearest = np.abs(on[None] / max(on[-1], 1e-9) - fraction[:, None]).argmin(axis=1)
+        rows.append(arrays["hashes"][pass_first[name].start + nearest])
+    return np.concatenate(rows)
 
 
 def load_graph(path: str | Path) -> dict[str, Any]:
@@ -216,4 +286,4 @@ def load_graph(path: str | Path) -> dict[str, Any]:
     return dict(graph)
 
 
-__all__ = ["DRIVE_FORMAT", "MARKS", "load_graph", "map_from_drive", "read_recording"]
+__all__ = ["DRIVE_FORMAT", "MARKS", "METRES", "load_graph", "map_from_drive", "read_recording"]
