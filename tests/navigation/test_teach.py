@@ -78,7 +78,20 @@ def test_a_map_taught_by_one_drive_holds_its_edges_places_and_the_persons_steeri
         assert abs(taught_m - true_m) < 0.15 * true_m, (name, taught_m, true_m)
     (desk,) = network_map.places
     assert desk.edge == "chord" and abs(desk.s_m - place_s) < 0.2
-    assert network_map.steering is not None and network_map.branch_steering is None
+    assert network_map.steering is not None and network_map.branch_steering is not None
+    # toward the chord, loop-a's last metres steer as the drive's third pass did (it took the
+    # chord); toward loop-b, as its first (the map's own)
+    from privnav.sim.network import COMMANDS
+
+    commands = network_map.edges["loop-a"]["commands"]
+    on = np.flatnonzero(network_map.edge_index == network_map.edge_names.index("loop-a"))
+    to_end = network_map.edges["loop-a"]["length_m"] - network_map.s_m[on]
+    tail = on[to_end < 1.5]
+    chord = network_map.branch_steering[tail, COMMANDS.index(commands["chord"])]
+    loop_b = network_map.branch_steering[tail, COMMANDS.index(commands["loop-b"])]
+    assert np.allclose(loop_b, network_map.steering[tail])
+    gap = np.abs(chord - loop_b)  # the same curve up to the last frames, where the ways part
+    assert gap[: len(gap) // 2].max() < 0.05 and gap[-5:].max() > 0.1, gap
     assert network_map.hashes.shape[1:] == (1, 64, 64)  # hashes, never frames
     with np.load(path) as saved:
         assert set(saved.files) == {"header", "hashes", "angle", "throttle"}

@@ -17,8 +17,8 @@ stops. The graph file says what was driven::
 
 The drive starts where its first edge starts (at a junction, or at a dead end's far end). An
 edge driven again later in the drive is passed through, not mapped twice (its first pass is
-its map). The map's steering is the person's (the navigator's map prior); it holds no branch
-steering. Further recordings of the same drive (``passes``: the person drives it again, off to
+its map). The map's steering is the person's (the navigator's map prior); so is its steering
+toward each branch of a decision, from the pass of the drive that took that branch. Further recordings of the same drive (``passes``: the person drives it again, off to
 one side or wandering) become the map's side passes: each map frame takes the frame of each
 pass at the same fraction of its edge, and the navigator matches a place by the mean over its
 passes. Their offsets are unknown (``side_m`` 0.0).
@@ -149,15 +149,19 @@ def _check_graph(graph: Mapping[str, Any]) -> tuple[dict[str, dict[str, str]], l
 
 def _cut(
     recording: str | Path, drive: list[str], names: list[str]
-) -> tuple[dict[str, Any], dict[str, NDArray[Any]], list[tuple[int, str]], dict[str, range]]:
-    """A recording's header, arrays and marks, and each edge's frames on its first pass."""
+) -> tuple[dict[str, Any], dict[str, NDArray[Any]], list[tuple[int, str]], list[range]]:
+    """A recording's header, arrays and marks, and the frames of each edge of the drive."""
     header, arrays = read_recording(recording)
     marks = [(int(frame), str(mark)) for frame, mark in header["marks"]]
     for frame, mark in marks:
         if mark not in MARKS and not mark.startswith("place "):
             raise ValueError(f"mark {mark!r} at frame {frame}: expected {MARKS} or 'place NAME'")
-    segments = _segments(marks, len(arrays["hashes"]), drive)
-    return header, arrays, marks, {name: segments[drive.index(name)] for name in names}
+    return header, arrays, marks, _segments(marks, len(arrays["hashes"]), drive)
+
+
+def _first(segments: list[range], drive: list[str], names: list[str]) -> dict[str, range]:
+    """Each edge's frames on its first pass (its map)."""
+    return {name: segments[drive.index(name)] for name in names}
 
 
 def _metres(graph: Mapping[str, Any], header: dict[str, Any], throttle: NDArray[Any]) -> Any:
@@ -188,7 +192,8 @@ def map_from_drive(
     """
     edges, drive, _ = _check_graph(graph)
     names = list(edges)
-    header, arrays, marks, first = _cut(recording, drive, names)
+    header, arrays, marks, segments = _cut(recording, drive, names)
+    first = _first(segments, drive, names)
     metres = _metres(graph, header, arrays["throttle"])
     keep, edge_index, s_m = [], [], []
     for k, name in enumerate(names):
@@ -205,6 +210,8 @@ def map_from_drive(
         for name in names
     }
     side = [_side_pass(p, graph, header, drive, names, first, metres) for p in passes]
+    steering = np.asarray(arrays["angle"], np.float32)
+    branch = _branch_steering(edges, drive, segments, first, metres, steering)
     return NetworkMap(
         hash=header["hash"],
         hashes=arrays["hashes"][keep],
@@ -214,7 +221,8 @@ def map_from_drive(
         places=tuple(places),
         room={"taught": Path(recording).name},
         network="taught",
-        steering=np.asarray(arrays["angle"], np.float32)[keep],
+        steering=steering[keep],
+        branch_steering=branch,
         side_m=(0.0,) * len(side),
         side_hashes=np.stack(side) if side else None,
     )
@@ -243,6 +251,54 @@ def _places(
     return places
 
 
+def _branch_steering(
+    edges: dict[str, dict[str, str]],
+    drive: list[str],
+    segments: list[range],
+    first: dict[str, range],
+    metres: Any,
+    steering: NDArray[np.float32],
+) -> NDArray[np.float32]:
+    """Per map frame and command, the person's steering, as the simulator's maps hold the
+    expert's (:attr:`NetworkMap.branch_steering`): the map's own, but over the last
+    :data:`~privnav.navigation.mapping.TAIL_M` of a decision edge toward the branch each command
+    names (from a pass of the drive that took that branch, aligned by the metres to the
+    junction), and over each branch's first :data:`~privnav.sim.network.HOLD_M` as on the
+    commanded branch. A branch the drive never took from there keeps the map's steering."""
+    from privnav.navigation.mapping import TAIL_M
+    from privnav.sim.network import COMMANDS, HOLD_M
+
+    names = list(edges)
+    along = {name: _along(metres, first[name]) for name in names}
+    own = {name: steering[first[name].start : first[name].stop] for name in names}
+    columns = {name: np.repeat(own[name][:, None], len(COMMANDS), 1) for name in names}
+    for name, successors in edges.items():
+        if len(successors) < 2:
+            continue
+        to_end = along[name][-1] - along[name]
+        tail = to_end <= TAIL_M
+        for successor, command in successors.items():
+            column = COMMANDS.index(command)
+            taken = [
+                segments[p]
+                for p in range(len(drive) - 1)
+                if drive[p] == name and drive[p + 1] == successor
+            ]
+            if taken:  # the first pass that took this branch, by metres to the junction
+                on = taken[0]
+                pass_along = _along(metres, on)
+                pass_to_end = pass_along[-1] - pass_along
+                columns[name][tail, column] = np.interp(
+                    -to_end[tail], -pass_to_end, steering[on.start : on.stop]
+                )
+            for sibling in successors:  # just past the junction, on either branch
+                head = along[sibling] < HOLD_M
+                columns[sibling][head, column] = np.interp(
+                    along[sibling][head], along[successor], own[successor]
+                )
+    return np.concatenate([columns[name] for name in names]).astype(np.float32)
+
+
 def _side_pass(
     recording: str | Path,
     graph: Mapping[str, Any],
@@ -253,7 +309,8 @@ def _side_pass(
     metres: Any,
 ) -> NDArray[np.uint8]:
     """A pass's hash for every map frame: its frame at the same fraction of the edge."""
-    pass_header, arrays, _, pass_first = _cut(recording, drive, names)
+    pass_header, arrays, _, pass_segments = _cut(recording, drive, names)
+    pass_first = _first(pass_segments, drive, names)
     for key in ("hash", "camera_height_px", "camera_width_px"):
         if pass_header[key] != header[key]:
             raise ValueError(
