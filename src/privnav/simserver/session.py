@@ -80,6 +80,9 @@ class DonkeySession:
             return handler(self, message)
         except (KeyError, TypeError, ValueError) as error:
             return [error_message(f"{kind}: {error}")]
+        except Exception as error:  # the room failed: say so, and keep serving
+            log.exception("%s failed", kind)
+            return [error_message(f"{kind} failed in the simulator: {error!r}")]
 
     def _scene_names(self, message: dict[str, Any]) -> list[dict[str, Any]]:
         return [{"msg_type": "scene_names", "scene_names": list(self.scenes)}]
