@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import shutil
 import socket
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -33,9 +34,10 @@ def _free_port() -> int:
 def donkey(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> Any:
     """gym-donkeycar's ``GeneratedRoadsEnv`` (level 0: privnav's loop room), its simulator the
     ``privnav-donkey-sim`` binary in a process of its own."""
-    binary = shutil.which("privnav-donkey-sim")
-    if binary is None:
-        pytest.skip("privnav-donkey-sim is not installed (pip install -e .)")
+    # beside this python (make test runs .venv/bin/pytest without putting .venv/bin on PATH)
+    beside = Path(sys.executable).parent / "privnav-donkey-sim"
+    binary = str(beside) if beside.is_file() else shutil.which("privnav-donkey-sim")
+    assert binary is not None, "privnav-donkey-sim is not installed: pip install -e ."
     monkeypatch.chdir(tmp_path)  # the binary's log file: unitylog.txt, as Unity's
     monkeypatch.setenv("DONKEY_SIM_PATH", binary)
     monkeypatch.setenv("DONKEY_SIM_PORT", str(_free_port()))

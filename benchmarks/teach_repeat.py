@@ -1,0 +1,244 @@
+"""Teach and repeat against the privileged map: the shipped driver's routes on a map taught by
+one noisy "human" drive, beside the same routes on the simulator's map.
+
+For each test room: a scripted person (the route expert, its steering with Gaussian noise)
+drives every edge once (junction to junction, detours through edges already driven), with the
+map's hash recorded by :class:`privnav.deploy.MapRecorder`; they press ``junction`` as the car
+reaches each junction and ``place NAME`` beside each of the room's places, each mark up to
+``--jitter-m`` early or late (uniform); the graph file holds what they drove and their speed
+(the median of the drive's, as a stopwatch gives it). ``privnav.navigation.teach`` makes the map
+with no ground truth. Then the headline protocol's (start, goal) pairs of the room are driven on
+both maps by the shipped driver, by its own settings, and scored against the *true* place (the
+simulator's map's position of it), so that a taught metre error counts against the taught map.
+
+    python benchmarks/teach_repeat.py --rooms 8 --out runs/teach-repeat
+    python benchmarks/teach_repeat.py --summarise runs/teach-repeat-a runs/teach-repeat-b
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import sys
+from collections import deque
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def cover_order(network: Any) -> list[str]:
+    """Edges in an order a car can drive (each the previous one's successor) that drives every
+    edge at least once, from the first edge with a junction ahead; a dead end (there is at most
+    one) comes last, since the car cannot leave it."""
+    edges = network.edges
+    dead = [name for name in edges if not edges[name].successors]
+    if len(dead) > 1:
+        raise ValueError(f"{len(dead)} dead ends: one drive cannot map them all")
+    order = [next(name for name in edges if edges[name].successors)]
+    seen = {order[0]}
+    while len(seen) < len(edges):
+        wanted = set(edges) - seen - (set(dead) if len(seen) < len(edges) - len(dead) else set())
+        queue, parent = deque([order[-1]]), {order[-1]: ""}
+        target = None
+        while queue and target is None:
+            edge = queue.popleft()
+            for nxt in edges[edge].successors:
+                if nxt in parent:
+                    continue
+                parent[nxt] = edge
+                if nxt in wanted:
+                    target = nxt
+                    break
+                if edges[nxt].successors:
+                    queue.append(nxt)
+        if target is None:
+            raise ValueError(f"edges {sorted(wanted)} cannot be reached")
+        path = []
+        while target != order[-1]:
+            path.append(target)
+            target = parent[target]
+        order += path[::-1]
+        seen |= set(path)
+    return order
+
+
+def teach(room: dict[str, Any], hash: str, places: Any, folder: Path, seed: int, args: Any) -> Any:
+    """One noisy drive of every edge, recorded; the map taught from it and its graph."""
+    from privnav.deploy import MapRecorder
+    from privnav.navigation import command_expert, make_network_env, reset_options
+    from privnav.navigation.teach import load_graph, map_from_drive
+
+    env = make_network_env(hash, room, max_steps=20_000)
+    network = env.unwrapped.network
+    drive = cover_order(network)
+    obs, info = env.reset(seed=seed, options=reset_options(room, route=drive, s_m=0.0))
+    rng = np.random.default_rng(seed)
+    expert = command_expert(env)
+    rows, edges_at, speeds = [], [], []
+    passed = 0
+    while True:
+        action = np.asarray(expert(obs, info), np.float32).copy()
+        action[0] = float(np.clip(action[0] + rng.normal(0.0, args.noise), -1, 1))
+        rows.append((obs["hash"], float(action[0]), float(action[1])))
+        edges_at.append((info["edge"], float(info["edge_s"])))
+        speeds.append(info["forward_vel"])
+        if passed == len(drive) - 1 and info["edge_s"] >= network.edges[drive[-1]].length_m - 0.3:
+            break
+        obs, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            env.close()
+            raise RuntimeError(
+                f"room {room['room']}: the teach drive left the lane at {info['edge']}"
+            )
+        if info["edge"] != edges_at[-1][0]:
+            passed += 1
+    env.close()
+    speed = float(np.median(speeds[20:]))
+    frame_m = speed / 15.0
+    jitter = lambda: round(rng.uniform(-args.jitter_m, args.jitter_m) / frame_m)  # noqa: E731
+    marks: dict[int, str] = {}
+    for k in range(1, len(edges_at)):
+        if edges_at[k][0] != edges_at[k - 1][0]:
+            marks[int(np.clip(k + jitter(), 1, len(rows) - 2))] = "junction"
+    first = {}
+    for k, (edge, _) in enumerate(edges_at):
+        first.setdefault(edge, k)
+    for place in places:
+        on = [k for k, (e, s) in enumerate(edges_at) if e == place.edge and k >= first[e]]
+        at = next((k for k in on if edges_at[k][1] >= place.s_m), on[-1])
+        frame = int(np.clip(at + jitter(), first[place.edge] + 1, len(rows) - 2))
+        while frame in marks:  # one mark a frame: press it a frame later
+            frame += 1
+        marks[frame] = f"place {place.name}"
+    recorder = MapRecorder(folder / f"{room['room']}.npz", hash, camera_px=args.camera_px)
+    for k, (hashed, angle, throttle) in enumerate(rows):
+        recorder.run(hashed, angle, throttle, marks.get(k) if k < len(rows) - 1 else "end")
+    recording = recorder.shutdown()
+    graph = {
+        "speed_m_s": speed,
+        "edges": {
+            name: dict(network.junctions[name].commands)
+            if len(network.edges[name].successors) > 1
+            else {network.edges[name].successors[0]: "follow"}
+            for name in network.edges
+            if network.edges[name].successors
+        },
+        "drive": drive,
+    }
+    dead_ends = [name for name in network.edges if not network.edges[name].successors]
+    for name in dead_ends:
+        graph["edges"][name] = {}
+    import yaml
+
+    (folder / f"{room['room']}.yaml").write_text(yaml.safe_dump(graph))
+    return map_from_drive(recording, load_graph(folder / f"{room['room']}.yaml"))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--driver", default=str(ROOT / "models" / "colour-grid"))
+    parser.add_argument("--rooms", type=int, default=8, help="test rooms 2000048 on (default 8)")
+    parser.add_argument("--skip", type=int, default=0, help="after the first SKIP of those")
+    parser.add_argument("--routes", type=int, default=4)
+    parser.add_argument("--noise", type=float, default=0.1, help="steering noise, sd")
+    parser.add_argument("--jitter-m", type=float, default=0.3, help="marks early or late, m")
+    parser.add_argument("--out", help="a new folder for the rows and recordings")
+    parser.add_argument("--summarise", nargs="+", metavar="OUT", help="summarise these folders")
+    args = parser.parse_args()
+    if args.summarise:
+        print(json.dumps(summarise(*(Path(f) / "routes.jsonl" for f in args.summarise)), indent=1))
+        return
+    if not args.out:
+        parser.error("--out is required")
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    from privnav.config import to_mapping
+    from privnav.driver import load_driver
+    from privnav.navigation import navigate
+    from privnav.routes import TEST_ROOMS, room_map, route_pairs
+    from privnav.sim.rooms import room_ids
+    from privnav.training.runs import load_run_config
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=False)
+    driver = load_driver(args.driver)
+    settings = driver.settings
+    base = to_mapping(load_run_config(driver.members[0]).env)
+    camera = base.get("scene", {}).get("camera", {})
+    args.camera_px = (camera.get("height_px", 120), camera.get("width_px", 160))
+    rows_path = out / "routes.jsonl"
+    for room_id in room_ids("test", args.rooms, TEST_ROOMS[0] + args.skip):
+        room = {**base, "room": room_id}
+        privileged = room_map(driver.hash, room, out / "maps", settings.map_side_m)
+        taught = teach(room, driver.hash, privileged.places, out, room_id, args)
+        taught = dataclasses.replace(taught, room=privileged.room)
+        for pair, (start, goal) in enumerate(route_pairs(privileged, room_id, args.routes)):
+            true = privileged.place(goal)
+            for label, network_map in (("privileged", privileged), ("taught", taught)):
+                result = navigate(
+                    list(driver.members),
+                    network_map,
+                    goal,
+                    start=start,
+                    options=settings.drive_options(max_steps=2500),
+                    room=room,
+                )
+                row = _score(result, true, room)
+                row.update({"room": room_id, "pair": pair, "map": label})
+                with rows_path.open("a") as handle:
+                    handle.write(json.dumps(row) + "\n")
+                print(f"room {room_id} pair {pair} {label}: {row['success_true']}", flush=True)
+    print(json.dumps(summarise(rows_path), indent=1))
+
+
+def _score(result: dict[str, Any], true: Any, room: dict[str, Any]) -> dict[str, Any]:
+    """The route's outcome, its distance and success judged at the true place."""
+    from privnav.navigation import make_network_env
+
+    env = make_network_env(None, room)
+    goal_xy = np.array(env.unwrapped.network.edges[true.edge].pose_at(true.s_m)[:2])
+    env.close()
+    end = np.asarray(result.pop("trail")[-1])
+    distance = float(np.hypot(*(end - goal_xy)))
+    ok = (
+        result["arrived"]
+        and distance <= 0.5
+        and result["driven"] == result["intended"]
+        and result["max_abs_cte_m"] <= 0.2
+        and result["hit"] == "none"
+    )
+    return {**result, "distance_true_m": round(distance, 3), "success_true": bool(ok)}
+
+
+def summarise(*paths: Path) -> dict[str, Any]:
+    """Success per map, and the taught minus privileged difference paired by route, with a 95 %
+    bootstrap interval over rooms."""
+    rows = [json.loads(line) for path in paths for line in path.read_text().splitlines()]
+    by = {(r["room"], r["pair"], r["map"]): float(r["success_true"]) for r in rows}
+    pairs = sorted({(r["room"], r["pair"]) for r in rows if (r["room"], r["pair"], "taught") in by})
+    pairs = [p for p in pairs if (*p, "privileged") in by]
+    rooms = sorted({p[0] for p in pairs})
+    diff = {room: [by[(*p, "taught")] - by[(*p, "privileged")] for p in pairs if p[0] == room]
+            for room in rooms}  # fmt: skip
+    rng = np.random.default_rng(0)
+    means = [np.mean([d for r in rng.choice(rooms, len(rooms)) for d in diff[r]])
+             for _ in range(10_000)]  # fmt: skip
+    taught = sum(by[(*p, "taught")] for p in pairs)
+    privileged = sum(by[(*p, "privileged")] for p in pairs)
+    return {
+        "routes": len(pairs),
+        "rooms": len(rooms),
+        "taught": int(taught),
+        "privileged": int(privileged),
+        "taught_over_privileged": round(taught / privileged, 3) if privileged else None,
+        "paired_difference": round(float(np.mean([d for r in rooms for d in diff[r]])), 3),
+        "ci95": [round(float(np.percentile(means, q)), 3) for q in (2.5, 97.5)],
+    }
+
+
+if __name__ == "__main__":
+    sys.exit(main())
