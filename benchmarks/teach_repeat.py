@@ -21,7 +21,6 @@ import argparse
 import dataclasses
 import json
 import os
-import sys
 from collections import deque
 from pathlib import Path
 from typing import Any
@@ -105,7 +104,7 @@ def teach(room: dict[str, Any], hash: str, places: Any, folder: Path, seed: int,
     for k in range(1, len(edges_at)):
         if edges_at[k][0] != edges_at[k - 1][0]:
             marks[int(np.clip(k + jitter(), 1, len(rows) - 2))] = "junction"
-    first = {}
+    first: dict[str, int] = {}
     for k, (edge, _) in enumerate(edges_at):
         first.setdefault(edge, k)
     for place in places:
@@ -119,7 +118,7 @@ def teach(room: dict[str, Any], hash: str, places: Any, folder: Path, seed: int,
     for k, (hashed, angle, throttle) in enumerate(rows):
         recorder.run(hashed, angle, throttle, marks.get(k) if k < len(rows) - 1 else "end")
     recording = recorder.shutdown()
-    graph = {
+    graph: dict[str, Any] = {
         "speed_m_s": speed,
         "edges": {
             name: dict(network.junctions[name].commands)
@@ -168,8 +167,7 @@ def main() -> None:
     driver = load_driver(args.driver)
     settings = driver.settings
     base = to_mapping(load_run_config(driver.members[0]).env)
-    camera = base.get("scene", {}).get("camera", {})
-    args.camera_px = (camera.get("height_px", 120), camera.get("width_px", 160))
+    args.camera_px = (driver.camera_height_px, driver.camera_width_px)
     rows_path = out / "routes.jsonl"
     for room_id in room_ids("test", args.rooms, TEST_ROOMS[0] + args.skip):
         room = {**base, "room": room_id}
@@ -241,4 +239,4 @@ def summarise(*paths: Path) -> dict[str, Any]:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    main()
