@@ -66,7 +66,9 @@ def cover_order(network: Any) -> list[str]:
     return order
 
 
-def teach(room: dict[str, Any], hash: str, places: Any, folder: Path, seed: int, args: Any) -> Any:
+def teach(
+    room: dict[str, Any], hash: str, places: Any, folder: Path, seed: int, attempt: int, args: Any
+) -> Any:
     """One noisy drive of every edge, recorded; the map taught from it and its graph."""
     from privnav.deploy import MapRecorder
     from privnav.navigation import command_expert, make_network_env, reset_options
@@ -76,7 +78,7 @@ def teach(room: dict[str, Any], hash: str, places: Any, folder: Path, seed: int,
     network = env.unwrapped.network
     drive = cover_order(network)
     obs, info = env.reset(seed=seed, options=reset_options(room, route=drive, s_m=0.0))
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng([seed, attempt])
     expert = command_expert(env)
     rows, edges_at, speeds = [], [], []
     passed = 0
@@ -114,7 +116,7 @@ def teach(room: dict[str, Any], hash: str, places: Any, folder: Path, seed: int,
         while frame in marks:  # one mark a frame: press it a frame later
             frame += 1
         marks[frame] = f"place {place.name}"
-    recorder = MapRecorder(folder / f"{room['room']}.npz", hash, camera_px=args.camera_px)
+    recorder = MapRecorder(folder / f"{room['room']}-{attempt}.npz", hash, camera_px=args.camera_px)
     for k, (hashed, angle, throttle) in enumerate(rows):
         recorder.run(hashed, angle, throttle, marks.get(k) if k < len(rows) - 1 else "end")
     recording = recorder.shutdown()
@@ -134,8 +136,9 @@ def teach(room: dict[str, Any], hash: str, places: Any, folder: Path, seed: int,
         graph["edges"][name] = {}
     import yaml
 
-    (folder / f"{room['room']}.yaml").write_text(yaml.safe_dump(graph))
-    return map_from_drive(recording, load_graph(folder / f"{room['room']}.yaml"))
+    graph_file = folder / f"{room['room']}-{attempt}.yaml"
+    graph_file.write_text(yaml.safe_dump(graph))
+    return map_from_drive(recording, load_graph(graph_file))
 
 
 def main() -> None:
@@ -172,7 +175,15 @@ def main() -> None:
     for room_id in room_ids("test", args.rooms, TEST_ROOMS[0] + args.skip):
         room = {**base, "room": room_id}
         privileged = room_map(driver.hash, room, out / "maps", settings.map_side_m)
-        taught = teach(room, driver.hash, privileged.places, out, room_id, args)
+        for attempt in range(3):  # the person re-drives a teach drive that left the lane
+            try:
+                taught = teach(room, driver.hash, privileged.places, out, room_id, attempt, args)
+                break
+            except RuntimeError as error:
+                print(f"{error}: re-driven", flush=True)
+        else:
+            print(f"room {room_id}: three teach drives left the lane; skipped", flush=True)
+            continue
         taught = dataclasses.replace(taught, room=privileged.room)
         for pair, (start, goal) in enumerate(route_pairs(privileged, room_id, args.routes)):
             true = privileged.place(goal)
