@@ -179,8 +179,8 @@ def main() -> None:
             try:
                 taught = teach(room, driver.hash, privileged.places, out, room_id, attempt, args)
                 break
-            except RuntimeError as error:
-                print(f"{error}: re-driven", flush=True)
+            except (RuntimeError, ValueError) as error:  # off the lane, or marks refused
+                print(f"room {room_id}: {error}: re-driven", flush=True)
         else:
             print(f"room {room_id}: three teach drives left the lane; skipped", flush=True)
             continue
