@@ -48,7 +48,9 @@ def donkey(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> Any:
     legacy.close()  # kills the simulator process, as it kills Unity
 
 
-def test_gym_donkeycar_drives_privnav_room_over_a_socket_and_ppo_trains_on_its_hash(donkey: Any):
+def test_gym_donkeycar_drives_privnav_room_over_a_socket_and_ppo_trains_on_its_hash(
+    donkey: Any, tmp_path: Path
+):
     from stable_baselines3 import PPO
 
     env = HashObservation(shimmy.GymV21CompatibilityV0(env=donkey), "hline")
@@ -68,7 +70,10 @@ def test_gym_donkeycar_drives_privnav_room_over_a_socket_and_ppo_trains_on_its_h
     assert info["speed"] > 0.2 and info["hit"] == "none"
     assert abs(float(np.hypot(info["pos"][0], info["pos"][2]))) > 0
 
+    from stable_baselines3.common.logger import configure
+
     model = PPO("CnnPolicy", env, n_steps=32, batch_size=16, n_epochs=1, seed=0, device="cpu")
+    model.set_logger(configure(str(tmp_path / "sb3"), ["csv"]))  # not SB3's folder under /tmp
     model.learn(total_timesteps=64)
     assert model.num_timesteps >= 64
     action, _ = model.predict(obs, deterministic=True)
