@@ -168,9 +168,10 @@ class DonkeySession:
         }
 
     def leave(self) -> None:
-        """The client has gone: the next one loads a scene and starts a new episode."""
+        """The client has gone: the next one loads a scene and starts afresh, its first episode
+        seeded by ``seed`` as the first client's was."""
         self.env = self.scene = None
-        self._episodes = max(self._episodes, 1)
+        self._episodes = 0
 
     def close(self) -> None:
         for env in self._envs.values():
