@@ -160,7 +160,7 @@ def main() -> None:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     from privnav.config import to_mapping
     from privnav.driver import load_driver
-    from privnav.navigation import navigate
+    from privnav.navigation import make_network_env, navigate
     from privnav.routes import TEST_ROOMS, room_map, route_pairs
     from privnav.sim.rooms import room_ids
     from privnav.training.runs import load_run_config
@@ -185,6 +185,9 @@ def main() -> None:
             print(f"room {room_id}: three teach drives left the lane; skipped", flush=True)
             continue
         taught = dataclasses.replace(taught, room=privileged.room)
+        env = make_network_env(None, room)  # the room's true geometry, to judge arrival by
+        network = env.unwrapped.network
+        env.close()
         for pair, (start, goal) in enumerate(route_pairs(privileged, room_id, args.routes)):
             true = privileged.place(goal)
             for label, network_map in (("privileged", privileged), ("taught", taught)):
@@ -196,7 +199,7 @@ def main() -> None:
                     options=settings.drive_options(max_steps=2500),
                     room=room,
                 )
-                row = _score(result, true, room)
+                row = _score(result, true, network)
                 row.update({"room": room_id, "pair": pair, "map": label})
                 with rows_path.open("a") as handle:
                     handle.write(json.dumps(row) + "\n")
@@ -204,13 +207,9 @@ def main() -> None:
     print(json.dumps(summarise(rows_path), indent=1))
 
 
-def _score(result: dict[str, Any], true: Any, room: dict[str, Any]) -> dict[str, Any]:
+def _score(result: dict[str, Any], true: Any, network: Any) -> dict[str, Any]:
     """The route's outcome, its distance and success judged at the true place."""
-    from privnav.navigation import make_network_env
-
-    env = make_network_env(None, room)
-    goal_xy = np.array(env.unwrapped.network.edges[true.edge].pose_at(true.s_m)[:2])
-    env.close()
+    goal_xy = np.array(network.edges[true.edge].pose_at(true.s_m)[:2])
     end = np.asarray(result.pop("trail")[-1])
     distance = float(np.hypot(*(end - goal_xy)))
     ok = (
