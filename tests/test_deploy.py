@@ -263,8 +263,9 @@ NETWORK = {"scene": {**SMALL["scene"], "track": {"network": "chord"}}}
 @pytest.fixture(scope="module")
 def network_runs(tmp_path_factory) -> list[Path]:
     """Two tiny road-network policies (seeds 0 and 1), told commands 0.8 m before a junction;
-    seed 1 reads the hash's cells with one shared network (``features="cells"``), so the
-    ensemble's export covers both kinds of network."""
+    seed 1 reads the hash's cells with one shared network (``features="cells"``, exported to
+    read only the hash's non-zero bins) and a branch of layers per command, so the ensemble's
+    export covers both kinds of network."""
     folder = tmp_path_factory.mktemp("network")
     env = {**NETWORK, "announce_m": 0.8}
     return [
@@ -275,8 +276,9 @@ def network_runs(tmp_path_factory) -> list[Path]:
             env=env,
             seed=seed,
             features=features,
+            command_head=head,
         )
-        for seed, features in ((0, "nature"), (1, "cells"))
+        for seed, features, head in ((0, "nature", "input"), (1, "cells", "branched"))
     ]
 
 
@@ -380,6 +382,41 @@ def test_an_ensemble_exported_mirror_averaged_drives_as_the_navigator_drives_it(
     assert np.array_equal(bundled.run(["action"], inputs)[0], session.run(["action"], inputs)[0])
     with pytest.raises(ValueError, match=r"ensemble: .* must see what"):
         export_onnx(runs[0], tmp_path / "mixed.onnx", ensemble=[run])  # a loop policy
+
+
+def test_a_driver_of_cell_networks_reads_each_hash_once_and_drives_as_the_navigator_does(
+    network_runs: list[Path], tmp_path: Path
+):
+    """Policies that all read cells share the graph's non-zero bins of the hash, the mirror's
+    looked up (each policy drives the hash and its mirror as one batch): the same actions as
+    the navigator's mirror-averaged ensemble under every command, empty hash included."""
+    import onnxruntime as ort
+
+    from privnav.navigation import ensemble_predict, mirror_averaged, with_steer_gain
+    from privnav.training.dagger_data import Mirror
+    from privnav.training.runs import load_run_config
+
+    run = network_runs[1]
+    path = export_onnx(run, tmp_path / "cells.onnx", ensemble=[run], symmetric=True, steer_gain=1.2)
+    ops = {node.op_type for node in __import__("onnx").load(str(path)).graph.node}
+    assert "NonZero" in ops  # the sparse graph, not the dense one
+    session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+    model = load_model(run)
+    drive = with_steer_gain(
+        mirror_averaged(ensemble_predict([model, model]), Mirror(load_run_config(run))), 1.2
+    )
+    env = gym.make("privnav/RoadNetwork-v0", hash=model_hash(run), **NETWORK)
+    obs, _ = env.reset(seed=1)
+    hashes = [np.zeros_like(obs["hash"])]
+    for step in range(5):
+        hashes.append(obs["hash"])
+        obs, *_ = env.step(np.array([0.3 * np.cos(step), 0.5], np.float32))
+    env.close()
+    for hashed in hashes:
+        for command in range(4):
+            inputs = {"observation": hashed[None], "command": np.array([command], np.int64)}
+            expected = drive({"hash": hashed, "command": command}, {})
+            assert np.max(np.abs(session.run(["action"], inputs)[0][0] - expected)) <= 1e-5
 
 
 def test_the_pilot_drives_from_the_cameras_hash_as_from_the_frame_and_obeys_the_navigator(
