@@ -11,7 +11,14 @@ with no ground truth. Then the headline protocol's (start, goal) pairs of the ro
 both maps by the shipped driver, by its own settings, and scored against the *true* place (the
 simulator's map's position of it), so that a taught metre error counts against the taught map.
 
-    python benchmarks/teach_repeat.py --rooms 8 --out runs/teach-repeat
+With ``--vehicle`` the routes are driven as on a car: the driver exported to ONNX, the room
+served by ``privnav sim-server`` in another process, and each route driven by a donkeycar 5.3
+``Vehicle`` in donkeycar's own environment (``benchmarks/car_routes.py``: SimCamera,
+HashCamera, NavigatorPart, HashPilot; ``PRIVNAV_DONKEY_PYTHON``, else ``.venv-donkey``), both
+maps' routes alike. The teach drive itself is the simulator's scripted person, in privnav's
+process.
+
+    python benchmarks/teach_repeat.py --rooms 8 --out runs/teach-repeat [--vehicle]
     python benchmarks/teach_repeat.py --summarise runs/teach-repeat-a runs/teach-repeat-b
 """
 
@@ -151,6 +158,11 @@ def main() -> None:
     parser.add_argument("--jitter-m", type=float, default=0.3, help="marks early or late, m")
     parser.add_argument("--out", help="a new folder for the rows and recordings")
     parser.add_argument("--summarise", nargs="+", metavar="OUT", help="summarise these folders")
+    parser.add_argument(
+        "--vehicle",
+        action="store_true",
+        help="drive the routes in a donkeycar Vehicle against privnav sim-server",
+    )
     args = parser.parse_args()
     if args.summarise:
         print(json.dumps(summarise(*(Path(f) / "routes.jsonl" for f in args.summarise)), indent=1))
@@ -188,7 +200,15 @@ def main() -> None:
         env = make_network_env(None, room)  # the room's true geometry, to judge arrival by
         network = env.unwrapped.network
         env.close()
-        for pair, (start, goal) in enumerate(route_pairs(privileged, room_id, args.routes)):
+        pairs = list(route_pairs(privileged, room_id, args.routes))
+        if args.vehicle:
+            maps = {"privileged": privileged, "taught": taught}
+            for row in vehicle_routes(driver, room_id, maps, pairs, out, network):
+                with rows_path.open("a") as handle:
+                    handle.write(json.dumps(row) + "\n")
+                print(f"room {room_id} pair {row['pair']} {row['map']}: {row['success_true']}")
+            continue
+        for pair, (start, goal) in enumerate(pairs):
             true = privileged.place(goal)
             for label, network_map in (("privileged", privileged), ("taught", taught)):
                 result = navigate(
@@ -205,6 +225,92 @@ def main() -> None:
                     handle.write(json.dumps(row) + "\n")
                 print(f"room {room_id} pair {pair} {label}: {row['success_true']}", flush=True)
     print(json.dumps(summarise(rows_path), indent=1))
+
+
+def vehicle_routes(
+    driver: Any, room_id: int, maps: dict[str, Any], pairs: list[Any], out: Path, network: Any
+) -> list[dict[str, Any]]:
+    """Every (start, goal) pair on each of ``maps``, driven by a donkeycar ``Vehicle`` in its
+    own environment against ``privnav sim-server`` serving the room; the rows, scored at the
+    true place (the first map's)."""
+    import subprocess
+    import sys
+
+    from privnav.deploy import export_onnx
+    from privnav.navigation.drive import _intended_route
+    from privnav.navigation.map import save_network_map
+
+    folder = out / "vehicle"
+    folder.mkdir(exist_ok=True)
+    policy = folder / "driver.onnx"
+    if not policy.exists():
+        settings = driver.settings
+        export_onnx(
+            driver.members[0],
+            policy,
+            ensemble=list(driver.members[1:]),
+            symmetric=settings.symmetric,
+            steer_gain=settings.steer_gain,
+            map_steer=settings.map_steer,
+            map_side_m=settings.map_side_m,
+        )
+    true_map = next(iter(maps.values()))
+    routes = []
+    for label, network_map in maps.items():
+        path = save_network_map(network_map, folder / f"{room_id}-{label}.npz")
+        for pair, (start, goal) in enumerate(pairs):
+            routes.append(
+                {"id": f"{room_id}/{pair}/{label}", "pair": pair, "map_label": label,
+                 "map": str(path), "goal": goal, "start": [start[0], float(start[1])]}
+            )  # fmt: skip
+    python = os.environ.get("PRIVNAV_DONKEY_PYTHON") or str(
+        ROOT / ".venv-donkey" / "bin" / "python"
+    )
+    server = subprocess.Popen(
+        [sys.executable, "-m", "privnav.cli", "sim-server", "--room", str(room_id), "--port", "0"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+    )
+    try:
+        line = server.stdout.readline()  # type: ignore[union-attr]
+        if "privnav sim-server:" not in line:
+            raise RuntimeError(f"privnav sim-server did not start: {line!r}")
+        job = {"port": int(line.strip().rsplit(":", 1)[1]), "scene": str(room_id),
+               "policy": str(policy), "max_steps": 2500, "routes": routes}  # fmt: skip
+        job_path, rows_path = folder / f"{room_id}-job.json", folder / f"{room_id}-rows.jsonl"
+        job_path.write_text(json.dumps(job))
+        rows_path.unlink(missing_ok=True)  # a room's routes are driven whole, or again
+        env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "OMP_NUM_THREADS": "1"}
+        subprocess.run(
+            [python, str(ROOT / "benchmarks" / "car_routes.py"), str(job_path), str(rows_path)],
+            check=True,
+            env=env,
+        )
+    finally:
+        server.terminate()
+        server.wait(timeout=60)
+    rows = []
+    for raw in rows_path.read_text().splitlines():
+        row = json.loads(raw)
+        label = row.pop("map_label")
+        true = true_map.place(row["goal"])
+        start = (row["start"][0], row["start"][1])
+        intended = _intended_route(true_map, start, true)
+        goal_xy = np.array(network.edges[true.edge].pose_at(true.s_m)[:2])
+        distance = float(np.hypot(*(np.asarray(row["end_xy"]) - goal_xy)))
+        ok = (
+            row["arrived"]
+            and distance <= 0.5
+            and row["edges_driven"] == intended
+            and row["max_abs_cte_m"] <= 0.2
+            and row["hit"] == "none"
+        )
+        rows.append(
+            {**row, "room": room_id, "map": label, "intended": intended,
+             "distance_true_m": round(distance, 3), "success_true": bool(ok)}
+        )  # fmt: skip
+    return rows
 
 
 def _score(result: dict[str, Any], true: Any, network: Any) -> dict[str, Any]:

@@ -56,9 +56,8 @@ class Client:
         return self.pending.pop(0)
 
 
-@pytest.fixture
-def server() -> Any:
-    """``serve`` on a free port in a thread, for at most 3 clients."""
+def _serving(scenes: list[str], max_clients: int, **kwargs: Any) -> tuple[int, Any]:
+    """``serve`` on a free port in a thread: the port and the thread."""
     ports: list[int] = []
     ready = threading.Event()
 
@@ -68,12 +67,20 @@ def server() -> Any:
 
     thread = threading.Thread(
         target=serve,
-        kwargs={"scenes": ["loop"], "port": 0, "max_clients": 3, "ready": on_ready},
+        kwargs={"scenes": scenes, "port": 0, "max_clients": max_clients, "ready": on_ready,
+                **kwargs},
         daemon=True,
-    )
+    )  # fmt: skip
     thread.start()
     assert ready.wait(30)
-    yield ports[0]
+    return ports[0], thread
+
+
+@pytest.fixture
+def server() -> Any:
+    """``serve`` on a free port in a thread, for at most 3 clients."""
+    port, thread = _serving(["loop"], 3)
+    yield port
     thread.join(timeout=1)
 
 
@@ -120,3 +127,48 @@ def test_the_server_survives_bad_messages_a_dropped_car_and_a_second_car(server:
     image, pos, _, _ = camera.run(0.0, 0.6)
     assert camera.steps == 1 and camera.telemetry["time"] == pytest.approx(1 / 15)
     camera.shutdown()
+
+
+def test_a_network_scene_starts_the_car_where_asked_and_stays_in_its_room():
+    """privnav's own ``reset_car`` fields place the car on a road network (a route's start);
+    the telemetry names the edge, the metres and the edges driven; every reset keeps the room
+    (the network env draws among its split's rooms when not told)."""
+    from privnav.simserver.session import DonkeySession
+
+    session = DonkeySession(scenes=["2000003", "loop"], camera_px=(48, 64))
+    assert session.handle({"msg_type": "load_scene", "scene_name": "2000003"})[0] == {
+        "msg_type": "car_loaded"
+    }
+    network = session.env.unwrapped.network
+    edge = next(name for name in network.edges if network.edges[name].successors)
+    (placed,) = session.handle({"msg_type": "reset_car", "edge": edge, "s_m": 0.5})
+    assert placed["edge"] == edge and placed["edge_s"] == pytest.approx(0.5, abs=0.02)
+    assert placed["edges_driven"] == [edge]
+    for _ in range(3):
+        (told,) = session.handle({"msg_type": "reset_car"})
+        assert session.env.unwrapped.room_id == 2000003 and told["scene"] == "2000003"
+        assert told["edge"] in network.edges
+    (partial,) = session.handle({"msg_type": "reset_car", "edge": edge})
+    assert "come together" in partial["error"]
+    (unknown,) = session.handle({"msg_type": "reset_car", "edge": "nowhere", "s_m": 0.0})
+    assert unknown["msg_type"] == "error"
+    session.handle({"msg_type": "load_scene", "scene_name": "loop"})
+    (loop,) = session.handle({"msg_type": "reset_car", "edge": edge, "s_m": 0.5})
+    assert "not one" in loop["error"] and "edge" not in session.telemetry()
+    session.close()
+
+
+def test_the_car_side_camera_starts_each_episode_where_it_is_told_on_a_road_network():
+    port, thread = _serving(["2000003"], 1, camera_px=(48, 64))
+    camera = SimCamera(port=port, start=("lobe-2", 1.0))
+    _, pos, _, _ = camera.run(None, None)
+    assert camera.telemetry["edge"] == "lobe-2" and camera.telemetry["edge_s"] == pytest.approx(
+        1.0, abs=0.02
+    )
+    camera.run(0.0, 0.6)
+    camera.run(0.0, 0.6)
+    assert camera.telemetry["edge_s"] > 1.0 and camera.telemetry["edges_driven"] == ["lobe-2"]
+    again = camera.reset()
+    assert (again["pos_x"], again["pos_z"]) == pytest.approx(pos, abs=1e-6)
+    camera.shutdown()
+    thread.join(timeout=5)

@@ -24,7 +24,9 @@ class SimCamera:
     the server serves) and resets the car. Each ``run(angle, throttle)`` sends that control (the
     pilot's outputs of the loop before; ``None`` on the first loop: no control, the reset's frame)
     and returns the frame after it, with the simulator's pose: ``(image, (x, y), cte, hit)``.
-    The frame goes to :class:`~privnav.deploy.HashCamera`, which drops it.
+    The frame goes to :class:`~privnav.deploy.HashCamera`, which drops it. On a road-network
+    scene ``start`` (edge, metres along it) places the car there at every reset, and the
+    telemetry names the edge the car is on and the edges it has driven.
     """
 
     def __init__(
@@ -33,6 +35,7 @@ class SimCamera:
         port: int = DEFAULT_PORT,
         scene: str | None = None,
         timeout_s: float = 60.0,
+        start: tuple[str, float] | None = None,
     ) -> None:
         self.sock = socket.create_connection((host, port), timeout=timeout_s)
         self.reader = MessageReader()
@@ -49,12 +52,14 @@ class SimCamera:
         self.scene = scene or names[0]
         self._send({"msg_type": "load_scene", "scene_name": self.scene})
         self._expect("car_loaded")
+        self.start = start
         self.telemetry = self.reset()
         self.steps = 0
 
     def reset(self) -> dict[str, Any]:
         """Put the car back at the start; the telemetry of its first frame."""
-        self._send({"msg_type": "reset_car"})
+        where = {} if self.start is None else {"edge": self.start[0], "s_m": self.start[1]}
+        self._send({"msg_type": "reset_car", **where})
         self.telemetry = self._expect("telemetry")
         return self.telemetry
 

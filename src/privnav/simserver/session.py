@@ -99,8 +99,19 @@ class DonkeySession:
         return [{"msg_type": "car_loaded"}]
 
     def _reset_car(self, message: dict[str, Any]) -> list[dict[str, Any]]:
+        """Put the car at the scene's start; on a road network, privnav's own fields ``edge``
+        and ``s_m`` (metres along it) put it there instead."""
         self._require_scene()
-        self._reset()
+        start = {k: message[k] for k in ("edge", "s_m") if k in message}
+        if start:
+            if not self._network:
+                raise ValueError(
+                    f"edge and s_m place the car on a road network; {self.scene!r} is not one"
+                )
+            if set(start) != {"edge", "s_m"}:
+                raise ValueError(f"edge and s_m come together; got only {sorted(start)}")
+            start = {"edge": str(start["edge"]), "s_m": float(start["s_m"])}
+        self._reset(start)
         return [self.telemetry()]
 
     def _control(self, message: dict[str, Any]) -> list[dict[str, Any]]:
@@ -140,8 +151,14 @@ class DonkeySession:
         if self.env is None:
             raise ValueError("no scene loaded: send load_scene first")
 
-    def _reset(self) -> None:
-        options = {"start": 0.0} if not self.scene or not self.scene.isdigit() else {}
+    @property
+    def _network(self) -> bool:
+        return bool(self.scene and self.scene.isdigit())
+
+    def _reset(self, start: dict[str, Any] | None = None) -> None:
+        options = dict(start or {}) if self._network else {"start": 0.0}
+        if self._network:  # the same room whatever the network env was last reset into
+            options["room"] = int(str(self.scene))
         seed = self.seed if self._episodes == 0 else None
         _, self.info = self.env.reset(seed=seed, options=options)
         self._episodes += 1
@@ -165,6 +182,20 @@ class DonkeySession:
             "throttle": self.control[1],
             "time": self.steps / 15.0,
             "scene": self.scene,
+            **(self._route_fields() if self._network else {}),
+        }
+
+    def _route_fields(self) -> dict[str, Any]:
+        """privnav's own telemetry on a road network: the edge the car is on, its metres along
+        it, and the edges driven since the reset (the branch being taken once it is known)."""
+        tracker = self.env.unwrapped.tracker
+        driven = list(self.info.get("edges_driven", []))
+        if not tracker.committed:  # just past a junction: the branch it is on so far
+            driven.append(tracker.edge)
+        return {
+            "edge": str(self.info.get("edge", tracker.edge)),
+            "edge_s": float(self.info.get("edge_s", 0.0)),
+            "edges_driven": driven,
         }
 
     def leave(self) -> None:
