@@ -157,6 +157,7 @@ def main() -> None:
     parser.add_argument("--noise", type=float, default=0.1, help="steering noise, sd")
     parser.add_argument("--jitter-m", type=float, default=0.3, help="marks early or late, m")
     parser.add_argument("--out", help="a new folder for the rows and recordings")
+    parser.add_argument("--maps", help="the simulator's maps' cache (default: OUT/maps)")
     parser.add_argument("--summarise", nargs="+", metavar="OUT", help="summarise these folders")
     parser.add_argument(
         "--vehicle",
@@ -186,7 +187,8 @@ def main() -> None:
     rows_path = out / "routes.jsonl"
     for room_id in room_ids("test", args.rooms, TEST_ROOMS[0] + args.skip):
         room = {**base, "room": room_id}
-        privileged = room_map(driver.hash, room, out / "maps", settings.map_side_m)
+        maps = Path(args.maps) if args.maps else out / "maps"
+        privileged = room_map(driver.hash, room, maps, settings.map_side_m)
         for attempt in range(3):  # the person re-drives a teach drive that left the lane
             try:
                 taught = teach(room, driver.hash, privileged.places, out, room_id, attempt, args)
