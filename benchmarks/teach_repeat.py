@@ -196,7 +196,7 @@ def main() -> None:
             except (RuntimeError, ValueError) as error:  # off the lane, or marks refused
                 print(f"room {room_id}: {error}: re-driven", flush=True)
         else:
-            print(f"room {room_id}: three teach drives left the lane; skipped", flush=True)
+            print(f"room {room_id}: three teach drives gave no map; skipped", flush=True)
             continue
         taught = dataclasses.replace(taught, room=privileged.room)
         env = make_network_env(None, room)  # the room's true geometry, to judge arrival by
