@@ -102,7 +102,7 @@ class DonkeySession:
         """Put the car at the scene's start; on a road network, privnav's own fields ``edge``
         and ``s_m`` (metres along it) put it there instead."""
         self._require_scene()
-        start = {k: message[k] for k in ("edge", "s_m") if k in message}
+        start: dict[str, Any] = {k: message[k] for k in ("edge", "s_m") if k in message}
         if start:
             if not self._network:
                 raise ValueError(
