@@ -71,7 +71,7 @@ def main() -> None:
     import torch
 
     torch.set_num_threads(1)
-    from privnav.deploy import HashCamera, HashPilot, NavigatorPart, export_onnx
+    from privnav.deploy import HashCamera, HashPilot, NavigatorPart, export_driver
     from privnav.driver import load_driver
     from privnav.navigation.map import save_network_map
     from privnav.navigation.mapping import build_network_map
@@ -80,15 +80,7 @@ def main() -> None:
     settings = driver.settings
     room = {"room": args.room}
     with tempfile.TemporaryDirectory() as tmp:
-        onnx = export_onnx(
-            driver.members[0],
-            Path(tmp) / "driver.onnx",
-            ensemble=list(driver.members[1:]),
-            symmetric=settings.symmetric,
-            steer_gain=settings.steer_gain,
-            map_steer=settings.map_steer,
-            map_side_m=settings.map_side_m,
-        )
+        onnx = export_driver(driver, Path(tmp) / "driver.onnx")
         hash_spec = HashCamera(onnx).hash.spec
         side = (settings.map_side_m, -settings.map_side_m) if settings.map_side_m else ()
         map_path = save_network_map(

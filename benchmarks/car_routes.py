@@ -74,7 +74,6 @@ def drive(job: dict[str, Any], route: dict[str, Any]) -> dict[str, Any]:
     ]
     for part, inputs, outputs in parts:
         vehicle.add(part, inputs=inputs, outputs=outputs)
-    end = dict(camera.telemetry)  # before stop() closes the socket
     vehicle.start(rate_hz=1000)
     end = dict(camera.telemetry)
     part_ms = {

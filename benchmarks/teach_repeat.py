@@ -173,8 +173,8 @@ def main() -> None:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     from privnav.config import to_mapping
     from privnav.driver import load_driver
-    from privnav.navigation import make_network_env, navigate
-    from privnav.routes import TEST_ROOMS, room_map, route_pairs
+    from privnav.navigation import make_network_env
+    from privnav.routes import TEST_ROOMS, drive_route, room_map, route_pairs
     from privnav.sim.rooms import room_ids
     from privnav.training.runs import load_run_config
 
@@ -213,14 +213,7 @@ def main() -> None:
         for pair, (start, goal) in enumerate(pairs):
             true = privileged.place(goal)
             for label, network_map in (("privileged", privileged), ("taught", taught)):
-                result = navigate(
-                    list(driver.members),
-                    network_map,
-                    goal,
-                    start=start,
-                    options=settings.drive_options(max_steps=2500),
-                    room=room,
-                )
+                result = drive_route(driver, network_map, goal, start, room)
                 row = _score(result, true, network)
                 row.update({"room": room_id, "pair": pair, "map": label})
                 with rows_path.open("a") as handle:
@@ -238,7 +231,7 @@ def vehicle_routes(
     import subprocess
     import sys
 
-    from privnav.deploy import export_onnx
+    from privnav.deploy import export_driver
     from privnav.navigation.drive import _intended_route
     from privnav.navigation.map import save_network_map
 
@@ -246,16 +239,7 @@ def vehicle_routes(
     folder.mkdir(exist_ok=True)
     policy = folder / "driver.onnx"
     if not policy.exists():
-        settings = driver.settings
-        export_onnx(
-            driver.members[0],
-            policy,
-            ensemble=list(driver.members[1:]),
-            symmetric=settings.symmetric,
-            steer_gain=settings.steer_gain,
-            map_steer=settings.map_steer,
-            map_side_m=settings.map_side_m,
-        )
+        export_driver(driver, policy)
     true_map = next(iter(maps.values()))
     routes = []
     for label, network_map in maps.items():
@@ -298,20 +282,9 @@ def vehicle_routes(
         label = row.pop("map_label")
         true = true_map.place(row["goal"])
         start = (row["start"][0], row["start"][1])
-        intended = _intended_route(true_map, start, true)
-        goal_xy = np.array(network.edges[true.edge].pose_at(true.s_m)[:2])
-        distance = float(np.hypot(*(np.asarray(row["end_xy"]) - goal_xy)))
-        ok = (
-            row["arrived"]
-            and distance <= 0.5
-            and row["edges_driven"] == intended
-            and row["max_abs_cte_m"] <= 0.2
-            and row["hit"] == "none"
-        )
-        rows.append(
-            {**row, "room": room_id, "map": label, "intended": intended,
-             "distance_true_m": round(distance, 3), "success_true": bool(ok)}
-        )  # fmt: skip
+        outcome = {**row, "intended": _intended_route(true_map, start, true),
+                   "driven": row["edges_driven"], "trail": [row["end_xy"]]}  # fmt: skip
+        rows.append({**_score(outcome, true, network), "room": room_id, "map": label})
     return rows
 
 

@@ -96,6 +96,23 @@ class RoomJob:
     done: frozenset[int] = frozenset()
 
 
+def drive_route(
+    driver: Any, network_map: Any, goal: str, start: tuple[str, float], room: Mapping[str, Any]
+) -> dict[str, Any]:
+    """One route of the protocol: ``driver`` (a :class:`~privnav.driver.Driver`) by its own
+    settings from ``start`` to ``goal`` on ``network_map`` in ``room``, at most 2,500 frames."""
+    from privnav.navigation import navigate
+
+    return navigate(
+        list(driver.members),
+        network_map,
+        goal,
+        start=start,
+        options=driver.settings.drive_options(max_steps=2500),
+        room=room,
+    )
+
+
 def drive_room(job: RoomJob) -> list[dict[str, Any]]:
     """Drive a room's routes (those not in ``job.done``) by a driver folder or run, by its own
     settings; one row a route, the trail left out."""
@@ -103,7 +120,6 @@ def drive_room(job: RoomJob) -> list[dict[str, Any]]:
 
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     from privnav.driver import load_driver
-    from privnav.navigation import navigate
 
     driver = load_driver(job.driver, verify=False)  # drive_protocol verified it once
     settings = driver.settings
@@ -112,14 +128,7 @@ def drive_room(job: RoomJob) -> list[dict[str, Any]]:
     for k, (start, goal) in enumerate(route_pairs(network_map, int(job.room["room"]), job.routes)):
         if k in job.done:
             continue
-        result = navigate(
-            list(driver.members),
-            network_map,
-            goal,
-            start=start,
-            options=settings.drive_options(max_steps=2500),
-            room=job.room,
-        )
+        result = drive_route(driver, network_map, goal, start, job.room)
         result.pop("trail")
         rows.append(
             {

@@ -6,23 +6,14 @@ import argparse
 
 
 def cmd_export(args: argparse.Namespace) -> None:
-    from privnav.deploy import export_onnx, read_metadata
+    from privnav.deploy import export_driver, read_metadata
     from privnav.driver import DriverSettings, is_driver, load_driver
 
     # a driver exports by its own settings; a plain run as trained (flags override either)
     driver = load_driver(args.run)
     own = driver.settings if is_driver(args.run) else DriverSettings(False, 1.0, 0.0, 0.0)
     settings = own.override(symmetric=args.symmetric, steer_gain=args.steer_gain)
-    path = export_onnx(
-        driver.members[0],
-        args.output,
-        checkpoint=args.checkpoint,
-        ensemble=[*driver.members[1:], *(args.ensemble or ())],
-        symmetric=settings.symmetric,
-        steer_gain=settings.steer_gain,
-        map_steer=settings.map_steer,
-        map_side_m=settings.map_side_m,
-    )
+    path = export_driver(driver, args.output, settings, args.checkpoint, args.ensemble or ())
     meta = read_metadata(path)
     driver = meta["driver"]
     how = f"{len(driver['runs'])} policies averaged" if len(driver["runs"]) > 1 else "the policy"

@@ -306,3 +306,26 @@ def export_onnx(
     entry.key, entry.value = METADATA_KEY, json.dumps(metadata)
     onnx.save(proto, str(out))
     return out
+
+
+def export_driver(
+    driver: Any,
+    out: str | Path,
+    settings: Any = None,
+    checkpoint: str | Path | None = None,
+    more: Sequence[str | Path] = (),
+) -> Path:
+    """A driver (:class:`privnav.driver.Driver`) as one graph: its members' actions averaged,
+    driven by its own settings (or ``settings``, a
+    :class:`~privnav.driver.DriverSettings`); ``more`` runs join its members."""
+    settings = settings if settings is not None else driver.settings
+    return export_onnx(
+        driver.members[0],
+        out,
+        checkpoint=checkpoint,
+        ensemble=[*driver.members[1:], *more],
+        symmetric=settings.symmetric,
+        steer_gain=settings.steer_gain,
+        map_steer=settings.map_steer,
+        map_side_m=settings.map_side_m,
+    )

@@ -258,6 +258,14 @@ class _NetworkTask(_Room):
     def _at_end(self) -> bool:
         return self.tracker.at_dead_end
 
+    def edges_driven_so_far(self) -> list[str]:
+        """The edges driven since the reset, with the branch the car is on just past a junction
+        before that branch is known for sure (what a route is judged by when it ends there)."""
+        driven = list(self.edges_driven)
+        if not self.tracker.committed:
+            driven.append(self.tracker.edge)
+        return driven
+
     def _network_info(self) -> dict[str, Any]:
         tracker = self.tracker
         return {

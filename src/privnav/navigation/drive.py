@@ -239,10 +239,7 @@ def drive_to(
         network_map, goal, announce_m=env.unwrapped.config.announce_m, **options.navigator
     )
     trip, info = _drive(env, network_map, navigator, act, obs, info, options, on_decision)
-    driven = list(info["edges_driven"])
-    tracker = env.unwrapped.tracker
-    if not tracker.committed:  # just past a junction: the branch it is on so far
-        driven.append(tracker.edge)
+    driven = env.unwrapped.edges_driven_so_far()
     goal_xy = np.array(network.edges[goal_place.edge].pose_at(goal_place.s_m)[:2])
     distance = float(np.hypot(*(np.asarray(info["pos"]) - goal_xy)))
     success = (

@@ -188,14 +188,11 @@ class DonkeySession:
     def _route_fields(self) -> dict[str, Any]:
         """privnav's own telemetry on a road network: the edge the car is on, its metres along
         it, and the edges driven since the reset (the branch being taken once it is known)."""
-        tracker = self.env.unwrapped.tracker
-        driven = list(self.info.get("edges_driven", []))
-        if not tracker.committed:  # just past a junction: the branch it is on so far
-            driven.append(tracker.edge)
+        room = self.env.unwrapped
         return {
-            "edge": str(self.info.get("edge", tracker.edge)),
-            "edge_s": float(self.info.get("edge_s", 0.0)),
-            "edges_driven": driven,
+            "edge": str(room.tracker.edge),
+            "edge_s": float(room.tracker.s_m),
+            "edges_driven": room.edges_driven_so_far(),
         }
 
     def leave(self) -> None:
