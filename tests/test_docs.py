@@ -89,6 +89,21 @@ def test_no_word_of_the_making_reaches_the_product() -> None:
     assert not found, found
 
 
+def test_records_date_their_sessions() -> None:
+    """The records beside the results keep their version names and issue numbers, but name a
+    working session by its date, as `git grep -i -E "stops? [0-9]+" -- 'docs/*.md'` checks."""
+    stop = re.compile(r"\bstops? [0-9]+", re.IGNORECASE)
+    pages = _tracked("docs")
+    assert any(p.name == "HISTORY.md" for p in pages), "no HISTORY.md tracked under docs/"
+    found = [
+        f"{p.relative_to(ROOT)}: {m.group(0)}"
+        for p in pages
+        if p.suffix == ".md"
+        for m in stop.finditer(p.read_text())
+    ]
+    assert not found, found
+
+
 def test_no_tracked_file_outside_tests_names_an_absolute_path_or_a_fixed_temp_file() -> None:
     """Scripts and records run and read from any checkout."""
     import subprocess

@@ -119,7 +119,7 @@ def test_the_map_file_holds_hashes_and_arc_lengths_only_and_is_never_overwritten
     with np.load(save_map(thumbnail, tmp_path / "thumb.npz")) as data:
         assert json.loads(str(data["header"]))["contains_raw_frames"] is True  # said, not hidden
     # a map appears whole or not at all: a write that fails half-way leaves nothing behind (a
-    # benchmark that wants the same map meanwhile would have opened half a file, stop 48)
+    # benchmark that wants the same map meanwhile would have opened half a file, 2026-12-21)
     from privnav.waypoints.mapfile import write_map_file
 
     header = {"format": "x", "hash": hline_map.hash}

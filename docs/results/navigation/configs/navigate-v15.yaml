@@ -1,4 +1,4 @@
-# Issue 20, after the arrival window (docs/navigation.md, stop 41): with the navigator no longer
+# Issue 20, after the arrival window (docs/navigation.md, 2026-12-20 09:56): with the navigator no longer
 # stopping cars early, what ends the colour hash's routes is the lane: on v6's 192 validation
 # routes, 101 of the 135 failures are lane losses (56 away from any junction, 45 before one).
 # One lever has measured evidence for the lane: dagger.mirror (colour v10, on v4's recipe)

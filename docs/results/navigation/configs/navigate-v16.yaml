@@ -1,4 +1,4 @@
-# Issue 20, after the ensemble and the steering gain (docs/navigation.md, stop 43): in rooms it
+# Issue 20, after the ensemble and the steering gain (docs/navigation.md, 2026-12-21 07:04): in rooms it
 # never saw, the colour hash's policy steers about a third too little into a curve (slope 0.70
 # on the expert's steering in validation rooms, 0.88 in training rooms), and raw RGB frames by
 # the same recipe do not (1.08). One difference is the network, not the hash: a CNN on a frame
