@@ -146,12 +146,25 @@ class SimRecorder:
         self.rows.append({"pos": list(pos), "cte": cte, "angle": angle, "throttle": throttle})
 
 
+class EndButton:
+    """The person's button: ``end`` pressed on the last of ``frames`` loops."""
+
+    def __init__(self, frames: int) -> None:
+        self.left = frames
+
+    def run(self) -> str | None:
+        self.left -= 1
+        return "end" if self.left == 0 else None
+
+
 def drive_sim(port: str, policy: str, steps: str, out: str) -> None:
-    """SimCamera -> HashCamera -> HashPilot, the pilot's outputs back to the car."""
+    """SimCamera -> HashCamera -> HashPilot, the pilot's outputs back to the car; a
+    MapRecorder records the drive as a teach drive would (``OUT.drive.npz``, ``end`` marked on
+    the last frame)."""
     import numpy as np
     from donkeycar.vehicle import Vehicle
 
-    from privnav.deploy import HashCamera, HashPilot, SimCamera
+    from privnav.deploy import HashCamera, HashPilot, MapRecorder, SimCamera
 
     vehicle = Vehicle()
     recorder = SimRecorder()
@@ -168,6 +181,11 @@ def drive_sim(port: str, policy: str, steps: str, out: str) -> None:
     )
     vehicle.add(
         recorder, inputs=["cam/hash", "sim/pos", "sim/cte", "pilot/angle", "pilot/throttle"]
+    )
+    vehicle.add(EndButton(int(steps)), outputs=["user/mark"])
+    vehicle.add(
+        MapRecorder(out + ".drive.npz", policy),
+        inputs=["cam/hash", "pilot/angle", "pilot/throttle", "user/mark"],
     )
     vehicle.start(rate_hz=200, max_loop_count=int(steps))
     np.save(out + ".hashes.npy", np.stack(recorder.hashes))

@@ -255,6 +255,14 @@ def test_a_donkeycar_vehicle_drives_a_car_in_the_sim_server_of_another_process(
     driven = np.abs(np.diff([r["pos"] for r in rows], axis=0)).sum()
     assert driven > 0.02 and np.mean([r["throttle"] for r in rows]) > 0  # by the pilot's throttle
     assert json.dumps(rows).count("image") == 0  # no frame reached the recorder
+    from privnav.navigation.teach import read_recording
+
+    # a recording written by the car's numpy (< 2) reads back in privnav's: hashes, no more
+    with np.load(tmp_path / "out.json.drive.npz") as written:  # as the car's numpy wrote it
+        assert sorted(written.files) == ["angle", "hashes", "header", "throttle"]
+    header, arrays = read_recording(tmp_path / "out.json.drive.npz")
+    assert sorted(arrays) == ["angle", "hashes", "throttle"] and header["marks"] == [[39, "end"]]
+    assert np.array_equal(arrays["hashes"], hashes)
 
 
 NETWORK = {"scene": {**SMALL["scene"], "track": {"network": "chord"}}}

@@ -28,7 +28,8 @@ def write_map_file(path: str | Path, header: dict[str, Any], **arrays: NDArray[A
     header = {**header, "contains_raw_frames": not make_hash(header["hash"]).is_private}
     path.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.name}.", suffix=".part") as f:
-        np.savez_compressed(f, allow_pickle=False, header=np.array(json.dumps(header)), **arrays)
+        # no ``allow_pickle``: numpy < 2 (a car's donkeycar) would store it as an array
+        np.savez_compressed(f, header=np.array(json.dumps(header)), **arrays)  # type: ignore[arg-type]
         f.flush()
         try:
             os.link(f.name, path)  # fails if another writer got there first: never overwrites
@@ -51,4 +52,6 @@ def read_map_file(path: str | Path, expected_format: str) -> tuple[dict[str, Any
             raise ValueError(
                 f"{path}: expected format {expected_format!r}; got {header.get('format')!r}"
             )
-        return header, {key: data[key] for key in data.files if key != "header"}
+        # ``allow_pickle``: an array numpy < 2 wrote from the keyword before it was left out
+        stray = ("header", "allow_pickle")
+        return header, {key: data[key] for key in data.files if key not in stray}
