@@ -61,17 +61,10 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
 
-from privnav.routes import TEST_ROOMS, summarise, table
+from privnav.routes import CONDITIONS, TEST_ROOMS, summarise, table
 from privnav.routes import read_rows as _jsonl
 from privnav.routes import room_map as _map
 from privnav.routes import route_pairs as _pairs
-
-CONDITIONS: dict[str, dict[str, Any]] = {
-    "dim": {"distribution": {"ambient": [0.3, 0.3], "diffuse": [0.1, 0.1], "sun": [0.0, 0.0]}},
-    "bright": {"distribution": {"ambient": [1.0, 1.0], "diffuse": [0.5, 0.5], "sun": [0.3, 0.3]}},
-    "people": {"scene": {"walkers": 2}},
-}
-"""Query conditions (the map is always made in the room's own light, without people)."""
 
 
 def _drive(

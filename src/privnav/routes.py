@@ -29,6 +29,15 @@ TEST_ROOMS = (48, 48)
 """The headline's test rooms: (skip, count) of the test split, rooms 2000048-2000095, which
 nothing was trained, tuned or chosen on."""
 
+CONDITIONS: dict[str, dict[str, Any]] = {
+    "dim": {"distribution": {"ambient": [0.3, 0.3], "diffuse": [0.1, 0.1], "sun": [0.0, 0.0]}},
+    "bright": {"distribution": {"ambient": [1.0, 1.0], "diffuse": [0.5, 0.5], "sun": [0.3, 0.3]}},
+    "people": {"scene": {"walkers": 2}},
+}
+"""Conditions a route can be driven under, the map always made in the room's own light and
+without people: ``distribution`` draws the same room with that light (ambient, diffuse and sun
+ranges), ``scene`` adds to it."""
+
 
 def map_path(maps: Path, hash: str, room_id: int) -> Path:
     """Where a room's map of ``hash`` is cached under ``maps``."""
@@ -97,12 +106,25 @@ class RoomJob:
 
 
 def drive_route(
-    driver: Any, network_map: Any, goal: str, start: tuple[str, float], room: Mapping[str, Any]
+    driver: Any,
+    network_map: Any,
+    goal: str,
+    start: tuple[str, float],
+    room: Mapping[str, Any],
+    condition: str | None = None,
 ) -> dict[str, Any]:
     """One route of the protocol: ``driver`` (a :class:`~privnav.driver.Driver`) by its own
-    settings from ``start`` to ``goal`` on ``network_map`` in ``room``, at most 2,500 frames."""
+    settings from ``start`` to ``goal`` on ``network_map`` in ``room``, at most 2,500 frames;
+    ``condition``: one of :data:`CONDITIONS` (the room in other light, or with people).
+
+    Raises:
+        ValueError: an unknown ``condition``.
+    """
     from privnav.navigation import navigate
 
+    if condition is not None and condition not in CONDITIONS:
+        raise ValueError(f"condition must be one of {sorted(CONDITIONS)}; got {condition!r}")
+    extra = CONDITIONS.get(condition or "", {})
     return navigate(
         list(driver.members),
         network_map,
@@ -110,6 +132,8 @@ def drive_route(
         start=start,
         options=driver.settings.drive_options(max_steps=2500),
         room=room,
+        scene_overrides=extra.get("scene"),
+        distribution=extra.get("distribution"),
     )
 
 

@@ -172,3 +172,56 @@ def test_the_car_side_camera_starts_each_episode_where_it_is_told_on_a_road_netw
     assert (again["pos_x"], again["pos_z"]) == pytest.approx(pos, abs=1e-6)
     camera.shutdown()
     thread.join(timeout=5)
+
+
+def test_a_route_with_the_teacher_on_is_driven_by_the_teachers_steering():
+    """``reset_car`` with a ``route`` starts on its first edge and commands it; ``teacher``
+    adds the route expert's steering, which drives the car onto the route's next edge within
+    the lane; the next plain reset drops it. Bad fields are refused by name."""
+    from privnav.simserver.session import DonkeySession
+
+    session = DonkeySession(scenes=["2000003"], camera_px=(48, 64))
+    session.handle({"msg_type": "load_scene", "scene_name": "2000003"})
+    network = session.env.unwrapped.network
+    first = next(name for name in network.edges if network.edges[name].successors)
+    route = [first, network.edges[first].successors[-1]]
+    (told,) = session.handle({"msg_type": "reset_car", "route": route, "teacher": True})
+    assert told["edge"] == first and told["edge_s"] == pytest.approx(0.0, abs=0.02)
+    assert told["edge_length_m"] == pytest.approx(network.edges[first].length_m)
+    assert -1 <= told["teacher_steering"] <= 1 and told["teacher_throttle"] > 0
+    worst = 0.0
+    for _ in range(600):
+        control = {"steering": told["teacher_steering"], "throttle": told["teacher_throttle"]}
+        (told,) = session.handle({"msg_type": "control", **control})
+        worst = max(worst, abs(told["cte"]))
+        if told["edge"] == route[1] and told["edge_s"] > 0.3:
+            break
+    assert told["edge"] == route[1] and told["edges_driven"] == route and worst < 0.2
+    (plain,) = session.handle({"msg_type": "reset_car"})
+    assert "teacher_steering" not in plain
+    refused = {
+        "route": {"route": []},
+        "edge": {"route": route, "edge": first, "s_m": 0.0},
+        "teacher": {"teacher": "yes"},
+    }
+    for word, fields in refused.items():
+        (error,) = session.handle({"msg_type": "reset_car", **fields})
+        assert error["msg_type"] == "error" and word in error["error"], (word, error)
+    session.close()
+
+
+def test_a_condition_serves_the_same_room_in_other_light_and_only_on_road_networks():
+    from privnav.simserver.session import DonkeySession, check_condition
+
+    frames = {}
+    for condition in (None, "dim"):
+        session = DonkeySession(scenes=["2000003"], camera_px=(48, 64), condition=condition)
+        session.handle({"msg_type": "load_scene", "scene_name": "2000003"})
+        (told,) = session.handle({"msg_type": "reset_car", "edge": "lobe-2", "s_m": 1.0})
+        frames[condition] = decode_image(told["image"]).astype(float)
+        session.close()
+    assert frames["dim"].mean() < 0.8 * frames[None].mean()
+    with pytest.raises(ValueError, match="condition must be one of"):
+        check_condition("dusk", ["2000003"])
+    with pytest.raises(ValueError, match="for road-network rooms"):
+        serve(["loop"], port=0, condition="dim")

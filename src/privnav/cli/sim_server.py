@@ -29,7 +29,7 @@ def cmd_sim_server(args: argparse.Namespace) -> None:
     try:
         serve(
             scenes, host=args.host, port=args.port, seed=args.seed, camera_px=(height, width),
-            ready=ready,
+            ready=ready, condition=args.condition,
         )  # fmt: skip
     except KeyboardInterrupt:
         pass
@@ -72,6 +72,12 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         "--camera",
         default="120x160",
         help="the camera's HEIGHTxWIDTH in pixels (default: %(default)s, the Donkey camera's)",
+    )
+    p.add_argument(
+        "--condition",
+        default=None,
+        help="serve road-network rooms under this: dim or bright (the same room in other "
+        "light) or people (people walking in it); default: the room as it is",
     )
     p.set_defaults(func=cmd_sim_server)
 

@@ -26,7 +26,9 @@ class SimCamera:
     and returns the frame after it, with the simulator's pose: ``(image, (x, y), cte, hit)``.
     The frame goes to :class:`~privnav.deploy.HashCamera`, which drops it. On a road-network
     scene ``start`` (edge, metres along it) places the car there at every reset, and the
-    telemetry names the edge the car is on and the edges it has driven.
+    telemetry names the edge the car is on and the edges it has driven; ``reset`` adds fields
+    of the server's own to every ``reset_car`` (a ``route`` to drive, ``teacher``: see
+    :mod:`privnav.simserver`).
     """
 
     def __init__(
@@ -36,6 +38,7 @@ class SimCamera:
         scene: str | None = None,
         timeout_s: float = 60.0,
         start: tuple[str, float] | None = None,
+        reset: dict[str, Any] | None = None,
     ) -> None:
         self.sock = socket.create_connection((host, port), timeout=timeout_s)
         self.reader = MessageReader()
@@ -52,14 +55,14 @@ class SimCamera:
         self.scene = scene or names[0]
         self._send({"msg_type": "load_scene", "scene_name": self.scene})
         self._expect("car_loaded")
-        self.start = start
+        self.start, self.reset_fields = start, dict(reset or {})
         self.telemetry = self.reset()
         self.steps = 0
 
     def reset(self) -> dict[str, Any]:
         """Put the car back at the start; the telemetry of its first frame."""
         where = {} if self.start is None else {"edge": self.start[0], "s_m": self.start[1]}
-        self._send({"msg_type": "reset_car", **where})
+        self._send({"msg_type": "reset_car", **where, **self.reset_fields})
         self.telemetry = self._expect("telemetry")
         return self.telemetry
 

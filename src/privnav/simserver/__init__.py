@@ -31,6 +31,12 @@ One difference from Unity, on purpose: the room advances one camera frame (1/15 
 frame after each control, so it drives the same, and runs are repeatable and as fast as the
 machine allows.
 
+On a road-network scene privnav adds its own fields (Donkey clients ignore them): ``reset_car``
+may carry ``edge`` and ``s_m`` (a route's start), or ``route`` (the edges to drive, from ``s_m``
+along the first) and ``teacher`` (``true``: each telemetry until the next reset adds the route
+expert's ``teacher_steering`` and ``teacher_throttle``, a scripted person's eyes, and
+``edge_length_m``); the telemetry adds ``edge``, ``edge_s`` and ``edges_driven``.
+
 A scene name is ``loop`` (the thesis room), ``plain`` (the same loop in flat colours),
 ``loop-N`` (loop room ``N`` of a split, as ``privnav/RandomRooms-v0`` draws it) or ``N`` (road
 network room ``N`` of a split, as ``privnav navmap --room N``). This server *is* the camera: it

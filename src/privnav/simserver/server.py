@@ -18,7 +18,7 @@ from privnav.simserver.protocol import (
     check_scene,
     error_message,
 )
-from privnav.simserver.session import DonkeySession
+from privnav.simserver.session import DonkeySession, check_condition
 
 log = logging.getLogger(__name__)
 
@@ -89,15 +89,18 @@ def serve(
     camera_px: tuple[int, int] = (120, 160),
     max_clients: int | None = None,
     ready: Any = None,
+    condition: str | None = None,
 ) -> None:
     """Listen on ``host:port`` and serve one car at a time (``privnav sim-server``).
 
     A second client while one drives gets ``busy`` and is closed; when the driving client
     leaves (or its connection breaks) the next one starts a fresh episode. ``max_clients``:
     return after that many clients have been served (default: serve until interrupted);
-    ``ready``: called with the bound port once listening (port 0 picks a free one)."""
+    ``ready``: called with the bound port once listening (port 0 picks a free one);
+    ``condition``: road-network rooms served under one of :data:`privnav.routes.CONDITIONS`."""
     scenes = [check_scene(s) for s in scenes]
-    session = DonkeySession(scenes, seed=seed, camera_px=camera_px)
+    check_condition(condition, scenes)
+    session = DonkeySession(scenes, seed=seed, camera_px=camera_px, condition=condition)
     with socket.create_server((host, port)) as server, selectors.DefaultSelector() as selector:
         bound = server.getsockname()[1]
         log.info("serving %s on %s:%d", ", ".join(scenes), host, bound)

@@ -14,17 +14,37 @@ from privnav.simserver.protocol import PROTOCOL_VERSION, check_scene, encode_ima
 log = logging.getLogger(__name__)
 
 
-def make_scene_env(name: str, camera_px: tuple[int, int] = (120, 160), **fields: Any) -> Any:
+def make_scene_env(
+    name: str,
+    camera_px: tuple[int, int] = (120, 160),
+    condition: str | None = None,
+    **fields: Any,
+) -> Any:
     """The env of scene ``name`` with raw grey observations (the server renders the RGB frame
     itself), a ``camera_px`` (height, width) camera, and no lane limit or time limit: the
-    client decides when an episode ends."""
+    client decides when an episode ends. ``condition``: a road-network room under one of
+    :data:`privnav.routes.CONDITIONS` (other light, or people).
+
+    Raises:
+        ValueError: an unknown scene or condition, or a condition on a loop scene.
+    """
     import gymnasium as gym
 
     import privnav.envs  # noqa: F401  (registers the envs)
     from privnav.sim.rooms import SPLIT_OFFSETS, split_of
 
     check_scene(name)
-    camera = {"camera": {"height_px": camera_px[0], "width_px": camera_px[1]}}
+    camera: dict[str, Any] = {"camera": {"height_px": camera_px[0], "width_px": camera_px[1]}}
+    if condition is not None:
+        check_condition(condition, [name])
+        from privnav.routes import CONDITIONS
+
+        extra = CONDITIONS[condition]
+        camera |= extra.get("scene", {})
+        fields = {
+            **fields,
+            **({"distribution": extra["distribution"]} if "distribution" in extra else {}),
+        }
     fields = {"max_cte_m": 1e3, "max_steps": 10**9, "scene": camera, **fields}
     if name in ("loop", "plain"):
         return gym.make("privnav/RoomLoop-v0", hash=None, preset=_preset(name), **fields)
@@ -44,6 +64,24 @@ def make_scene_env(name: str, camera_px: tuple[int, int] = (120, 160), **fields:
     return make_network_env(None, {"room": int(name)}, **fields)
 
 
+def check_condition(condition: str | None, scenes: Sequence[str]) -> str | None:
+    """``condition`` itself, once known and served on road-network rooms only.
+
+    Raises:
+        ValueError: an unknown condition, or a scene that is not a road-network room.
+    """
+    from privnav.routes import CONDITIONS
+
+    if condition is None:
+        return None
+    if condition not in CONDITIONS:
+        raise ValueError(f"condition must be one of {sorted(CONDITIONS)}; got {condition!r}")
+    loops = [scene for scene in scenes if not scene.isdigit()]
+    if loops:
+        raise ValueError(f"condition {condition!r} is for road-network rooms; got scenes {loops}")
+    return condition
+
+
 def _preset(name: str) -> str:
     return "plain" if name == "plain" else "default"
 
@@ -55,6 +93,7 @@ class DonkeySession:
     scenes: Sequence[str]
     seed: int = 0
     camera_px: tuple[int, int] = (120, 160)
+    condition: str | None = None
     env: Any = None
     scene: str | None = None
     steps: int = 0
@@ -62,6 +101,7 @@ class DonkeySession:
     info: dict[str, Any] = field(default_factory=dict)
     _envs: dict[str, Any] = field(default_factory=dict)
     _episodes: int = 0
+    _teacher: Any = None
 
     def greeting(self) -> list[dict[str, Any]]:
         return [{"msg_type": "scene_selection_ready", "loaded": "1"}]
@@ -93,25 +133,39 @@ class DonkeySession:
             raise ValueError(f"scene_name {name!r} is not served; served: {list(self.scenes)}")
         if name not in self._envs:
             log.info("building scene %s", name)
-            self._envs[name] = make_scene_env(name, self.camera_px)
+            self._envs[name] = make_scene_env(name, self.camera_px, self.condition)
         self.env, self.scene = self._envs[name], name
         self._reset()
         return [{"msg_type": "car_loaded"}]
 
     def _reset_car(self, message: dict[str, Any]) -> list[dict[str, Any]]:
-        """Put the car at the scene's start; on a road network, privnav's own fields ``edge``
-        and ``s_m`` (metres along it) put it there instead."""
+        """Put the car at the scene's start. On a road network privnav's own fields place it:
+        ``edge`` and ``s_m`` (metres along it), or a ``route`` (the edges to drive, in order:
+        the commands follow it; ``s_m`` along its first edge, default 0); ``teacher: true``
+        adds the route expert's steering and throttle to every telemetry until the next reset
+        (a scripted person's eyes in the simulator: a real car has no such field)."""
         self._require_scene()
-        start: dict[str, Any] = {k: message[k] for k in ("edge", "s_m") if k in message}
-        if start:
-            if not self._network:
-                raise ValueError(
-                    f"edge and s_m place the car on a road network; {self.scene!r} is not one"
-                )
+        start: dict[str, Any] = {k: message[k] for k in ("edge", "s_m", "route") if k in message}
+        teacher = message.get("teacher", False)
+        if not isinstance(teacher, bool):
+            raise ValueError(f"teacher must be true or false; got {teacher!r}")
+        if (start or teacher) and not self._network:
+            raise ValueError(
+                f"edge, s_m, route and teacher are for a road network; {self.scene!r} is not one"
+            )
+        if "route" in start:
+            route = start["route"]
+            if not (isinstance(route, list) and route and all(isinstance(e, str) for e in route)):
+                raise ValueError(f"route must be a non-empty list of edge names; got {route!r}")
+            if "edge" in start:
+                raise ValueError("route starts on its first edge; leave edge out")
+            start = {"route": list(route), "s_m": float(start.get("s_m", 0.0))}
+        elif start:
             if set(start) != {"edge", "s_m"}:
                 raise ValueError(f"edge and s_m come together; got only {sorted(start)}")
             start = {"edge": str(start["edge"]), "s_m": float(start["s_m"])}
         self._reset(start)
+        self._teacher = self.env.unwrapped.route_expert() if teacher else None
         return [self.telemetry()]
 
     def _control(self, message: dict[str, Any]) -> list[dict[str, Any]]:
@@ -126,7 +180,7 @@ class DonkeySession:
         return [self.telemetry()]
 
     def _exit_scene(self, message: dict[str, Any]) -> list[dict[str, Any]]:
-        self.env = self.scene = None
+        self.env = self.scene = self._teacher = None
         return self.greeting()
 
     def _protocol(self, message: dict[str, Any]) -> list[dict[str, Any]]:
@@ -189,16 +243,24 @@ class DonkeySession:
         """privnav's own telemetry on a road network: the edge the car is on, its metres along
         it, and the edges driven since the reset (the branch being taken once it is known)."""
         room = self.env.unwrapped
-        return {
+        fields = {
             "edge": str(room.tracker.edge),
             "edge_s": float(room.tracker.s_m),
             "edges_driven": room.edges_driven_so_far(),
         }
+        if self._teacher is not None:
+            steering, throttle = self._teacher.act(self.info["pos"], self.info["yaw"])
+            fields |= {
+                "edge_length_m": float(room.network.edges[room.tracker.edge].length_m),
+                "teacher_steering": float(steering),
+                "teacher_throttle": float(throttle),
+            }
+        return fields
 
     def leave(self) -> None:
         """The client has gone: the next one loads a scene and starts afresh, its first episode
         seeded by ``seed`` as the first client's was."""
-        self.env = self.scene = None
+        self.env = self.scene = self._teacher = None
         self._episodes = 0
 
     def close(self) -> None:
