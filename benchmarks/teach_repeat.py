@@ -11,24 +11,32 @@ with no ground truth. Then the headline protocol's (start, goal) pairs of the ro
 both maps by the shipped driver, by its own settings, and scored against the *true* place (the
 simulator's map's position of it), so that a taught metre error counts against the taught map.
 
-With ``--vehicle`` the routes are driven as on a car: the driver exported to ONNX, the room
-served by ``privnav sim-server`` in another process, and each route driven by a donkeycar 5.3
-``Vehicle`` in donkeycar's own environment (``benchmarks/car_routes.py``: SimCamera,
-HashCamera, NavigatorPart, HashPilot; ``PRIVNAV_DONKEY_PYTHON``, else ``.venv-donkey``), both
-maps' routes alike. The teach drive itself is the simulator's scripted person, in privnav's
-process.
+With ``--vehicle`` the teach drive and the routes are driven as on a car: the room served by
+``privnav sim-server`` in another process, and a donkeycar 5.3 ``Vehicle`` in donkeycar's own
+environment (``benchmarks/car_routes.py``; ``PRIVNAV_DONKEY_PYTHON``, else ``.venv-donkey``)
+driving it. The teach drive runs SimCamera, HashCamera, a scripted person (the server's route
+expert with the steering noise, the marks pressed early or late as they drive) and
+MapRecorder; each route runs SimCamera, HashCamera, NavigatorPart and HashPilot on the driver
+exported to ONNX, both maps' routes alike.
+
+``--condition dim`` (or ``bright``, ``people``) repeats the routes in the same room under that
+light (or with people walking), where the person taught the map, and the simulator's map was
+made, in the room's own light.
 
     python benchmarks/teach_repeat.py --rooms 8 --out runs/teach-repeat [--vehicle]
+        [--condition dim]
     python benchmarks/teach_repeat.py --summarise runs/teach-repeat-a runs/teach-repeat-b
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
 import os
 from collections import deque
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -127,25 +135,53 @@ def teach(
     for k, (hashed, angle, throttle) in enumerate(rows):
         recorder.run(hashed, angle, throttle, marks.get(k) if k < len(rows) - 1 else "end")
     recording = recorder.shutdown()
-    graph: dict[str, Any] = {
-        "speed_m_s": speed,
-        "edges": {
-            name: dict(network.junctions[name].commands)
-            if len(network.edges[name].successors) > 1
-            else {network.edges[name].successors[0]: "follow"}
-            for name in network.edges
-            if network.edges[name].successors
-        },
-        "drive": drive,
-    }
-    dead_ends = [name for name in network.edges if not network.edges[name].successors]
-    for name in dead_ends:
-        graph["edges"][name] = {}
+    graph_file = write_graph(folder / f"{room['room']}-{attempt}.yaml", network, drive, speed)
+    return map_from_drive(recording, load_graph(graph_file))
+
+
+def write_graph(path: Path, network: Any, drive: list[str], speed: float) -> Path:
+    """The graph file the person writes: each edge's ways on (``follow`` where there is one),
+    the edges in the order driven, and the speed they drove at."""
     import yaml
 
-    graph_file = folder / f"{room['room']}-{attempt}.yaml"
-    graph_file.write_text(yaml.safe_dump(graph))
-    return map_from_drive(recording, load_graph(graph_file))
+    edges: dict[str, dict[str, str]] = {}
+    for name, edge in network.edges.items():
+        if len(edge.successors) > 1:
+            edges[name] = dict(network.junctions[name].commands)
+        else:
+            edges[name] = {edge.successors[0]: "follow"} if edge.successors else {}
+    path.write_text(yaml.safe_dump({"speed_m_s": speed, "edges": edges, "drive": drive}))
+    return path
+
+
+def teach_vehicle(
+    room_id: int,
+    network: Any,
+    places: Any,
+    folder: Path,
+    attempt: int,
+    job: dict[str, Any],
+    args: Any,
+) -> Any:
+    """The teach drive in a donkeycar ``Vehicle`` (``benchmarks/car_routes.py``: SimCamera,
+    HashCamera, ScriptedPerson, MapRecorder) against the sim-server of ``job``; the map taught
+    from its recording."""
+    from privnav.navigation.teach import load_graph, map_from_drive
+
+    drive = cover_order(network)
+    recording = folder / f"{room_id}-{attempt}.npz"
+    teach = {
+        "drive": drive,
+        "lengths": {name: edge.length_m for name, edge in network.edges.items()},
+        "places": [[p.name, p.edge, p.s_m] for p in places],
+        "noise": args.noise, "jitter_m": args.jitter_m, "max_cte_m": 0.4,
+        "seed": [room_id, attempt], "recording": str(recording),
+    }  # fmt: skip
+    (row,) = _car_side({**job, "max_steps": 20_000, "teach": teach}, folder / f"{room_id}-teach")
+    if row["failure"]:
+        raise RuntimeError(f"room {room_id}: the teach drive {row['failure']}")
+    graph = write_graph(folder / f"{room_id}-{attempt}.yaml", network, drive, row["speed_m_s"])
+    return map_from_drive(recording, load_graph(graph))
 
 
 def main() -> None:
@@ -162,7 +198,13 @@ def main() -> None:
     parser.add_argument(
         "--vehicle",
         action="store_true",
-        help="drive the routes in a donkeycar Vehicle against privnav sim-server",
+        help="teach and drive the routes in a donkeycar Vehicle against privnav sim-server",
+    )
+    parser.add_argument(
+        "--condition",
+        choices=("dim", "bright", "people"),
+        help="repeat the routes under this (the teach drive and the simulator's map in the "
+        "room's own light, without people)",
     )
     args = parser.parse_args()
     if args.summarise:
@@ -174,7 +216,7 @@ def main() -> None:
     from privnav.config import to_mapping
     from privnav.driver import load_driver
     from privnav.navigation import make_network_env
-    from privnav.routes import TEST_ROOMS, drive_route, room_map, route_pairs
+    from privnav.routes import TEST_ROOMS, room_map, route_pairs
     from privnav.sim.rooms import room_ids
     from privnav.training.runs import load_run_config
 
@@ -185,61 +227,91 @@ def main() -> None:
     base = to_mapping(load_run_config(driver.members[0]).env)
     args.camera_px = (driver.camera_height_px, driver.camera_width_px)
     rows_path = out / "routes.jsonl"
+    policy = out / "vehicle" / "driver.onnx"
+    if args.vehicle:
+        from privnav.deploy import export_driver
+
+        policy.parent.mkdir()
+        export_driver(driver, policy)
     for room_id in room_ids("test", args.rooms, TEST_ROOMS[0] + args.skip):
         room = {**base, "room": room_id}
         maps = Path(args.maps) if args.maps else out / "maps"
         privileged = room_map(driver.hash, room, maps, settings.map_side_m)
-        for attempt in range(3):  # the person re-drives a teach drive that left the lane
-            try:
-                taught = teach(room, driver.hash, privileged.places, out, room_id, attempt, args)
-                break
-            except (RuntimeError, ValueError) as error:  # off the lane, or marks refused
-                print(f"room {room_id}: {error}: re-driven", flush=True)
-        else:
-            print(f"room {room_id}: three teach drives gave no map; skipped", flush=True)
-            continue
-        taught = dataclasses.replace(taught, room=privileged.room)
         env = make_network_env(None, room)  # the room's true geometry, to judge arrival by
         network = env.unwrapped.network
         env.close()
-        pairs = list(route_pairs(privileged, room_id, args.routes))
-        if args.vehicle:
-            maps = {"privileged": privileged, "taught": taught}
-            for row in vehicle_routes(driver, room_id, maps, pairs, out, network):
-                with rows_path.open("a") as handle:
-                    handle.write(json.dumps(row) + "\n")
-                print(f"room {room_id} pair {row['pair']} {row['map']}: {row['success_true']}")
+        taught = None
+        with sim_server(room_id, None) if args.vehicle else contextlib.nullcontext(0) as port:
+            job = {"port": port, "scene": str(room_id), "policy": str(policy)}
+            for attempt in range(3):  # the person re-drives a teach drive that left the lane
+                try:
+                    if args.vehicle:
+                        taught = teach_vehicle(
+                            room_id, network, privileged.places, policy.parent, attempt, job, args
+                        )
+                    else:
+                        taught = teach(
+                            room, driver.hash, privileged.places, out, room_id, attempt, args
+                        )
+                    break
+                except (RuntimeError, ValueError) as error:  # off the lane, or marks refused
+                    print(f"room {room_id}: {error}: re-driven", flush=True)
+        if taught is None:
+            print(f"room {room_id}: three teach drives gave no map; skipped", flush=True)
             continue
-        for pair, (start, goal) in enumerate(pairs):
-            true = privileged.place(goal)
-            for label, network_map in (("privileged", privileged), ("taught", taught)):
-                result = drive_route(driver, network_map, goal, start, room)
-                row = _score(result, true, network)
-                row.update({"room": room_id, "pair": pair, "map": label})
-                with rows_path.open("a") as handle:
-                    handle.write(json.dumps(row) + "\n")
-                print(f"room {room_id} pair {pair} {label}: {row['success_true']}", flush=True)
+        taught = dataclasses.replace(taught, room=privileged.room)
+        pairs = list(route_pairs(privileged, room_id, args.routes))
+        maps_by = {"privileged": privileged, "taught": taught}
+        for row in repeat(driver, room, maps_by, pairs, network, policy, args):
+            row["condition"] = args.condition or "own light"
+            with rows_path.open("a") as handle:
+                handle.write(json.dumps(row) + "\n")
+            print(f"room {room_id} pair {row['pair']} {row['map']}: {row['success_true']}")
     print(json.dumps(summarise(rows_path), indent=1))
 
 
+def repeat(
+    driver: Any,
+    room: dict[str, Any],
+    maps: dict[str, Any],
+    pairs: list[Any],
+    network: Any,
+    policy: Path,
+    args: Any,
+) -> Iterator[dict[str, Any]]:
+    """The room's (start, goal) pairs on each map, under ``args.condition``, in privnav's
+    process or (``args.vehicle``) in a Vehicle; each row scored at the true place."""
+    from privnav.routes import drive_route
+
+    room_id = int(room["room"])
+    if args.vehicle:
+        with sim_server(room_id, args.condition) as port:
+            job = {"port": port, "scene": str(room_id), "policy": str(policy)}
+            yield from vehicle_routes(room_id, maps, pairs, policy.parent, job, network)
+        return
+    true_map = next(iter(maps.values()))
+    for pair, (start, goal) in enumerate(pairs):
+        true = true_map.place(goal)
+        for label, network_map in maps.items():
+            result = drive_route(driver, network_map, goal, start, room, args.condition)
+            row = _score(result, true, network)
+            yield {**row, "room": room_id, "pair": pair, "map": label}
+
+
 def vehicle_routes(
-    driver: Any, room_id: int, maps: dict[str, Any], pairs: list[Any], out: Path, network: Any
+    room_id: int,
+    maps: dict[str, Any],
+    pairs: list[Any],
+    folder: Path,
+    job: dict[str, Any],
+    network: Any,
 ) -> list[dict[str, Any]]:
     """Every (start, goal) pair on each of ``maps``, driven by a donkeycar ``Vehicle`` in its
-    own environment against ``privnav sim-server`` serving the room; the rows, scored at the
-    true place (the first map's)."""
-    import subprocess
-    import sys
-
-    from privnav.deploy import export_driver
+    own environment against the sim-server of ``job``; the rows, scored at the true place (the
+    first map's)."""
     from privnav.navigation.drive import _intended_route
     from privnav.navigation.map import save_network_map
 
-    folder = out / "vehicle"
-    folder.mkdir(exist_ok=True)
-    policy = folder / "driver.onnx"
-    if not policy.exists():
-        export_driver(driver, policy)
     true_map = next(iter(maps.values()))
     routes = []
     for label, network_map in maps.items():
@@ -249,36 +321,8 @@ def vehicle_routes(
                 {"id": f"{room_id}/{pair}/{label}", "pair": pair, "map_label": label,
                  "map": str(path), "goal": goal, "start": [start[0], float(start[1])]}
             )  # fmt: skip
-    python = os.environ.get("PRIVNAV_DONKEY_PYTHON") or str(
-        ROOT / ".venv-donkey" / "bin" / "python"
-    )
-    server = subprocess.Popen(
-        [sys.executable, "-m", "privnav.cli", "sim-server", "--room", str(room_id), "--port", "0"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.DEVNULL,
-        text=True,
-    )
-    try:
-        line = server.stdout.readline()  # type: ignore[union-attr]
-        if "privnav sim-server:" not in line:
-            raise RuntimeError(f"privnav sim-server did not start: {line!r}")
-        job = {"port": int(line.strip().rsplit(":", 1)[1]), "scene": str(room_id),
-               "policy": str(policy), "max_steps": 2500, "routes": routes}  # fmt: skip
-        job_path, rows_path = folder / f"{room_id}-job.json", folder / f"{room_id}-rows.jsonl"
-        job_path.write_text(json.dumps(job))
-        rows_path.unlink(missing_ok=True)  # a room's routes are driven whole, or again
-        env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "OMP_NUM_THREADS": "1"}
-        subprocess.run(
-            [python, str(ROOT / "benchmarks" / "car_routes.py"), str(job_path), str(rows_path)],
-            check=True,
-            env=env,
-        )
-    finally:
-        server.terminate()
-        server.wait(timeout=60)
     rows = []
-    for raw in rows_path.read_text().splitlines():
-        row = json.loads(raw)
+    for row in _car_side({**job, "max_steps": 2500, "routes": routes}, folder / f"{room_id}"):
         label = row.pop("map_label")
         true = true_map.place(row["goal"])
         start = (row["start"][0], row["start"][1])
@@ -286,6 +330,54 @@ def vehicle_routes(
                    "driven": row["edges_driven"], "trail": [row["end_xy"]]}  # fmt: skip
         rows.append({**_score(outcome, true, network), "room": room_id, "map": label})
     return rows
+
+
+@contextlib.contextmanager
+def sim_server(room_id: int, condition: str | None) -> Iterator[int]:
+    """``privnav sim-server`` serving the room (under ``condition``) in another process; its
+    port."""
+    import subprocess
+    import sys
+
+    extra = ["--condition", condition] if condition else []
+    server = subprocess.Popen(
+        [sys.executable, "-m", "privnav.cli", "sim-server", "--room", str(room_id), "--port", "0",
+         *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+    )  # fmt: skip
+    try:
+        line = server.stdout.readline()  # type: ignore[union-attr]
+        if "privnav sim-server:" not in line:
+            raise RuntimeError(f"privnav sim-server did not start: {line!r}")
+        yield int(line.strip().rsplit(":", 1)[1])
+    finally:
+        server.terminate()
+        server.wait(timeout=60)
+
+
+def _car_side(job: dict[str, Any], stem: Path) -> list[dict[str, Any]]:
+    """``benchmarks/car_routes.py`` on ``job`` in donkeycar's environment
+    (``PRIVNAV_DONKEY_PYTHON``, else ``.venv-donkey``); its rows."""
+    import subprocess
+
+    python = os.environ.get("PRIVNAV_DONKEY_PYTHON") or str(
+        ROOT / ".venv-donkey" / "bin" / "python"
+    )
+    job_path, rows_path = (
+        stem.with_name(stem.name + "-job.json"),
+        stem.with_name(stem.name + "-rows.jsonl"),
+    )
+    job_path.write_text(json.dumps(job))
+    rows_path.unlink(missing_ok=True)  # a job is driven whole, or again
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "OMP_NUM_THREADS": "1"}
+    subprocess.run(
+        [python, str(ROOT / "benchmarks" / "car_routes.py"), str(job_path), str(rows_path)],
+        check=True,
+        env=env,
+    )
+    return [json.loads(raw) for raw in rows_path.read_text().splitlines()]
 
 
 def _score(result: dict[str, Any], true: Any, network: Any) -> dict[str, Any]:
