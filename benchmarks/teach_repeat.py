@@ -26,6 +26,7 @@ made, in the room's own light.
     python benchmarks/teach_repeat.py --rooms 8 --out runs/teach-repeat [--vehicle]
         [--condition dim]
     python benchmarks/teach_repeat.py --summarise runs/teach-repeat-a runs/teach-repeat-b
+        [--against runs/own-light-a runs/own-light-b]
 """
 
 from __future__ import annotations
@@ -196,6 +197,13 @@ def main() -> None:
     parser.add_argument("--maps", help="the simulator's maps' cache (default: OUT/maps)")
     parser.add_argument("--summarise", nargs="+", metavar="OUT", help="summarise these folders")
     parser.add_argument(
+        "--against",
+        nargs="+",
+        metavar="OUT",
+        default=(),
+        help="with --summarise: the same routes under another condition, compared route by route",
+    )
+    parser.add_argument(
         "--vehicle",
         action="store_true",
         help="teach and drive the routes in a donkeycar Vehicle against privnav sim-server",
@@ -208,7 +216,9 @@ def main() -> None:
     )
     args = parser.parse_args()
     if args.summarise:
-        print(json.dumps(summarise(*(Path(f) / "routes.jsonl" for f in args.summarise)), indent=1))
+        rows = [Path(f) / "routes.jsonl" for f in args.summarise]
+        against = tuple(Path(f) / "routes.jsonl" for f in args.against)
+        print(json.dumps(summarise(*rows, against=against), indent=1))
         return
     if not args.out:
         parser.error("--out is required")
@@ -395,28 +405,53 @@ def _score(result: dict[str, Any], true: Any, network: Any) -> dict[str, Any]:
     return {**result, "distance_true_m": round(distance, 3), "success_true": bool(ok)}
 
 
-def summarise(*paths: Path) -> dict[str, Any]:
+def summarise(*paths: Path, against: tuple[Path, ...] = ()) -> dict[str, Any]:
     """Success per map, and the taught minus privileged difference paired by route, with a 95 %
-    bootstrap interval over rooms."""
-    rows = [json.loads(line) for path in paths for line in path.read_text().splitlines()]
-    by = {(r["room"], r["pair"], r["map"]): float(r["success_true"]) for r in rows}
-    pairs = sorted({(r["room"], r["pair"]) for r in rows if (r["room"], r["pair"], "taught") in by})
-    pairs = [p for p in pairs if (*p, "privileged") in by]
-    rooms = sorted({p[0] for p in pairs})
-    diff = {room: [by[(*p, "taught")] - by[(*p, "privileged")] for p in pairs if p[0] == room]
-            for room in rooms}  # fmt: skip
-    rng = np.random.default_rng(0)
-    means = [np.mean([d for r in rng.choice(rooms, len(rooms)) for d in diff[r]])
-             for _ in range(10_000)]  # fmt: skip
+    bootstrap interval over rooms. With ``against`` (the same routes' rows under another
+    condition, the room's own light say): each map's success there, and this condition minus
+    that one, paired by route, for each map."""
+    by = _success(paths)
+    pairs = sorted({(room, pair) for room, pair, _ in by})
+    pairs = [p for p in pairs if (*p, "taught") in by and (*p, "privileged") in by]
     taught = sum(by[(*p, "taught")] for p in pairs)
     privileged = sum(by[(*p, "privileged")] for p in pairs)
-    return {
+    summary: dict[str, Any] = {
         "routes": len(pairs),
-        "rooms": len(rooms),
+        "rooms": len({p[0] for p in pairs}),
         "taught": int(taught),
         "privileged": int(privileged),
         "taught_over_privileged": round(taught / privileged, 3) if privileged else None,
-        "paired_difference": round(float(np.mean([d for r in rooms for d in diff[r]])), 3),
+        **_paired({p: by[(*p, "taught")] - by[(*p, "privileged")] for p in pairs}),
+    }
+    if against:
+        other = _success(against)
+        for label in ("taught", "privileged"):
+            both = [p for p in pairs if (*p, label) in other]
+            summary[f"{label}_against"] = {
+                "routes": len(both),
+                "here": int(sum(by[(*p, label)] for p in both)),
+                "there": int(sum(other[(*p, label)] for p in both)),
+                **_paired({p: by[(*p, label)] - other[(*p, label)] for p in both}),
+            }
+    return summary
+
+
+def _success(paths: tuple[Path, ...]) -> dict[tuple[int, int, str], float]:
+    rows = [json.loads(line) for path in paths for line in path.read_text().splitlines()]
+    return {(r["room"], r["pair"], r["map"]): float(r["success_true"]) for r in rows}
+
+
+def _paired(diff: dict[tuple[int, int], float]) -> dict[str, Any]:
+    """The mean of route differences, and its 95 % bootstrap interval over rooms."""
+    rooms = sorted({room for room, _ in diff})
+    if not rooms:
+        return {"paired_difference": None, "ci95": None}
+    by_room = {room: [d for (r, _), d in diff.items() if r == room] for room in rooms}
+    rng = np.random.default_rng(0)
+    means = [np.mean([d for r in rng.choice(rooms, len(rooms)) for d in by_room[r]])
+             for _ in range(10_000)]  # fmt: skip
+    return {
+        "paired_difference": round(float(np.mean(list(diff.values()))), 3),
         "ci95": [round(float(np.percentile(means, q)), 3) for q in (2.5, 97.5)],
     }
 
