@@ -395,9 +395,10 @@ def test_an_ensemble_exported_mirror_averaged_drives_as_the_navigator_drives_it(
 def test_a_driver_of_cell_networks_reads_each_hash_once_and_drives_as_the_navigator_does(
     network_runs: list[Path], tmp_path: Path
 ):
-    """Policies that all read cells share the graph's non-zero bins of the hash, the mirror's
-    looked up (each policy drives the hash and its mirror as one batch): the same actions as
-    the navigator's mirror-averaged ensemble under every command, empty hash included."""
+    """Policies that all read cells share the graph's non-zero bins of the hash, and the
+    mirror's first layer is the hash's moved to the mirrored cells (each policy drives the hash
+    and its mirror as one batch): the same actions as the navigator's mirror-averaged ensemble
+    under every command, empty hash included. A mirror that is no move of cells is refused."""
     import onnxruntime as ort
 
     from privnav.navigation import ensemble_predict, mirror_averaged, with_steer_gain
@@ -425,6 +426,12 @@ def test_a_driver_of_cell_networks_reads_each_hash_once_and_drives_as_the_naviga
             inputs = {"observation": hashed[None], "command": np.array([command], np.int64)}
             expected = drive({"hash": hashed, "command": command}, {})
             assert np.max(np.abs(session.run(["action"], inputs)[0][0] - expected)) <= 1e-5
+    from privnav.deploy.export import _mirror_cells
+
+    cell_of, channel_of = np.repeat([0, 0, 1, 1], 3), np.tile(np.arange(6), 2)  # 2 cells, 2 kinds
+    assert _mirror_cells(np.array([2, 3, 0, 1]), cell_of, channel_of).tolist() == [1, 0]
+    with pytest.raises(ValueError, match="within a cell"):
+        _mirror_cells(np.array([3, 2, 1, 0]), cell_of, channel_of)  # swaps the kinds too
 
 
 def test_the_pilot_drives_from_the_cameras_hash_as_from_the_frame_and_obeys_the_navigator(

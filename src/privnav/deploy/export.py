@@ -66,10 +66,15 @@ def _policy_module(model: Any) -> Any:
             return self.act(self.with_command(self.features.cnn(x), command))
 
         def from_entries(
-            self, entries: Any, batch: int, command: torch.Tensor | None = None
+            self,
+            entries: Any,
+            batch: int,
+            command: torch.Tensor | None = None,
+            mirror_cells: torch.Tensor | None = None,
         ) -> torch.Tensor:
-            """The action of a hash given by its non-zero entries (``sparse_cells``)."""
-            cells = self.sparse_cells(entries, batch)
+            """The action of a hash given by its non-zero entries (``sparse_cells``); with
+            ``mirror_cells``, then its mirror's (``command`` holds both rows' commands)."""
+            cells = self.sparse_cells(entries, batch, mirror_cells)
             return self.act(self.with_command(cells, command) if commanded else cells)
 
         def with_command(self, cells: torch.Tensor, command: torch.Tensor | None) -> torch.Tensor:
@@ -105,7 +110,7 @@ def _driver_module(actors: list[Any], mirror: Any | None, steer_gain: float = 1.
         commands: torch.Tensor
         sign: torch.Tensor
         gain: torch.Tensor
-        mirror_of: torch.Tensor
+        mirror_cells: torch.Tensor
 
         def __init__(self) -> None:
             super().__init__()
@@ -118,16 +123,16 @@ def _driver_module(actors: list[Any], mirror: Any | None, steer_gain: float = 1.
             self.register_buffer("commands", torch.as_tensor(np.asarray(commands, np.int64)))
             self.register_buffer("sign", torch.tensor([-1.0, 1.0]))
             self.register_buffer("gain", torch.tensor([steer_gain, 1.0]))
-            # policies that read the hash's non-zero bins share them, found once a frame; a
-            # mirrored bin's flat index is looked up, not found again in a mirrored copy
+            # policies that read the hash's non-zero bins share them, found once a frame; the
+            # mirror's are the same bins in mirrored cells, so its first layer is moved, not made
             self.sparse = all(a.sparse_cells is not None for a in actors) and not self.flip_width
-            mirror_of = np.zeros(0, np.int64)
+            mirror_cells = np.zeros(0, np.int64)
             if self.sparse and self.mirrored:
-                bins = len(actors[0].sparse_cells.cell_of) // len(channels)
-                to = np.argsort(np.asarray(channels))  # channel c goes to channel to[c]
-                flat = np.arange(len(channels) * bins)
-                mirror_of = to[flat // bins] * bins + flat % bins
-            self.register_buffer("mirror_of", torch.as_tensor(mirror_of))
+                sparse = actors[0].sparse_cells
+                mirror_cells = _mirror_cells(
+                    np.asarray(channels), sparse.cell_of.numpy(), sparse.channel_of.numpy()
+                )
+            self.register_buffer("mirror_cells", torch.as_tensor(mirror_cells))
 
         def forward(
             self, observation: torch.Tensor, command: torch.Tensor | None = None
@@ -153,15 +158,12 @@ def _driver_module(actors: list[Any], mirror: Any | None, steer_gain: float = 1.
             if not self.mirrored:
                 return self._driven([a.from_entries(entries, batch, command) for a in members])
             # each policy drives the hash and its mirror as one batch of two
-            row, index, value = entries
-            mirrored = torch.index_select(self.mirror_of, 0, index)
-            both = (torch.cat([row, row + batch]), torch.cat([index, mirrored]), value.repeat(2))
             commands = None
             if command is not None:
                 commands = torch.cat([command.long(), self.commands[command.long()]])
             actions = []
             for actor in members:
-                out = actor.from_entries(both, 2 * batch, commands)
+                out = actor.from_entries(entries, batch, commands, self.mirror_cells)
                 actions.append(0.5 * (out[:batch] + self.sign * out[batch:]))
             return self._driven(actions)
 
@@ -170,6 +172,28 @@ def _driver_module(actors: list[Any], mirror: Any | None, steer_gain: float = 1.
             return torch.cat([torch.clamp(action[:, :1], -1.0, 1.0), action[:, 1:]], dim=1)
 
     return Driver().eval()
+
+
+def _mirror_cells(channels: Any, cell_of: Any, channel_of: Any) -> Any:
+    """The mirror's cell order: the mirrored hash's cell ``c`` holds the hash's cell
+    ``cells[c]``, bin for bin (the mirror's channel order ``channels`` moves whole cells).
+
+    Raises:
+        ValueError: a channel order that does more than move cells.
+    """
+    bins = len(cell_of) // len(channels)
+    flat = np.arange(len(cell_of))
+    source = channels[flat // bins] * bins + flat % bins  # the mirror's bin i is the hash's
+    cells = np.full(int(cell_of.max()) + 1, -1, np.int64)
+    cells[cell_of] = cell_of[source]
+    if not (
+        np.array_equal(channel_of[source], channel_of)
+        and np.array_equal(cells[cell_of], cell_of[source])
+    ):
+        raise ValueError(
+            "the mirror's channel order moves bins within a cell; expected whole cells"
+        )
+    return cells
 
 
 def _check_ensemble(run_dir: str | Path, config: Any, ensemble: Sequence[str | Path]) -> None:

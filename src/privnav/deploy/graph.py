@@ -48,9 +48,12 @@ def sparse_cells(features: Any) -> Any:
     convolution over ~6,000 channels a cell that are ~99 % zeros, is nearly all of a dense
     pass's multiplies. None for any other network (it exports as it is).
 
-    ``entries(observation)`` gives the non-zero bins of a uint8 batch (row, flat index, value as
-    SB3 scales it), once for every policy that reads the same hash; ``forward(entries, batch)``
-    the CNN's features."""
+    ``entries(observation)`` gives the non-zero bins of a uint8 batch (each one's channel, the
+    cell sums it goes into and its value as SB3 scales it), once for every policy that reads the
+    same hash (their tables are the hash's); ``forward(entries, batch)``
+    the CNN's features. ``forward(entries, batch, cells)`` adds, after the batch's rows, the
+    features of the batch's mirror, whose hash is the same bins in other cells (cell ``c`` to
+    ``cells[c]``): the first layer's sums are moved to those cells, not made again."""
     import torch
     from torch import nn
 
@@ -82,23 +85,32 @@ def sparse_cells(features: Any) -> Any:
             bias = first.bias if first.bias is not None else torch.zeros(first.out_channels)
             self.register_buffer("bias", bias.detach().clone())
 
-        @staticmethod
-        def entries(observation: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        def entries(self, observation: torch.Tensor) -> tuple[torch.Tensor, ...]:
+            """The batch's non-zero bins: each one's channel among a cell's inputs, which row
+            and cell it sums into (one-hot, a row a (row, cell)) and its value."""
             flat = observation.reshape(observation.shape[0], -1)
             where = torch.nonzero(flat)  # (entries, 2): row, flat index
             row, index = where[:, 0], where[:, 1]
             value = torch.index_select(flat.reshape(-1), 0, row * flat.shape[1] + index)
-            return row, index, value.float() / 255.0  # SB3 normalises image observations so
-
-        def forward(self, entries: tuple[torch.Tensor, ...], batch: int) -> torch.Tensor:
-            row, index, value = entries
-            n_cells = rows * cols
             channel = torch.index_select(self.channel_of, 0, index)
+            bag = row * (rows * cols) + torch.index_select(self.cell_of, 0, index)
+            bags = torch.arange(observation.shape[0] * rows * cols, device=bag.device)
+            sums = (bag[None, :] == bags[:, None]).float()
+            return channel, sums, value.float() / 255.0  # SB3 normalises image observations so
+
+        def forward(
+            self,
+            entries: tuple[torch.Tensor, ...],
+            batch: int,
+            cells: torch.Tensor | None = None,
+        ) -> torch.Tensor:
+            channel, sums, value = entries
+            n_cells = rows * cols
             terms = torch.index_select(self.weight, 0, channel) * value[:, None]
-            bag = row * n_cells + torch.index_select(self.cell_of, 0, index)
-            bags = torch.arange(batch * n_cells, device=bag.device)
-            summed = (bag[None, :] == bags[:, None]).to(terms.dtype) @ terms  # a sum a cell
-            hidden = (summed + self.bias).view(batch, rows, cols, -1).permute(0, 3, 1, 2)
+            hidden = (sums @ terms + self.bias).view(batch, n_cells, -1)  # a sum a cell
+            if cells is not None:  # the mirror's cell c holds what the hash's cells[c] does
+                hidden = torch.cat([hidden, torch.index_select(hidden, 1, cells)])
+            hidden = hidden.view(-1, rows, cols, hidden.shape[-1]).permute(0, 3, 1, 2)
             return self.head(self.grid(self.rest(hidden)))
 
     return SparseCells()
