@@ -104,10 +104,11 @@ def main() -> None:
             if i >= 20:  # warm-up: onnxruntime's first runs, the navigator's first belief
                 for name, span in zip(times, (t1 - t0, t2 - t1, t3 - t2, t3 - t0), strict=True):
                     times[name].append(span * 1e3)
-    members = len(driver.members) * (2 if settings.symmetric else 1)
+    mirrored = " (each with its mirror)" if settings.symmetric else ""
     print(
         f"car loop, {args.frames} frames of room {args.room}, one core: {hash_spec} on "
-        f"{frames[0].shape[0]}x{frames[0].shape[1]} RGB; {members} policy passes a frame; "
+        f"{frames[0].shape[0]}x{frames[0].shape[1]} RGB; {len(driver.members)} policies"
+        f"{mirrored} a frame; "
         f"map of {len(navigator.map.hashes)} frames, goal {goal!r}"
     )
     print("| part | median ms | p95 ms |")

@@ -178,7 +178,8 @@ def teach_vehicle(
         "noise": args.noise, "jitter_m": args.jitter_m, "max_cte_m": 0.4,
         "seed": [room_id, attempt], "recording": str(recording),
     }  # fmt: skip
-    (row,) = _car_side({**job, "max_steps": 20_000, "teach": teach}, folder / f"{room_id}-teach")
+    job = {**job, "max_steps": 20_000, "teach": teach}
+    (row,) = _car_side(job, folder / f"{room_id}-teach-{attempt}")
     if row["failure"]:
         raise RuntimeError(f"room {room_id}: the teach drive {row['failure']}")
     graph = write_graph(folder / f"{room_id}-{attempt}.yaml", network, drive, row["speed_m_s"])
