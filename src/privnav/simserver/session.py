@@ -35,16 +35,13 @@ def make_scene_env(
 
     check_scene(name)
     camera: dict[str, Any] = {"camera": {"height_px": camera_px[0], "width_px": camera_px[1]}}
-    if condition is not None:
-        check_condition(condition, [name])
+    if check_condition(condition, [name]) is not None:
         from privnav.routes import CONDITIONS
 
-        extra = CONDITIONS[condition]
+        extra = CONDITIONS[str(condition)]
         camera |= extra.get("scene", {})
-        fields = {
-            **fields,
-            **({"distribution": extra["distribution"]} if "distribution" in extra else {}),
-        }
+        if "distribution" in extra:
+            fields = {**fields, "distribution": extra["distribution"]}
     fields = {"max_cte_m": 1e3, "max_steps": 10**9, "scene": camera, **fields}
     if name in ("loop", "plain"):
         return gym.make("privnav/RoomLoop-v0", hash=None, preset=_preset(name), **fields)
@@ -165,7 +162,8 @@ class DonkeySession:
                 raise ValueError(f"edge and s_m come together; got only {sorted(start)}")
             start = {"edge": str(start["edge"]), "s_m": float(start["s_m"])}
         self._reset(start)
-        self._teacher = self.env.unwrapped.route_expert() if teacher else None
+        if teacher:
+            self._teacher = self.env.unwrapped.route_expert()
         return [self.telemetry()]
 
     def _control(self, message: dict[str, Any]) -> list[dict[str, Any]]:
@@ -180,7 +178,7 @@ class DonkeySession:
         return [self.telemetry()]
 
     def _exit_scene(self, message: dict[str, Any]) -> list[dict[str, Any]]:
-        self.env = self.scene = self._teacher = None
+        self.env = self.scene = None
         return self.greeting()
 
     def _protocol(self, message: dict[str, Any]) -> list[dict[str, Any]]:
@@ -213,6 +211,7 @@ class DonkeySession:
         options = dict(start or {}) if self._network else {"start": 0.0}
         if self._network:  # the same room whatever the network env was last reset into
             options["room"] = int(str(self.scene))
+        self._teacher = None  # until a reset_car asks for it again
         seed = self.seed if self._episodes == 0 else None
         _, self.info = self.env.reset(seed=seed, options=options)
         self._episodes += 1
@@ -260,7 +259,7 @@ class DonkeySession:
     def leave(self) -> None:
         """The client has gone: the next one loads a scene and starts afresh, its first episode
         seeded by ``seed`` as the first client's was."""
-        self.env = self.scene = self._teacher = None
+        self.env = self.scene = None
         self._episodes = 0
 
     def close(self) -> None:
