@@ -50,10 +50,10 @@ def sparse_cells(features: Any) -> Any:
 
     ``entries(observation)`` gives the non-zero bins of a uint8 batch (each one's channel, the
     cell sums it goes into and its value as SB3 scales it), once for every policy that reads the
-    same hash (their tables are the hash's); ``forward(entries, batch)``
-    the CNN's features. ``forward(entries, batch, cells)`` adds, after the batch's rows, the
-    features of the batch's mirror, whose hash is the same bins in other cells (cell ``c`` to
-    ``cells[c]``): the first layer's sums are moved to those cells, not made again."""
+    same hash (their tables are the hash's); ``forward(entries, batch)`` the CNN's features.
+    ``forward(entries, batch, cells)`` adds, after the batch's rows, the features of the batch's
+    mirror, whose hash holds the same bins in other cells (its cell ``c`` holds the hash's cell
+    ``cells[c]``): the first layer's sums are moved there, not made again."""
     import torch
     from torch import nn
 
