@@ -3,6 +3,7 @@ and never overwritten. Numpy and the standard library only (a car writes and rea
 
 from __future__ import annotations
 
+import inspect
 import json
 import os
 import tempfile
@@ -13,6 +14,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from privnav.hashes import make_hash
+
+_NO_PICKLE: dict[str, Any] = (
+    {"allow_pickle": False}
+    if "allow_pickle" in inspect.signature(np.savez_compressed).parameters
+    else {}
+)
+"""Refuse object arrays while writing, where numpy can (2.1 on): older numpy, as a car's
+donkeycar pins, would store the keyword as an array named ``allow_pickle``."""
 
 
 def write_map_file(path: str | Path, header: dict[str, Any], **arrays: NDArray[Any]) -> Path:
@@ -28,8 +37,8 @@ def write_map_file(path: str | Path, header: dict[str, Any], **arrays: NDArray[A
     header = {**header, "contains_raw_frames": not make_hash(header["hash"]).is_private}
     path.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.name}.", suffix=".part") as f:
-        # no ``allow_pickle``: numpy < 2 (a car's donkeycar) would store it as an array
-        np.savez_compressed(f, header=np.array(json.dumps(header)), **arrays)  # type: ignore[arg-type]
+        contents: dict[str, Any] = {"header": np.array(json.dumps(header)), **arrays}
+        np.savez_compressed(f, **_NO_PICKLE, **contents)
         f.flush()
         try:
             os.link(f.name, path)  # fails if another writer got there first: never overwrites
