@@ -39,6 +39,19 @@ without people: ``distribution`` draws the same room with that light (ambient, d
 ranges), ``scene`` adds to it."""
 
 
+def condition_fields(condition: str | None) -> dict[str, Any]:
+    """What ``condition`` changes in a room (:data:`CONDITIONS`; None: nothing).
+
+    Raises:
+        ValueError: an unknown ``condition``.
+    """
+    if condition is None:
+        return {}
+    if condition not in CONDITIONS:
+        raise ValueError(f"condition must be one of {sorted(CONDITIONS)}; got {condition!r}")
+    return CONDITIONS[condition]
+
+
 def map_path(maps: Path, hash: str, room_id: int) -> Path:
     """Where a room's map of ``hash`` is cached under ``maps``."""
     return maps / hash.replace(":", "_").replace(",", "_").replace("=", "-") / f"{room_id}.npz"
@@ -122,9 +135,7 @@ def drive_route(
     """
     from privnav.navigation import navigate
 
-    if condition is not None and condition not in CONDITIONS:
-        raise ValueError(f"condition must be one of {sorted(CONDITIONS)}; got {condition!r}")
-    extra = CONDITIONS.get(condition or "", {})
+    extra = condition_fields(condition)
     return navigate(
         list(driver.members),
         network_map,

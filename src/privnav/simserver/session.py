@@ -35,13 +35,13 @@ def make_scene_env(
 
     check_scene(name)
     camera: dict[str, Any] = {"camera": {"height_px": camera_px[0], "width_px": camera_px[1]}}
-    if check_condition(condition, [name]) is not None:
-        from privnav.routes import CONDITIONS
+    from privnav.routes import condition_fields
 
-        extra = CONDITIONS[str(condition)]
-        camera |= extra.get("scene", {})
-        if "distribution" in extra:
-            fields = {**fields, "distribution": extra["distribution"]}
+    check_condition(condition, [name])
+    extra = condition_fields(condition)
+    camera |= extra.get("scene", {})
+    if "distribution" in extra:
+        fields = {**fields, "distribution": extra["distribution"]}
     fields = {"max_cte_m": 1e3, "max_steps": 10**9, "scene": camera, **fields}
     if name in ("loop", "plain"):
         return gym.make("privnav/RoomLoop-v0", hash=None, preset=_preset(name), **fields)
@@ -67,12 +67,11 @@ def check_condition(condition: str | None, scenes: Sequence[str]) -> str | None:
     Raises:
         ValueError: an unknown condition, or a scene that is not a road-network room.
     """
-    from privnav.routes import CONDITIONS
+    from privnav.routes import condition_fields
 
     if condition is None:
         return None
-    if condition not in CONDITIONS:
-        raise ValueError(f"condition must be one of {sorted(CONDITIONS)}; got {condition!r}")
+    condition_fields(condition)  # a known one
     loops = [scene for scene in scenes if not scene.isdigit()]
     if loops:
         raise ValueError(f"condition {condition!r} is for road-network rooms; got scenes {loops}")

@@ -61,6 +61,7 @@ def read_map_file(path: str | Path, expected_format: str) -> tuple[dict[str, Any
             raise ValueError(
                 f"{path}: expected format {expected_format!r}; got {header.get('format')!r}"
             )
-        # ``allow_pickle``: an array numpy < 2 wrote from the keyword before it was left out
+        # ``allow_pickle``: an array numpy < 2.1 made of the keyword (files written before
+        # :data:`_NO_PICKLE` left it out there)
         stray = ("header", "allow_pickle")
         return header, {key: data[key] for key in data.files if key not in stray}
