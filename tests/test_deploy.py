@@ -421,11 +421,15 @@ def test_a_driver_of_cell_networks_reads_each_hash_once_and_drives_as_the_naviga
         hashes.append(obs["hash"])
         obs, *_ = env.step(np.array([0.3 * np.cos(step), 0.5], np.float32))
     env.close()
+    # the car's pilot finds the bins itself (numpy) and feeds them where NonZero was
+    pilot = HashPilot(path, from_hash=True)
+    assert pilot._reads_bins
     for hashed in hashes:
         for command in range(4):
             inputs = {"observation": hashed[None], "command": np.array([command], np.int64)}
             expected = drive({"hash": hashed, "command": command}, {})
             assert np.max(np.abs(session.run(["action"], inputs)[0][0] - expected)) <= 1e-5
+            assert np.max(np.abs(np.array(pilot.run(hashed, command)) - expected)) <= 1e-5
     from privnav.deploy.export import _mirror_cells
 
     cell_of, channel_of = np.repeat([0, 0, 1, 1], 3), np.tile(np.arange(6), 2)  # 2 cells, 2 kinds

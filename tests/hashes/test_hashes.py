@@ -627,3 +627,21 @@ def test_mirror_channels_of_an_uneven_colour_grid_are_close_and_refuse_random_fe
     assert error < 0.3 * np.abs(plain.astype(int) - mirrored).mean()
     with pytest.raises(ValueError, match="RandomLines"):
         mirror_channels("random-lines")
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    size=st.sampled_from([64, 640, 129024, 100, 1]),
+    filled=st.floats(0.0, 1.0),
+    seed=st.integers(0, 2**16),
+)
+def test_nonzero_bins_are_flatnonzero_in_order(size, filled, seed):
+    """The hash's non-zero bins, found 8 bins and then 64 at a time, are ``np.flatnonzero``'s
+    (sizes that are no multiple of 64, and arrays that are not uint8, take numpy's path)."""
+    from privnav.hashes import nonzero_bins
+
+    rng = np.random.default_rng(seed)
+    hashed = np.where(rng.random(size) < filled**4, rng.integers(1, 256, size), 0).astype(np.uint8)
+    assert np.array_equal(nonzero_bins(hashed), np.flatnonzero(hashed))
+    assert np.array_equal(nonzero_bins(hashed.reshape(1, -1)), np.flatnonzero(hashed))
+    assert np.array_equal(nonzero_bins(hashed.astype(np.float32)), np.flatnonzero(hashed))

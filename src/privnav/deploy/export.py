@@ -77,6 +77,11 @@ def _policy_module(model: Any) -> Any:
             cells = self.sparse_cells(entries, batch, mirror_cells)
             return self.act(self.with_command(cells, command) if commanded else cells)
 
+        def after_first(self, hidden: torch.Tensor, command: torch.Tensor | None) -> torch.Tensor:
+            """The action from the cells' first-layer sums (``sparse_cells.first_layer``)."""
+            cells = self.sparse_cells.after_first(hidden)
+            return self.act(self.with_command(cells, command) if commanded else cells)
+
         def with_command(self, cells: torch.Tensor, command: torch.Tensor | None) -> torch.Tensor:
             if command is None:
                 raise ValueError("a road-network policy needs its command as a second input")
@@ -133,6 +138,12 @@ def _driver_module(actors: list[Any], mirror: Any | None, steer_gain: float = 1.
                     np.asarray(channels), sparse.cell_of.numpy(), sparse.channel_of.numpy()
                 )
             self.register_buffer("mirror_cells", torch.as_tensor(mirror_cells))
+            # their first layers side by side: one gather and one product for the ensemble
+            first = [a.sparse_cells for a in actors] if self.sparse else []
+            self.register_buffer(
+                "weight", torch.cat([f.weight for f in first], 1) if first else None
+            )
+            self.register_buffer("bias", torch.cat([f.bias for f in first]) if first else None)
 
         def forward(
             self, observation: torch.Tensor, command: torch.Tensor | None = None
@@ -161,9 +172,11 @@ def _driver_module(actors: list[Any], mirror: Any | None, steer_gain: float = 1.
             commands = None
             if command is not None:
                 commands = torch.cat([command.long(), self.commands[command.long()]])
+            first = members[0].sparse_cells.first_layer
+            hidden = first(entries, batch, self.weight, self.bias, self.mirror_cells)
             actions = []
-            for actor in members:
-                out = actor.from_entries(entries, batch, commands, self.mirror_cells)
+            for actor, own in zip(members, torch.chunk(hidden, len(members), dim=2), strict=True):
+                out = actor.after_first(own, commands)
                 actions.append(0.5 * (out[:batch] + self.sign * out[batch:]))
             return self._driven(actions)
 

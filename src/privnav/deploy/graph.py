@@ -42,8 +42,9 @@ def sparse_cells(features: Any) -> Any:
     """For a policy that reads a grid hash cell by cell
     (:class:`~privnav.training.policies.CellGridCNN`, also inside a command network): its CNN as
     a graph module that sums the cells' first layer over the hash's non-zero bins alone
-    (``NonZero``, ``Gather`` and a one-hot ``MatMul``; onnxruntime's ``ScatterElements``
-    with a sum was 5x slower), as training's
+    (``NonZero``, which the car's pilot feeds from numpy instead,
+    :func:`~privnav.deploy.pilot.session_reading_bins`; ``Gather`` and a one-hot ``MatMul``;
+    onnxruntime's ``ScatterElements`` with a sum was 5x slower), as training's
     :meth:`~privnav.training.policies.CellGridCNN.forward_sparse` does. That layer, a 1x1
     convolution over ~6,000 channels a cell that are ~99 % zeros, is nearly all of a dense
     pass's multiplies. None for any other network (it exports as it is).
@@ -104,14 +105,30 @@ def sparse_cells(features: Any) -> Any:
             batch: int,
             cells: torch.Tensor | None = None,
         ) -> torch.Tensor:
-            channel, sums, value = entries
-            n_cells = rows * cols
-            terms = torch.index_select(self.weight, 0, channel) * value[:, None]
-            hidden = (sums @ terms + self.bias).view(batch, n_cells, -1)  # a sum a cell
-            if cells is not None:  # the mirror's cell c holds what the hash's cells[c] does
-                hidden = torch.cat([hidden, torch.index_select(hidden, 1, cells)])
-            hidden = hidden.view(-1, rows, cols, hidden.shape[-1]).permute(0, 3, 1, 2)
+            return self.after_first(first_layer(entries, batch, self.weight, self.bias, cells))
+
+        def after_first(self, hidden: torch.Tensor) -> torch.Tensor:
+            """The CNN's features from its cells' first-layer sums ``(B, cells, 64)``."""
+            hidden = hidden.reshape(-1, rows, cols, hidden.shape[-1]).permute(0, 3, 1, 2)
             return self.head(self.grid(self.rest(hidden)))
+
+    def first_layer(
+        entries: tuple[torch.Tensor, ...],
+        batch: int,
+        weight: torch.Tensor,
+        bias: torch.Tensor,
+        cells: torch.Tensor | None = None,
+    ) -> torch.Tensor:
+        """The cells' first-layer sums ``(B, cells, width)`` (with ``cells``, the mirror's
+        rows after the batch's: its cell c holds what the hash's cells[c] does)."""
+        channel, sums, value = entries
+        terms = torch.index_select(weight, 0, channel) * value[:, None]
+        hidden = (sums @ terms + bias).view(batch, rows * cols, -1)  # a sum a cell
+        if cells is not None:
+            hidden = torch.cat([hidden, torch.index_select(hidden, 1, cells)])
+        return hidden
+
+    SparseCells.first_layer = staticmethod(first_layer)  # type: ignore[attr-defined]
 
     return SparseCells()
 

@@ -10,9 +10,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from privnav.hashes import nonzero_bins
+
 DEPLOY_HINT = 'pip install "privnav[deploy]"'
 METADATA_KEY = "privnav"
 """The ONNX metadata_props key holding the JSON that describes the policy's sensor."""
+BINS_INPUT = "observation_bins"
+"""The input :func:`session_reading_bins` gives a graph in place of its ``NonZero``."""
 
 
 def _require(module: str) -> Any:
@@ -33,6 +37,45 @@ def read_metadata(path: str | Path) -> dict[str, Any]:
             result: dict[str, Any] = json.loads(entry.value)
             return result
     raise ValueError(f"{path} is not a privnav policy (no '{METADATA_KEY}' metadata)")
+
+
+def session_reading_bins(path: str | Path, threads: int = 1) -> tuple[Any, bool]:
+    """An onnxruntime session of an exported policy, and whether it reads the observation's
+    non-zero bins from the input :data:`BINS_INPUT` (``(2, n)`` int64: each bin's row and flat
+    position, as ``NonZero`` of the batch flattened by rows gives them).
+
+    A graph that reads only the hash's non-zero bins finds them with one ``NonZero``, which
+    onnxruntime runs in ~0.5 ms on a colour hash, a fifth of the pilot's time;
+    :func:`~privnav.hashes.nonzero_bins` finds them 5x faster. So that node is cut from the
+    graph, and its output becomes an input; the file keeps its dense ``observation`` input
+    (``privnav export`` is unchanged). Any other graph runs as it is."""
+    ort = _require("onnxruntime")
+    onnx = _require("onnx")
+    proto = onnx.load(str(path))
+    graph = proto.graph
+    found = [node for node in graph.node if node.op_type == "NonZero"]
+    producers = {out: node for node in graph.node for out in node.output}
+    source = producers.get(found[0].input[0]) if len(found) == 1 else None
+    reads_bins = (
+        source is not None and source.op_type == "Reshape" and source.input[0] == "observation"
+    )
+    if reads_bins:
+        node = found[0]
+        graph.node.remove(node)
+        for consumer in graph.node:
+            for k, name in enumerate(consumer.input):
+                if name == node.output[0]:
+                    consumer.input[k] = BINS_INPUT
+        graph.input.append(
+            onnx.helper.make_tensor_value_info(BINS_INPUT, onnx.TensorProto.INT64, [2, None])
+        )
+    options = ort.SessionOptions()
+    options.intra_op_num_threads = threads
+    options.inter_op_num_threads = 1
+    session = ort.InferenceSession(
+        proto.SerializeToString(), options, providers=["CPUExecutionProvider"]
+    )
+    return session, reads_bins
 
 
 class HashPilot:
@@ -73,7 +116,6 @@ class HashPilot:
     ) -> None:
         from privnav.hashes import HashHistory, make_hash
 
-        ort = _require("onnxruntime")
         self.metadata = read_metadata(path)
         self.from_hash = from_hash
         driver = self.metadata.get("driver", {})
@@ -83,10 +125,7 @@ class HashPilot:
         self.hash = make_hash(self.metadata["hash"])
         self._history = HashHistory(int(self.metadata.get("frame_stack", 1)))
         self.frame_shape = (self.metadata["camera_height_px"], self.metadata["camera_width_px"])
-        options = ort.SessionOptions()
-        options.intra_op_num_threads = threads
-        options.inter_op_num_threads = 1
-        self._session = ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
+        self._session, self._reads_bins = session_reading_bins(path, threads)
 
     def run(
         self,
@@ -110,7 +149,11 @@ class HashPilot:
         if image_array is None or arrived:
             return 0.0, 0.0
         hashed = self._hash_of(image_array)
-        inputs: dict[str, Any] = {"observation": self._history.push(hashed)[None]}
+        observation = self._history.push(hashed)[None]
+        inputs: dict[str, Any] = {"observation": observation}
+        if self._reads_bins:
+            bins = nonzero_bins(observation)
+            inputs[BINS_INPUT] = np.stack([np.zeros_like(bins), bins]).astype(np.int64)
         commands = self.metadata.get("commands")
         if commands is not None:
             index = commands.index("follow") if command is None else command

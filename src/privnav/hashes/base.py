@@ -36,6 +36,29 @@ def _check_uint8(component: str, images: Any) -> NDArray[np.uint8]:
     return images
 
 
+_EIGHT = np.arange(8)
+
+
+def nonzero_bins(hashed: NDArray[np.uint8]) -> NDArray[np.intp]:
+    """The flat positions of a hash's non-zero bins, in increasing order:
+    ``np.flatnonzero(hashed)``, 4-5x faster on a hash (~99 % zeros). It looks at the bins 8 at a
+    time (a uint64 word each), and at the words 8 at a time, and only then at the bins of the
+    words that hold one.
+
+    >>> nonzero_bins(np.eye(8, dtype=np.uint8)).tolist()
+    [0, 9, 18, 27, 36, 45, 54, 63]
+    """
+    flat = np.ascontiguousarray(hashed).reshape(-1)
+    if flat.dtype != np.uint8 or flat.size % 64:
+        return np.flatnonzero(flat)
+    filled = flat.view(np.uint64) != 0
+    words = (np.flatnonzero(filled.view(np.uint64))[:, None] * 8 + _EIGHT).reshape(-1)
+    words = words[filled[words]]
+    bins = (words[:, None] * 8 + _EIGHT).reshape(-1)
+    out: NDArray[np.intp] = bins[flat[bins] != 0]
+    return out
+
+
 def rgb_to_grey(rgb: NDArray[np.uint8]) -> NDArray[np.uint8]:
     """Convert ``(..., 3)`` uint8 RGB to uint8 grey with ITU-R 601 weights, rounded to nearest.
 
@@ -76,8 +99,10 @@ COLOUR_PLANES = ("luma", "red-green", "blue-yellow")
 opponent-colour differences, each centred on 128 (:func:`colour_planes`)."""
 
 
-def colour_planes(rgb: NDArray[np.uint8]) -> NDArray[np.uint8]:
-    """Split uint8 RGB ``(B, H, W, 3)`` into the colour camera's planes ``(B, 3, H, W)``.
+def colour_planes(rgb: NDArray[np.uint8], rows: slice | None = None) -> NDArray[np.uint8]:
+    """Split uint8 RGB ``(B, H, W, 3)`` into the colour camera's planes ``(B, 3, H, W)``
+    (with ``rows``, the opponent planes only there, and nothing meaningful elsewhere: for a
+    hash whose features read those rows alone; the luma is whole, for the gain's median).
 
     Luma (:func:`rgb_to_grey`), red-green ``(R - G + 256) // 2`` and blue-yellow
     ``(2B - R - G + 512) // 4``: integer differences an analogue front end forms as a retina
@@ -90,9 +115,10 @@ def colour_planes(rgb: NDArray[np.uint8]) -> NDArray[np.uint8]:
     """
     planes = np.empty((rgb.shape[0], 3, *rgb.shape[1:3]), np.uint8)
     planes[:, 0] = rgb_to_grey(rgb)
-    r, g, b = (rgb[..., c].astype(np.int16) for c in range(3))
-    planes[:, 1] = (r - g + 256) >> 1
-    planes[:, 2] = (2 * b - r - g + 512) >> 2
+    rows = slice(None) if rows is None else rows
+    r, g, b = (rgb[:, rows, :, c].astype(np.int16) for c in range(3))
+    planes[:, 1, rows] = (r - g + 256) >> 1
+    planes[:, 2, rows] = (2 * b - r - g + 512) >> 2
     return planes
 
 

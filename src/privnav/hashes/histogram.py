@@ -163,6 +163,12 @@ class HistogramHash(ImageHash):
     _encode_tables: dict[tuple[int, int], tuple[NDArray[np.uint8], int]] = dataclasses.field(
         default_factory=dict, init=False, repr=False, compare=False
     )
+    _first_counters: dict[tuple[int, int], NDArray[np.intp]] = dataclasses.field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
+    _gain_bins: dict[float, tuple[NDArray[np.intp], NDArray[np.intp]]] = dataclasses.field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
         component = type(self).__name__
@@ -283,40 +289,68 @@ class HistogramHash(ImageHash):
         channels = len(self.channel_feature_counts(height, width)) // self.n_planes
         levels = self.levels
         if self.colour:  # (B, 3, H, W) -> 3B frames, each frame's planes side by side
-            planes = colour_planes(frames)
+            planes = colour_planes(frames, self._rows_read(height, width))
             greys, luma = planes.reshape(-1, height, width), planes[:, 0]
         else:
             greys = luma = frames
         batch = len(greys)
         (mn, mx), channel = self.feature_extrema(np.ascontiguousarray(greys))
         cells = levels * levels
-        # every intensity's bin, per frame, as a table: (B, 256) intp. With agc the gain comes
-        # first; it is non-decreasing, so the extrema of the gained frame are the gained extrema
-        # and the gain is a lookup of the features' (min, max), not of every pixel (exactly
-        # equal). Tables in intp also keep numpy < 2's value-based casting from doing
-        # uint8 * levels in uint8, where it wraps (the donkeycar environment runs 1.26).
-        shift = self.bin.bit_length() - 1  # bin is a power of two: value // bin == value >> shift
-        if self.agc and self.colour:
-            gains = frame_gains(luma)
-            tables = np.repeat(opponent_gain_tables(gains)[:, None], self.n_planes, axis=1)
-            tables[:, 0] = luma_gain_tables(gains)
-            bins = tables.reshape(batch, 256).astype(np.intp) >> shift
-        elif self.agc:
-            bins = gain_tables(greys).astype(np.intp) >> shift
-        else:
-            bins = np.broadcast_to(np.arange(256, dtype=np.intp) >> shift, (batch, 256))
+        low_bins, high_bins = self._bin_tables(luma)
         low: NDArray[np.integer[Any]] = mn
         high: NDArray[np.integer[Any]] = mx
         if batch > 1:  # one flat table for the batch; a single frame indexes it with its uint8s
             offset = (np.arange(batch, dtype=np.intp) * 256)[:, None]
             low, high = mn + offset, mx + offset
-        index = (bins * levels).reshape(-1)[low]
-        index += bins.reshape(-1)[high]
+        index = low_bins.reshape(-1)[low]
+        index += high_bins.reshape(-1)[high]
         # one pass over every feature, whatever the number of channels
-        index += channel * cells
+        index += self._channel_cells(channel, height, width)
         index += (np.arange(batch, dtype=np.intp) * (channels * cells))[:, None]
         counts = np.bincount(index.ravel(), minlength=batch * channels * cells)
         return counts.reshape(n_frames, self.n_planes * channels, levels, levels)
+
+    def _rows_read(self, height: int, width: int) -> slice:
+        """The rows of a frame the features read: the band of the region grid."""
+        slices = self.region_slices(height, width)
+        return slice(min(r.start for r, _ in slices), max(r.stop for r, _ in slices))
+
+    def _channel_cells(self, channel: NDArray[np.intp], height: int, width: int) -> NDArray[Any]:
+        """Each feature's first counter, ``channel * L²`` (cached per frame size)."""
+        key = (height, width)
+        if key not in self._first_counters:
+            self._first_counters[key] = channel * self.levels**2
+        return self._first_counters[key]
+
+    def _bin_tables(self, luma: NDArray[np.uint8]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """Every intensity's bin, per frame and plane, as tables ``(B · planes, 256)`` intp:
+        the bin times ``L`` (for the minimum's row of the histogram) and the bin (for the
+        maximum's column).
+
+        With agc the gain comes first; it is non-decreasing, so the extrema of the gained frame
+        are the gained extrema and the gain is a lookup of the features' (min, max), not of
+        every pixel (exactly equal). A gain is one of 256 (one a median), so its tables are
+        made once. Tables in intp also keep numpy < 2's value-based casting from doing
+        uint8 * levels in uint8, where it wraps (the donkeycar environment runs 1.26)."""
+        gains = frame_gains(luma) if self.agc else np.zeros(len(luma), np.float32)
+        tables = [self._gain_bins.get(float(gain)) or self._make_gain_bins(gain) for gain in gains]
+        if len(tables) == 1:
+            return tables[0]
+        return np.concatenate([t[0] for t in tables]), np.concatenate([t[1] for t in tables])
+
+    def _make_gain_bins(self, gain: np.float32) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        shift = self.bin.bit_length() - 1  # bin is a power of two: value // bin == value >> shift
+        if not self.agc:
+            tables = np.broadcast_to(np.arange(256, dtype=np.uint8), (self.n_planes, 256))
+        elif self.colour:
+            gains = np.array([gain], np.float32)
+            tables = np.repeat(opponent_gain_tables(gains), self.n_planes, axis=0)
+            tables[0] = luma_gain_tables(gains)[0]
+        else:
+            tables = luma_gain_tables(np.array([gain], np.float32))
+        bins = tables.astype(np.intp) >> shift
+        self._gain_bins[float(gain)] = (bins * self.levels, bins)
+        return self._gain_bins[float(gain)]
 
     def encode_batch(self, greys: NDArray[np.uint8]) -> NDArray[np.uint8]:
         """uint8 CNN observation ``(B, C, L, L)``: ``round(255 · log(1 + n) / log(1 + N_c))``.

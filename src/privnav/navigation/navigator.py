@@ -5,7 +5,7 @@ runs on a car."""
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -87,6 +87,9 @@ class Navigator:
         self.edge: str | None = None
         self.s_m = 0.0
         self._next, self._ends = self._links()
+        self._lasts = np.asarray([last for last, _ in self._ends], np.intp)
+        self._moves_of: dict[str, tuple[NDArray[np.intp], NDArray[np.intp], NDArray[Any]]] = {}
+        self._routes: dict[tuple[str, str], list[str] | None] = {}
         self._belief: NDArray[np.float64] | None = None
         self._command = "follow"
         self.confidence = 0.0
@@ -170,31 +173,50 @@ class Navigator:
             ends.append((last, firsts))
         return nxt, ends
 
+    def _moves(self, command: str) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[Any]]:
+        """Where the belief at the edges' last frames goes under ``command`` (cached): each
+        move's source frame, its destination and the share of the source's mass (at a decision,
+        0.8 onto the branch the command chose; a dead end keeps its mass)."""
+        if command not in self._moves_of:
+            sources, targets, shares = [], [], []
+            for last, firsts in self._ends:
+                commands = self.map.edges[self.names[int(self._edge_of[last])]]["commands"]
+                chosen = [
+                    commands.get(self.names[int(self._edge_of[f])]) == command for f in firsts
+                ]
+                weights = np.array([1.0 if len(firsts) == 1 else 0.8 if c else 0.2 for c in chosen])
+                sources += [last] * max(len(firsts), 1)
+                targets += firsts or [last]
+                shares += list(weights / weights.sum()) if firsts else [1.0]
+            self._moves_of[command] = (
+                np.asarray(sources, np.intp),
+                np.asarray(targets, np.intp),
+                np.asarray(shares, np.float64),
+            )
+        return self._moves_of[command]
+
     def _shift(self, belief: NDArray[np.float64], command: str) -> NDArray[np.float64]:
         """Belief one map frame on: along each edge, and at an edge's end onto its successors
         (at a decision, mostly onto the branch the last command chose)."""
-        moved = np.zeros_like(belief)
-        np.add.at(moved, self._next, belief)
-        for last, firsts in self._ends:
-            mass = belief[last]
-            moved[last] -= mass  # np.add.at put it back on itself
-            if not firsts:
-                moved[last] += mass  # a dead end: stay
-                continue
-            commands = self.map.edges[self.names[int(self._edge_of[last])]]["commands"]
-            weights = np.array(
-                [
-                    1.0
-                    if len(firsts) == 1
-                    else (
-                        0.8 if commands.get(self.names[int(self._edge_of[f])]) == command else 0.2
-                    )
-                    for f in firsts
-                ]
-            )
-            for first, weight in zip(firsts, weights / weights.sum(), strict=True):
-                moved[first] += mass * weight
+        moved = cast(
+            NDArray[np.float64], np.bincount(self._next, weights=belief, minlength=len(belief))
+        )
+        lasts = self._lasts
+        moved[lasts] -= belief[lasts]  # the bincount put them back on themselves
+        sources, targets, shares = self._moves(command)
+        np.add.at(moved, targets, belief[sources] * shares)
         return moved
+
+    def _route(self, edge: str) -> list[str] | None:
+        """The map's path from ``edge`` to the goal's edge (None: none), cached: the map and its
+        edges do not change while driving."""
+        key = (edge, self.goal.edge)
+        if key not in self._routes:
+            try:
+                self._routes[key] = self.map.path(*key)
+            except ValueError:
+                self._routes[key] = None
+        return self._routes[key]
 
     def localise(self, hash: NDArray[np.uint8], advance: float = 1.0) -> tuple[str, float]:
         """Where the car is: a discrete Bayes filter over the map's frames. Motion: about
@@ -285,9 +307,8 @@ class Navigator:
             return self._decide(held, False, f"{goal.name} should be here; not sure yet")
         if edge == goal.edge and self._entered_s < goal.s_m and s + 0.05 < goal.s_m:
             return self._decide(held, False, f"{goal.name} ahead on this edge")
-        try:
-            route = self.map.path(edge, goal.edge)
-        except ValueError:  # it believes the car is in a dead end: nothing to choose
+        route = self._route(edge)
+        if route is None:  # it believes the car is in a dead end: nothing to choose
             return self._decide(held, False, f"no way to {goal.name} from {edge}")
         length = self.map.edges[edge]["length_m"]
         if length - s > self.announce_m:  # nothing to say; a command held from behind holds

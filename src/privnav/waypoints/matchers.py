@@ -22,6 +22,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from privnav.hashes import nonzero_bins
 from privnav.waypoints.mapping import PlaceMap
 from privnav.waypoints.places import loop_distance
 
@@ -62,6 +63,9 @@ class Features:
         self.mean = flat.mean(axis=0)[self.keep]
         self.scale = 1.0 / np.maximum(std[self.keep], 1.0)  # rarely used bins stay small
         self.map = self(map_hashes)
+        self._kept_at = np.full(flat.shape[1], -1, np.intp)
+        """Each hash bin's position among the kept ones (-1: dropped)."""
+        self._kept_at[self.keep] = np.arange(len(self.keep))
 
     @functools.cached_property
     def _by_bin(
@@ -86,9 +90,10 @@ class Features:
         this reads a tenth of the map (the dense product over a colour hash's map, 10-24 MB,
         was bound by memory: 0.2-1.7 ms a frame)."""
         by_bin, shift, offset, shift_sq = self._by_bin
-        flat = hash.reshape(-1)[self.keep]
-        filled = np.flatnonzero(flat)
-        values = flat[filled].astype(np.float32) * self.scale[filled]
+        bins = nonzero_bins(hash)
+        kept = self._kept_at[bins]
+        filled = kept[kept >= 0]  # in increasing order, as the kept bins are
+        values = hash.reshape(-1)[bins[kept >= 0]].astype(np.float32) * self.scale[filled]
         dots = values @ np.take(by_bin, filled, axis=0) - offset
         norm_sq = shift_sq + float(values @ (values - 2.0 * shift[filled]))
         out: NDArray[np.float32] = (dots / max(np.sqrt(max(norm_sq, 0.0)), 1e-6)).astype(np.float32)
