@@ -2,6 +2,7 @@
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
+CORE := $(VENV)/.core-stamp
 STAMP := $(VENV)/.installed-stamp
 # donkeycar 5.3 pins numpy < 2: its vehicle-loop test runs in an environment of its own
 DONKEY := .venv-donkey
@@ -12,19 +13,24 @@ export MUJOCO_GL ?= egl
 
 setup: $(STAMP)
 
-# torch first, pinned: an unpinned resolve would pull a multi-GB CUDA build.
-$(STAMP): pyproject.toml
+# torch first, pinned: an unpinned resolve would pull a multi-GB CUDA build. The demo and the
+# reproduction need privnav alone; the tests add the extras (export, Ray, Optuna, baselines).
+$(CORE): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet "torch==2.13.0"
+	$(BIN)/python -m pip install --quiet -e .
+	touch $(CORE)
+
+$(STAMP): $(CORE)
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
 	touch $(STAMP)
 
-demo: $(STAMP)
+demo: $(CORE)
 	$(BIN)/privnav demo
 
 # the README's headline table: the shipped driver through the navigation test protocol
-reproduce: $(STAMP)
+reproduce: $(CORE)
 	$(BIN)/privnav reproduce navigation
 
 lint: $(STAMP)

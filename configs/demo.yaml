@@ -1,5 +1,7 @@
-# `make demo`: a short horizontal-line-hash training on the default room, its validation from 8
-# starts and the report: about 4 minutes from a fresh clone on 2 cores (docs/benchmarks.md). Results: runs/demo/report.md.
+# `make demo`'s thesis run: a short horizontal-line-hash training on the default room (SB3's PPO
+# defaults), its validation from 8 starts and the report. 2.4 min at 300-340 steps/s on the 2
+# cores' fast days, 8-10 min on their slow ones; fewer steps lap fewer starts (docs/benchmarks.md).
+# Results: runs/demo/report.md.
 name: thesis
 steps: 40000
 seeds: [0]
