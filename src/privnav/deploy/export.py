@@ -172,8 +172,9 @@ def _driver_module(actors: list[Any], mirror: Any | None, steer_gain: float = 1.
             commands = None
             if command is not None:
                 commands = torch.cat([command.long(), self.commands[command.long()]])
-            first = members[0].sparse_cells.first_layer
-            hidden = first(entries, batch, self.weight, self.bias, self.mirror_cells)
+            hidden = members[0].sparse_cells.first_layer(
+                entries, batch, self.mirror_cells, self.weight, self.bias
+            )
             actions = []
             for actor, own in zip(members, torch.chunk(hidden, len(members), dim=2), strict=True):
                 out = actor.after_first(own, commands)

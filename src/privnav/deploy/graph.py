@@ -105,30 +105,32 @@ def sparse_cells(features: Any) -> Any:
             batch: int,
             cells: torch.Tensor | None = None,
         ) -> torch.Tensor:
-            return self.after_first(first_layer(entries, batch, self.weight, self.bias, cells))
+            return self.after_first(self.first_layer(entries, batch, cells))
+
+        def first_layer(
+            self,
+            entries: tuple[torch.Tensor, ...],
+            batch: int,
+            cells: torch.Tensor | None = None,
+            weight: torch.Tensor | None = None,
+            bias: torch.Tensor | None = None,
+        ) -> torch.Tensor:
+            """The cells' first-layer sums ``(B, cells, width)`` (with ``cells``, the mirror's
+            rows after the batch's: its cell c holds what the hash's cells[c] does). ``weight``
+            and ``bias``: several policies' first layers side by side instead of this one's."""
+            channel, sums, value = entries
+            weight = self.weight if weight is None else weight
+            bias = self.bias if bias is None else bias
+            terms = torch.index_select(weight, 0, channel) * value[:, None]
+            hidden = (sums @ terms + bias).view(batch, rows * cols, -1)  # a sum a cell
+            if cells is not None:
+                hidden = torch.cat([hidden, torch.index_select(hidden, 1, cells)])
+            return hidden
 
         def after_first(self, hidden: torch.Tensor) -> torch.Tensor:
             """The CNN's features from its cells' first-layer sums ``(B, cells, 64)``."""
             hidden = hidden.reshape(-1, rows, cols, hidden.shape[-1]).permute(0, 3, 1, 2)
             return self.head(self.grid(self.rest(hidden)))
-
-    def first_layer(
-        entries: tuple[torch.Tensor, ...],
-        batch: int,
-        weight: torch.Tensor,
-        bias: torch.Tensor,
-        cells: torch.Tensor | None = None,
-    ) -> torch.Tensor:
-        """The cells' first-layer sums ``(B, cells, width)`` (with ``cells``, the mirror's
-        rows after the batch's: its cell c holds what the hash's cells[c] does)."""
-        channel, sums, value = entries
-        terms = torch.index_select(weight, 0, channel) * value[:, None]
-        hidden = (sums @ terms + bias).view(batch, rows * cols, -1)  # a sum a cell
-        if cells is not None:
-            hidden = torch.cat([hidden, torch.index_select(hidden, 1, cells)])
-        return hidden
-
-    SparseCells.first_layer = staticmethod(first_layer)  # type: ignore[attr-defined]
 
     return SparseCells()
 
