@@ -163,9 +163,6 @@ class HistogramHash(ImageHash):
     _encode_tables: dict[tuple[int, int], tuple[NDArray[np.uint8], int]] = dataclasses.field(
         default_factory=dict, init=False, repr=False, compare=False
     )
-    _first_counters: dict[tuple[int, int], NDArray[np.intp]] = dataclasses.field(
-        default_factory=dict, init=False, repr=False, compare=False
-    )
     _gain_bins: dict[float, tuple[NDArray[np.intp], NDArray[np.intp]]] = dataclasses.field(
         default_factory=dict, init=False, repr=False, compare=False
     )
@@ -305,7 +302,7 @@ class HistogramHash(ImageHash):
         index = low_bins.reshape(-1)[low]
         index += high_bins.reshape(-1)[high]
         # one pass over every feature, whatever the number of channels
-        index += self._channel_cells(channel, height, width)
+        index += channel * cells
         index += (np.arange(batch, dtype=np.intp) * (channels * cells))[:, None]
         counts = np.bincount(index.ravel(), minlength=batch * channels * cells)
         return counts.reshape(n_frames, self.n_planes * channels, levels, levels)
@@ -314,13 +311,6 @@ class HistogramHash(ImageHash):
         """The rows of a frame the features read: the band of the region grid."""
         slices = self.region_slices(height, width)
         return slice(min(r.start for r, _ in slices), max(r.stop for r, _ in slices))
-
-    def _channel_cells(self, channel: NDArray[np.intp], height: int, width: int) -> NDArray[Any]:
-        """Each feature's first counter, ``channel * L²`` (cached per frame size)."""
-        key = (height, width)
-        if key not in self._first_counters:
-            self._first_counters[key] = channel * self.levels**2
-        return self._first_counters[key]
 
     def _bin_tables(self, luma: NDArray[np.uint8]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
         """Every intensity's bin, per frame and plane, as tables ``(B · planes, 256)`` intp:

@@ -92,8 +92,9 @@ class Features:
         by_bin, shift, offset, shift_sq = self._by_bin
         bins = nonzero_bins(hash)
         kept = self._kept_at[bins]
-        filled = kept[kept >= 0]  # in increasing order, as the kept bins are
-        values = hash.reshape(-1)[bins[kept >= 0]].astype(np.float32) * self.scale[filled]
+        is_kept = kept >= 0
+        filled = kept[is_kept]  # in increasing order, as the kept bins are
+        values = hash.reshape(-1)[bins[is_kept]].astype(np.float32) * self.scale[filled]
         dots = values @ np.take(by_bin, filled, axis=0) - offset
         norm_sq = shift_sq + float(values @ (values - 2.0 * shift[filled]))
         out: NDArray[np.float32] = (dots / max(np.sqrt(max(norm_sq, 0.0)), 1e-6)).astype(np.float32)
