@@ -1,13 +1,14 @@
 """Env speed: steps/s (render + car + contacts + hash) in one process and in SubprocVecEnv.
 
-    python benchmarks/env.py [--steps 1500] [--switching-only]
+    python benchmarks/env.py [--steps 1500] [--switching-only | --resets-only]
 
 The target is >= 500 steps/s on one core at 120×160 with a line hash: 25× Donkey
 Simulator's 20 Hz. Also prints where a step's time goes, measured with the same env, and the
 cost of a room per episode (``privnav/RandomRooms-v0``, target: within 20 % of the fixed room):
 the expert drives episodes of ``--episode-steps`` steps, in the fixed room and in rooms drawn
 per episode, first while every room is built for the first time (cold) and then once all are
-compiled and cached (warm).
+compiled and cached (warm). Last, the cost of a reset into a road-network room this process
+has not built yet (what the navigation recipe pays at every episode; ``--rooms`` of them).
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ from privnav.hashes import rgb_to_grey
 
 SIZES = [(64, 64), (120, 160), (256, 256)]
 HASHES = [None, "hline", "hvline:regions=4"]
+# configs/navigate.yaml's hash
+RECIPE_HASH = "hvline:segment=4,bin=8,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1"
 
 
 def _make(height: int, width: int, spec: str | None):
@@ -104,7 +107,30 @@ def breakdown(steps: int = 500) -> None:
     print("\nper-step time at 120x160, hline (µs):")
     for name, total in parts.items():
         print(f"  {name:22s} {total / steps * 1e6:8.1f}")
+    ratio = parts["render (MuJoCo EGL)"] / parts["whole step"]
+    print(f"  env steps/s over bare renders/s: {ratio:.2f} (target >= 0.7)")
     env.close()
+
+
+def network_resets(n_rooms: int, spec: str = RECIPE_HASH) -> None:
+    """Resets into road-network rooms never visited in this process (``RandomNetworks-v0``,
+    the recipe's hash): each draws the room's scene, builds its MJCF and textures, compiles the
+    model, uploads it to the GL context and renders the first frame."""
+    from privnav.envs import RANDOM_NETWORKS_ID
+
+    env = gym.make(RANDOM_NETWORKS_ID, hash=spec, n_rooms=256, cache_size=1)
+    env.reset(seed=0)  # the process's first GL context and shaders: once per process
+    times = []
+    for room in env.unwrapped.room_ids[1 : n_rooms + 1]:
+        start = time.perf_counter()
+        env.reset(options={"room": room})
+        times.append(time.perf_counter() - start)
+    env.close()
+    print(
+        f"\nreset into a new road-network room ({n_rooms} rooms, {spec.split(':')[0]} colour "
+        f"grid hash): median {np.median(times) * 1e3:.0f} ms, "
+        f"p90 {np.percentile(times, 90) * 1e3:.0f} ms"
+    )
 
 
 def _expert_episodes(env: gym.Env, episodes: int, episode_steps: int, seed: int) -> float:
@@ -162,9 +188,18 @@ def main() -> None:
     parser.add_argument(
         "--switching-only", action="store_true", help="only the room-switching case"
     )
+    parser.add_argument(
+        "--resets-only",
+        action="store_true",
+        help="only the resets into new road-network rooms and the per-step split",
+    )
     args = parser.parse_args()
     if args.switching_only:
         room_switching(args.episodes, args.episode_steps, args.rooms)
+        return
+    if args.resets_only:
+        breakdown()
+        network_resets(args.rooms)
         return
     print(f"{'camera':>9s} {'observation':>18s} {'1 process':>10s} {'Subproc x2':>11s}  (steps/s)")
     for height, width in SIZES:
@@ -174,6 +209,7 @@ def main() -> None:
             print(f"{height:>4d}x{width:<4d} {spec or 'raw grey':>18s} {one:10.0f} {two:11.0f}")
     breakdown()
     room_switching(args.episodes, args.episode_steps, args.rooms)
+    network_resets(args.rooms)
 
 
 if __name__ == "__main__":

@@ -179,3 +179,14 @@ def test_a_room_whose_spur_would_lie_inside_the_loops_lane_is_redrawn() -> None:
     net = network_of(Track(random_scene(1_000_008, dist=dist).track))  # drew such a spur once
     edge_tapes, centre_tapes = net.tape_curves()
     assert len(centre_tapes) == len(net.edges) and min(map(len, edge_tapes + centre_tapes)) >= 2
+
+
+def test_nearest_distances_are_numpy_norms_minimum_to_the_bit():
+    from privnav.sim.curves import nearest_distances
+
+    rng = np.random.default_rng(1)
+    a, b = rng.uniform(-3, 3, (400, 2)), rng.uniform(-3, 3, (250, 2))
+    b[:5] = a[:5]  # distance 0 too
+    expected = np.min(np.linalg.norm(a[:, None, :] - b[None, :, :], axis=2), axis=1)
+    np.testing.assert_array_equal(nearest_distances(a, b), expected)
+    assert nearest_distances(a[:1], a[:1])[0] == 0.0

@@ -17,7 +17,8 @@ from privnav.sim import (
     make_scene,
 )
 from privnav.sim.layout import place_obstacles
-from privnav.sim.mjcf import WALLS
+from privnav.sim.mjcf import CAR_GEOM_GROUP, FRONT_CAMERA, WALLS
+from privnav.sim.rooms import random_scene
 from privnav.sim.textures import SCREEN_PICTURES
 
 
@@ -65,6 +66,45 @@ def test_projection_gives_signed_cte_and_arc_length():
             assert track.progress_delta(s, p.s_m) == pytest.approx(0.0, abs=5e-3)
     assert track.progress_delta(track.length_m - 0.1, 0.1) == pytest.approx(0.2)
     assert track.progress_delta(0.1, track.length_m - 0.1) == pytest.approx(-0.2)
+
+
+def _project_by_numpy(track: Track, x: float, y: float) -> tuple[float, float, float]:
+    """Track.project as first written, on numpy's 2-vectors: the reference it must equal."""
+    dx, dy = track.points[:, 0] - x, track.points[:, 1] - y
+    i = int(np.argmin(dx * dx + dy * dy))
+    point = np.array([x, y])
+    best, t, j = math.inf, 0.0, i
+    for c in ((i - 1) % len(track.points), i):
+        tangent, length = track._tangent[c], track._segment_length[c]
+        along = float(np.clip((point - track.points[c]) @ tangent, 0.0, length))
+        dist2 = float(np.sum((point - track.points[c] - along * tangent) ** 2))
+        if dist2 < best:
+            best, t, j = dist2, along, c
+    rel = point - track.points[j]
+    cte = float(track._tangent[j][0] * rel[1] - track._tangent[j][1] * rel[0])
+    return float((track.s_m[j] + t) % track.length_m), cte, float(track.headings[j])
+
+
+@pytest.mark.parametrize(
+    "config",
+    [TrackConfig(), TrackConfig(clockwise=True), TrackConfig(network="eight")],
+    ids=["anticlockwise", "clockwise", "eight"],
+)
+def test_projection_and_sampling_are_the_numpy_reference_to_the_bit(config):
+    track = Track(config)
+    rng = np.random.default_rng(0)
+    points = np.concatenate(
+        [
+            track.points[::7] + rng.normal(0, 0.2, track.points[::7].shape),
+            rng.uniform(-4, 4, (300, 2)),
+        ]
+    )
+    for x, y in points:
+        assert tuple(track.project(x, y)) == _project_by_numpy(track, x, y)
+    s = np.concatenate([np.linspace(-track.length_m, 2 * track.length_m, 999), track.s_m[:20]])
+    for offset in (0.0, 0.25):
+        by_one = np.array([track.pose_at(v, offset)[:2] for v in s])
+        np.testing.assert_array_equal(track.points_at(s, offset), by_one)
 
 
 def test_bicycle_model_turns_the_way_the_steering_says_and_limits_rate():
@@ -230,3 +270,61 @@ def test_rendering_recovers_when_another_library_terminated_the_egl_display():
     again = RoomSim(make_scene("empty"))
     np.testing.assert_array_equal(again.render_camera(), first)
     again.close()
+    # and once the other library has also released the context, a new one is made
+    EGL.eglTerminate(mujoco.egl.EGL_DISPLAY)
+    EGL.eglMakeCurrent(mujoco.egl.EGL_DISPLAY, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, None)
+    fresh = RoomSim(make_scene("empty"))
+    np.testing.assert_array_equal(fresh.render_camera(), first)
+    fresh.close()
+
+
+def _own_context_frame(room: RoomSim) -> np.ndarray:
+    """The camera's frame through a plain mujoco.Renderer (a GL context of its own)."""
+    import mujoco
+
+    camera = room.scene.camera
+    renderer = mujoco.Renderer(room.model, camera.height_px, camera.width_px)
+    for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION):
+        renderer.scene.flags[flag] = 0
+    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = 0
+    option = mujoco.MjvOption()
+    option.geomgroup[CAR_GEOM_GROUP] = 0
+    renderer.update_scene(room.data, camera=FRONT_CAMERA, scene_option=option)
+    frame = renderer.render().copy()
+    renderer.close()
+    return frame
+
+
+def test_rooms_share_one_gl_context_and_render_what_a_context_of_their_own_renders():
+    a, b = RoomSim(make_scene("default")), RoomSim(random_scene(3))
+    b.set_car_pose(*b.track.pose_at(2.0))
+    first_a, first_b = a.render_camera().copy(), b.render_camera().copy()
+    assert a._camera_renderer._gl_context is b._camera_renderer._gl_context
+    assert not np.array_equal(first_a, first_b)
+    # interleaved: each renderer binds its own buffers and textures before its frame
+    np.testing.assert_array_equal(a.render_camera(), first_a)
+    np.testing.assert_array_equal(b.render_camera(), first_b)
+    np.testing.assert_array_equal(_own_context_frame(a), first_a)
+    np.testing.assert_array_equal(_own_context_frame(b), first_b)
+    a.close()  # frees a's textures and buffers only
+    np.testing.assert_array_equal(b.render_camera(), first_b)
+    b.close()
+
+
+def test_each_thread_renders_in_a_context_of_its_own():
+    """An EGL context is current in one thread at a time: a room rendered in a thread (the
+    sim server's) leaves the next thread's rooms rendering."""
+    import threading
+
+    frames = {}
+
+    def render(key: str) -> None:
+        room = RoomSim(make_scene("empty"))
+        frames[key] = room.render_camera().copy()
+        room.close()
+
+    worker = threading.Thread(target=render, args=("thread",))
+    worker.start()
+    worker.join()
+    render("main")
+    np.testing.assert_array_equal(frames["main"], frames["thread"])

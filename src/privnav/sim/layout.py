@@ -8,6 +8,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from privnav.sim.curves import nearest_distances
 from privnav.sim.furniture import FURNITURE, ObstacleKind
 from privnav.sim.network import network_of
 from privnav.sim.scene import SceneConfig
@@ -87,7 +88,7 @@ def place_obstacles(scene: SceneConfig, track: Track) -> list[Obstacle]:
                 np.abs(fill[:, 1]) > scene.room_y_m / 2 - 0.03
             ):
                 continue
-            gap = np.min(np.linalg.norm(fill[:, None, :] - tape_points[None, :, :], axis=2))
+            gap = np.min(nearest_distances(fill, tape_points))
             if gap < clear_m or (count % 2 == 0 and gap > clear_m + 0.6):
                 continue
             if any(_overlap(candidate, other) for other in placed):

@@ -20,7 +20,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from privnav.sim.curves import closed, dubins_chord, join, loop_between, spur
+from privnav.sim.curves import closed, dubins_chord, join, loop_between, nearest_distances, spur
 from privnav.sim.track import Projection, Track
 
 NetworkName = Literal["loop", "chord", "dock", "eight"]
@@ -254,9 +254,7 @@ class RoadNetwork:
                 curve = edge.offset_curve(offset)
                 keep = on.copy()
                 for other in others:
-                    near = np.min(
-                        np.linalg.norm(curve[:, None, :] - other[None, :, :], axis=2), axis=1
-                    )
+                    near = nearest_distances(curve, other)
                     keep &= near >= (inside_m if offset else self.half_width_m + 0.02)
                 (centres if offset == 0.0 else edges).append(curve[keep])
         return edges, centres
@@ -326,13 +324,11 @@ class RoadNetwork:
             for other in self.edges.values():
                 if other is edge:
                     continue
-                far = np.min(
-                    np.linalg.norm(edge.points[:, None] - junction_points[None], axis=2), axis=1
-                )
+                far = nearest_distances(edge.points, junction_points)
                 probe = edge.points[far > 2.0 * self.lane_width_m + 1.0][::5]
                 if not len(probe):
                     continue
-                gap = np.min(np.linalg.norm(probe[:, None] - other.points[None, ::5], axis=2))
+                gap = np.min(nearest_distances(probe, other.points[::5]))
                 crossing = self.name == "eight"
                 if gap < self.lane_width_m + 0.3 and not crossing:
                     return f"edge {edge.name!r} passes within {gap:.2f} m of {other.name!r}"

@@ -29,14 +29,14 @@ def value_noise(
     c0 = np.minimum(cols.astype(int), cells - 1)
     fr = (rows - r0)[:, None]
     fc = (cols - c0)[None, :]
-    top = grid[r0][:, c0] * (1 - fc) + grid[r0][:, c0 + 1] * fc
-    bottom = grid[r0 + 1][:, c0] * (1 - fc) + grid[r0 + 1][:, c0 + 1] * fc
-    return top * (1 - fr) + bottom * fr
+    # each grid row interpolated along the columns once, then the rows between them
+    across = grid[:, c0] * (1 - fc) + grid[:, c0 + 1] * fc
+    return across[r0] * (1 - fr) + across[r0 + 1] * fr
 
 
 def _shade(base: tuple[int, int, int], factor: NDArray[np.float32]) -> RGB:
     out = np.asarray(base, np.float32)[None, None, :] * factor[..., None]
-    return np.clip(out, 0, 255).astype(np.uint8)
+    return np.clip(out, 0, 255, out=out).astype(np.uint8)
 
 
 def floor_texture(

@@ -145,6 +145,15 @@ class Track:
         self._segment_length = np.linalg.norm(step, axis=1)
         self._tangent = step / self._segment_length[:, None]
         self.headings = np.arctan2(self._tangent[:, 1], self._tangent[:, 0])
+        # what project() reads at every step: contiguous coordinates, and Python floats
+        self._xs, self._ys = self.points[:, 0].copy(), self.points[:, 1].copy()
+        self._tangent_x, self._tangent_y = (
+            self._tangent[:, 0].tolist(),
+            self._tangent[:, 1].tolist(),
+        )
+        self._x_list, self._y_list = self._xs.tolist(), self._ys.tolist()
+        self._segment_length_list = self._segment_length.tolist()
+        self._s_list, self._heading_list = self.s_m.tolist(), self.headings.tolist()
         turn = np.angle(np.exp(1j * (np.roll(self.headings, -1) - np.roll(self.headings, 1))))
         self.curvature = turn / (2 * config.spacing_m)
         """Signed curvature at each sample [1/m]: positive for left turns."""
@@ -159,30 +168,32 @@ class Track:
         return 0.5 * self.config.lane_width_m
 
     def project(self, x: float, y: float) -> Projection:
-        """Closest point of the centreline to ``(x, y)``, refined onto its two segments."""
-        dx = self.points[:, 0] - x
-        dy = self.points[:, 1] - y
-        i = int(np.argmin(dx * dx + dy * dy))
-        point = np.array([x, y])
+        """Closest point of the centreline to ``(x, y)``, refined onto its two segments.
+
+        The refinement is done in Python floats, the same operations in the same order as on
+        numpy's 2-vectors (to the bit; tested), at about a quarter of the cost: it runs at
+        every env step."""
+        x, y = float(x), float(y)
+        d2 = self._xs - x
+        dy = self._ys - y
+        d2 *= d2
+        dy *= dy
+        d2 += dy
+        i = int(np.argmin(d2))
         best_dist2, t, j = math.inf, 0.0, i
         for candidate in ((i - 1) % len(self.points), i):
-            along = float(
-                np.clip(
-                    (point - self.points[candidate]) @ self._tangent[candidate],
-                    0.0,
-                    self._segment_length[candidate],
-                )
-            )
-            dist2 = float(
-                np.sum((point - self.points[candidate] - along * self._tangent[candidate]) ** 2)
-            )
+            px, py = self._x_list[candidate], self._y_list[candidate]
+            tx, ty = self._tangent_x[candidate], self._tangent_y[candidate]
+            rx, ry = x - px, y - py
+            along = min(max(rx * tx + ry * ty, 0.0), self._segment_length_list[candidate])
+            ex, ey = rx - along * tx, ry - along * ty
+            dist2 = ex * ex + ey * ey
             if dist2 < best_dist2:
                 best_dist2, t, j = dist2, along, candidate
-        tangent = self._tangent[j]
-        rel = point - self.points[j]
-        cte = float(tangent[0] * rel[1] - tangent[1] * rel[0])
-        s = (self.s_m[j] + t) % self.length_m
-        return Projection(s_m=float(s), cte_m=cte, heading_rad=float(self.headings[j]))
+        tx, ty = self._tangent_x[j], self._tangent_y[j]
+        cte = tx * (y - self._y_list[j]) - ty * (x - self._x_list[j])
+        s = (self._s_list[j] + t) % self.length_m
+        return Projection(s_m=s, cte_m=cte, heading_rad=self._heading_list[j])
 
     def pose_at(self, s_m: float, offset_m: float = 0.0) -> tuple[float, float, float]:
         """``(x, y, heading)`` of the centreline at arc length ``s_m``, shifted ``offset_m`` left."""
@@ -193,6 +204,16 @@ class Track:
         normal = np.array([-self._tangent[j, 1], self._tangent[j, 0]])
         point = point + offset_m * normal
         return float(point[0]), float(point[1]), float(self.headings[j])
+
+    def points_at(self, s_m: NDArray[np.float64], offset_m: float = 0.0) -> NDArray[np.float64]:
+        """``(x, y)`` of the centreline at each arc length of ``s_m``, ``(N, 2)`` [m]: what
+        :meth:`pose_at` gives for each, to the bit, in one pass."""
+        s = np.remainder(np.asarray(s_m, np.float64), self.length_m)
+        j = np.searchsorted(self.s_m, s, side="right") - 1
+        tangent = self._tangent[j]
+        point = self.points[j] + (s - self.s_m[j])[:, None] * tangent
+        normal = np.stack([-tangent[:, 1], tangent[:, 0]], 1)
+        return point + offset_m * normal
 
     def offset_curve(self, offset_m: float) -> NDArray[np.float64]:
         """The centreline shifted ``offset_m`` to the left (negative: right), ``(N, 2)`` [m]."""

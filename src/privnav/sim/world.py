@@ -2,9 +2,10 @@
 
 Physics here is only geometry: the car's free joint is written from the bicycle model, then
 ``mj_kinematics`` + ``mj_collision`` report what the body touches (a mocap body would make no
-contacts). Rendering uses EGL offscreen with shadows, reflections and multisampling off; the GL
-context is created on the first render, so a ``RoomSim`` can be built in one process and used
-in another (``SubprocVecEnv`` workers).
+contacts). Rendering uses EGL offscreen with shadows, reflections and multisampling off. Every
+room's renderer draws in its process's one GL context, made at the process's first render, so a
+``RoomSim`` can be built in one process and used in another (``SubprocVecEnv`` workers), and a
+reset into a new room does not compile the shaders again.
 """
 
 from __future__ import annotations
@@ -13,6 +14,8 @@ import logging
 import math
 import os
 import sys
+import threading
+from typing import Any, ClassVar
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 # llvmpipe: rasterise on the calling thread. Measured here at 120x160: 1.45 ms/frame with 0
@@ -49,22 +52,121 @@ TOP_VIEW_SIZE_PX = (480, 640)
 """(height, width) of the top-down view."""
 
 
+class _SharedContextRenderer(mujoco.Renderer):
+    """A ``mujoco.Renderer`` that renders in its thread's one GL context instead of making its
+    own (an EGL context is current in one thread at a time; a forked process makes its own).
+
+    Under llvmpipe a new GL context recompiles MuJoCo's shaders: ~0.4 s a room (its MjrContext
+    takes ~0.5 s in a fresh context, ~0.05 s in a used one), paid at every reset into a new
+    room. Each renderer keeps its own ``MjrContext`` (the model's textures and offscreen
+    buffer), binds it before each frame, and frees only that. The frames are the same pixels
+    (tested). Written against mujoco 4.0.0's ``Renderer`` (the version pyproject pins).
+    """
+
+    _local = threading.local()  # this thread's {pid: GL context} and its generation
+    _generation: ClassVar[int] = 0  # forget_contexts() starts a new one
+
+    def __init__(self, model: mujoco.MjModel, height: int, width: int) -> None:
+        # what Renderer.__init__ sets, less its GL context
+        self._gl_context = None
+        self._mjr_context = None
+        for size, limit, name in (
+            (width, model.vis.global_.offwidth, "width"),
+            (height, model.vis.global_.offheight, "height"),
+        ):
+            if size > limit:
+                raise ValueError(f"Renderer: image {name} {size} > the framebuffer's {limit}")
+        self._width, self._height, self._model = width, height, model
+        self._scene = mujoco.MjvScene(model=model, maxgeom=10000)
+        self._scene_option = mujoco.MjvOption()
+        self._rect = mujoco.MjrRect(0, 0, width, height)
+        context = self._context()
+        context.make_current()
+        self._mjr_context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._mjr_context)
+        self._mjr_context.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
+        self._depth_rendering = False
+        self._segmentation_rendering = False
+        self._gl_context = context
+
+    def render(self, *, out: NDArray[Any] | None = None) -> NDArray[Any]:
+        if self._mjr_context is not None and self._gl_context is not None:
+            self._gl_context.make_current()
+            mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._mjr_context)
+        return super().render(out=out)
+
+    def close(self) -> None:
+        """Free this renderer's MjrContext; the thread's GL context stays for the next (also
+        from ``__del__``, so a context that died with its display is let go quietly)."""
+        mjr, context = self._mjr_context, self._gl_context
+        self._mjr_context = self._gl_context = None
+        if mjr is not None and context is not None:
+            try:
+                with context.as_current():
+                    mjr.free()
+            except Exception as error:
+                logger.debug("could not free a renderer's MjrContext: %s", error)
+
+    @classmethod
+    def _context(cls) -> Any:
+        """This thread's GL context in this process, made on first use."""
+        local = cls._local
+        if getattr(local, "generation", None) != cls._generation:
+            local.contexts, local.generation = {}, cls._generation
+        if os.getpid() not in local.contexts:
+            local.contexts[os.getpid()] = _shared_gl_context()
+        return local.contexts[os.getpid()]
+
+    @classmethod
+    def forget_contexts(cls) -> None:
+        """Make every thread start a new GL context (after the EGL display was terminated under
+        the old ones)."""
+        cls._generation += 1
+
+
+def _shared_gl_context() -> Any:
+    """A new EGL context that stays alive as long as its process (freed at exit with the
+    display) and is made current only when it is not already (``eglMakeCurrent`` costs ~13 µs,
+    asking ~2 µs)."""
+    from mujoco import egl
+
+    class _SharedGLContext(egl.GLContext):
+        def make_current(self) -> None:
+            current = egl.EGL.eglGetCurrentContext()
+            if not (current and current.address == self._context.address):
+                super().make_current()
+
+        def __del__(self) -> None:
+            pass
+
+    return _SharedGLContext(*TOP_VIEW_SIZE_PX[::-1])
+
+
+_DEAD_DISPLAY_ERRORS = ("EGL_NOT_INITIALIZED", "EGL_BAD_DISPLAY", "EGL_BAD_CONTEXT")
+"""What EGL answers when the display was terminated under MuJoCo."""
+
+
 def _make_renderer(model: mujoco.MjModel, height: int, width: int) -> mujoco.Renderer:
-    """A ``mujoco.Renderer``, re-initialising MuJoCo's shared EGL display if it was terminated.
+    """A renderer in the process's shared EGL context (a plain ``mujoco.Renderer`` under other
+    GL backends), re-initialising MuJoCo's shared EGL display if it was terminated.
 
     MuJoCo keeps one EGL display per process; another library that terminates the same Mesa
-    device display (seen in a long test session: ``EGL_NOT_INITIALIZED`` in ``eglChooseConfig``)
-    leaves every later context creation failing. Initialising the display again fixes it.
+    device display (seen in a long test session) leaves every later context creation failing
+    (``EGL_NOT_INITIALIZED`` in ``eglChooseConfig``) and the thread's context unusable once it
+    is no longer current (``EGL_BAD_DISPLAY`` in ``eglMakeCurrent``). Initialising the display
+    again and making a new context fixes both.
     """
+    make = _SharedContextRenderer if os.environ.get("MUJOCO_GL") == "egl" else mujoco.Renderer
     try:
-        return mujoco.Renderer(model, height, width)
+        return make(model, height, width)
     except Exception as error:
         egl = sys.modules.get("mujoco.egl")
-        if egl is None or "EGL_NOT_INITIALIZED" not in str(error):
+        if egl is None or not any(code in str(error) for code in _DEAD_DISPLAY_ERRORS):
             raise
         logger.warning("MuJoCo's EGL display was terminated by someone else; initialising it again")
         egl.EGL_DISPLAY = None  # type: ignore[attr-defined]
-        return mujoco.Renderer(model, height, width)
+        _SharedContextRenderer.forget_contexts()
+        return make(model, height, width)
 
 
 def _fast_render_flags(scene: mujoco.MjvScene) -> None:
