@@ -353,7 +353,7 @@ def test_sparse_rows_give_back_the_dense_rows_they_were_given():
 
 
 @pytest.mark.parametrize("command", [False, True], ids=["cells", "cells+command"])
-def test_the_update_reads_a_sparse_hash_as_the_dense_rows_give_it(command):
+def test_the_update_reads_a_sparse_hash_as_the_dense_rows_give_it(command, monkeypatch):
     """The cells' first layer summed over the stored non-zero bins gives the action mean and
     the gradients of the densified rows (a layout of 2 planes, 2 x 3 cells, 2 kinds, 8 x 8)."""
     from gymnasium import spaces
@@ -414,6 +414,21 @@ def test_the_update_reads_a_sparse_hash_as_the_dense_rows_give_it(command):
         )
         is None
     )  # dense rows
+    # the student's actions while collecting read the same bins (never the dense rows)
+    from types import SimpleNamespace
+
+    from privnav.training import dagger
+
+    student, two = SimpleNamespace(policy=policy), data.rows(batch[:2])
+    dense_actions = dagger._student_actions(student, two)
+
+    def no_dense(*args):
+        raise AssertionError("the sparse student densified its observations")
+
+    monkeypatch.setattr(dagger, "action_mean", no_dense)
+    np.testing.assert_allclose(
+        dagger._student_actions(student, two, sparse=True), dense_actions, atol=1e-5
+    )
 
 
 def test_a_sparse_dataset_matches_a_dense_one_and_resumes_from_either(tmp_path):

@@ -90,14 +90,34 @@ def saved_round_steps(run_dir: Path) -> set[int]:
     return {step for _, step, _ in _saved_rounds(run_dir, sys.maxsize)}
 
 
-def _student_actions(model: PPO, obs: NDArray[np.uint8]) -> NDArray[np.float32]:
+def _student_actions(model: PPO, obs: Any, sparse: bool = False) -> NDArray[np.float32]:
+    """The policy's actions (its Gaussian's mean) for a stacked batch of observations; with
+    ``sparse`` (hashes) read from their non-zero bins where the policy's features allow it
+    (:func:`_sparse_action_mean`: the same means to float rounding, ~half the time for the
+    navigation recipe's batch of two)."""
     import torch
 
     from privnav.training.policies import env_actions
 
+    policy = model.policy
     with torch.no_grad():
-        mean = action_mean(model.policy, model.policy.obs_to_tensor(obs)[0])
-    return env_actions(model.policy, mean.cpu().numpy())
+        mean = None
+        if sparse:
+            n = len(next(iter(obs.values())) if isinstance(obs, dict) else obs)
+            batch = Dataset(n, _shapes(obs), sparse=True)
+            batch.add(obs, np.zeros((n, 2), np.float32))
+            mean_of = _sparse_action_mean(policy, batch)
+            mean = None if mean_of is None else mean_of(np.arange(n))
+        if mean is None:
+            mean = action_mean(policy, policy.obs_to_tensor(obs)[0])
+    return env_actions(policy, mean.cpu().numpy())
+
+
+def _shapes(obs: Any) -> Any:
+    """The shape of one observation of a stacked batch (a dict of shapes for a dict)."""
+    if isinstance(obs, dict):
+        return {key: tuple(value.shape[1:]) for key, value in obs.items()}
+    return tuple(obs.shape[1:])
 
 
 def _new_dataset(
@@ -303,7 +323,7 @@ def train_dagger(
             labels = drives.labels()
             actions = labels
             if beta < 1.0:
-                student = _student_actions(model, obs_batch)
+                student = _student_actions(model, obs_batch, sparse=config.is_private)
                 actions = np.where((rng.random(n_envs) < beta)[:, None], labels, student)
             add_rows(data, obs_batch, labels, mirror)
             if dagger.counterfactual:
