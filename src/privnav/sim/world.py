@@ -147,7 +147,7 @@ _DEAD_DISPLAY_ERRORS = ("EGL_NOT_INITIALIZED", "EGL_BAD_DISPLAY", "EGL_BAD_CONTE
 
 
 def _make_renderer(model: mujoco.MjModel, height: int, width: int) -> mujoco.Renderer:
-    """A renderer in the process's shared EGL context (a plain ``mujoco.Renderer`` under other
+    """A renderer in its thread's shared EGL context (a plain ``mujoco.Renderer`` under other
     GL backends), re-initialising MuJoCo's shared EGL display if it was terminated.
 
     MuJoCo keeps one EGL display per process; another library that terminates the same Mesa
