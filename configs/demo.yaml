@@ -1,8 +1,7 @@
-# `make demo`'s thesis run: a short horizontal-line-hash training on the default room (PPO with
-# the symmetric throttle and target_kl 0.02, SB3's other defaults: 8 of 8 laps on each of three
-# seeds at 40,960 steps, where SB3's defaults lapped 3, 6 and 1), its validation from 8 starts
-# and the report. About 2.5 min at 300 steps/s on the 2 cores' fast days, 7-10 min on their slow
-# ones (docs/benchmarks.md). Results: runs/demo/report.md.
+# `make demo`'s thesis run: a short horizontal-line-hash training on the default room (SB3's PPO
+# defaults), its validation from 8 starts and the report. 2.4 min at 300-340 steps/s on the 2
+# cores' fast days, 8-10 min on their slow ones; fewer steps lap fewer starts (docs/benchmarks.md).
+# Results: runs/demo/report.md.
 name: thesis
 steps: 40000
 seeds: [0]
@@ -15,6 +14,5 @@ train:
   torch_threads: 2
   features: nature
   checkpoint_every: 10000
-  ppo: {action: symmetric, target_kl: 0.02}
 runs:
   - {name: hline, hash: "hline:segment=16,bin=4"}

@@ -93,7 +93,7 @@ def saved_round_steps(run_dir: Path) -> set[int]:
 def _student_actions(model: PPO, obs: Any, sparse: bool = False) -> NDArray[np.float32]:
     """The policy's actions (its Gaussian's mean) for a stacked batch of observations; with
     ``sparse`` (hashes) read from their non-zero bins where the policy's features allow it
-    (:func:`_sparse_action_mean`: the same means to float rounding, ~half the time for the
+    (:func:`_sparse_action_mean`: the same means to float rounding, ~0.6x the time for the
     navigation recipe's batch of two)."""
     import torch
 
@@ -104,7 +104,7 @@ def _student_actions(model: PPO, obs: Any, sparse: bool = False) -> NDArray[np.f
         mean = None
         if sparse:
             n = len(next(iter(obs.values())) if isinstance(obs, dict) else obs)
-            batch = Dataset(n, _shapes(obs), sparse=True)
+            batch = Dataset(n, _observation_shape(policy.observation_space), sparse=True)
             batch.add(obs, np.zeros((n, 2), np.float32))
             mean_of = _sparse_action_mean(policy, batch)
             mean = None if mean_of is None else mean_of(np.arange(n))
@@ -113,11 +113,14 @@ def _student_actions(model: PPO, obs: Any, sparse: bool = False) -> NDArray[np.f
     return env_actions(policy, mean.cpu().numpy())
 
 
-def _shapes(obs: Any) -> Any:
-    """The shape of one observation of a stacked batch (a dict of shapes for a dict)."""
-    if isinstance(obs, dict):
-        return {key: tuple(value.shape[1:]) for key, value in obs.items()}
-    return tuple(obs.shape[1:])
+def _observation_shape(space: Any) -> Any:
+    """The shape of one observation of ``space`` (a dict of shapes for a Dict space), as
+    :class:`~privnav.training.dagger_data.Dataset` takes it."""
+    from gymnasium import spaces
+
+    if isinstance(space, spaces.Dict):
+        return {key: tuple(sub.shape or ()) for key, sub in space.spaces.items()}
+    return tuple(space.shape or ())
 
 
 def _new_dataset(
@@ -125,15 +128,8 @@ def _new_dataset(
 ) -> tuple[Dataset, int]:
     """The run's dataset, with the rounds saved before ``done_before`` back in it, and the index
     of the next round."""
-    from gymnasium import spaces
-
     dagger = config.dagger
-    space = env.observation_space
-    shape: Any = (
-        {key: tuple(sub.shape or ()) for key, sub in space.spaces.items()}
-        if isinstance(space, spaces.Dict)
-        else tuple(space.shape or ())
-    )
+    shape = _observation_shape(env.observation_space)
     # counterfactual rows come on top of the env steps (~16 % on road networks): room for half
     # as many again, so that the dataset never grows by a copy; untouched rows of np.zeros cost
     # no memory. A hash is stored sparse (it is ~99 % zeros; raw frames are not)
