@@ -17,9 +17,10 @@ from privnav.sim import (
     make_scene,
 )
 from privnav.sim.layout import place_obstacles
-from privnav.sim.mjcf import CAR_GEOM_GROUP, FRONT_CAMERA, WALLS
+from privnav.sim.mjcf import FRONT_CAMERA, WALLS
 from privnav.sim.rooms import random_scene
 from privnav.sim.textures import SCREEN_PICTURES
+from privnav.sim.world import _fast_render_flags
 
 
 @pytest.fixture(scope="module")
@@ -284,12 +285,8 @@ def _own_context_frame(room: RoomSim) -> np.ndarray:
 
     camera = room.scene.camera
     renderer = mujoco.Renderer(room.model, camera.height_px, camera.width_px)
-    for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION):
-        renderer.scene.flags[flag] = 0
-    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = 0
-    option = mujoco.MjvOption()
-    option.geomgroup[CAR_GEOM_GROUP] = 0
-    renderer.update_scene(room.data, camera=FRONT_CAMERA, scene_option=option)
+    _fast_render_flags(renderer.scene)
+    renderer.update_scene(room.data, camera=FRONT_CAMERA, scene_option=room._camera_option)
     frame = renderer.render().copy()
     renderer.close()
     return frame
