@@ -303,6 +303,46 @@ def recipe_ratio(steps: int, overrides: list[str]) -> None:
     )
 
 
+def layout_update(repeats: int = 8, threads: tuple[int, ...] = (1, 2)) -> None:
+    """The thesis update's minibatch (64 one-channel 64x64 hashes through SB3's CNN policy:
+    forward, loss, backward, Adam) with SB3's NatureCNN and with privnav's channels-last one,
+    interleaved in one process, ``repeats`` blocks of 10 minibatches each; median ms a
+    minibatch and their ratio, per torch thread count."""
+    import numpy as np
+    import torch
+    from gymnasium import spaces
+    from stable_baselines3.common.policies import ActorCriticCnnPolicy
+    from stable_baselines3.common.torch_layers import NatureCNN
+
+    from privnav.training.policies import ChannelsLastNatureCNN
+
+    observations = spaces.Box(0, 255, (1, 64, 64), np.uint8)
+    actions = spaces.Box(np.array([-1, 0], np.float32), np.array([1, 1], np.float32))
+    x, a = torch.rand(64, 1, 64, 64) * 255, torch.rand(64, 2)
+    print(f"{'threads':>7s} {'NatureCNN ms':>13s} {'channels-last ms':>17s} {'ratio':>6s}")
+    for n in threads:
+        torch.set_num_threads(n)
+        policies = {}
+        for cls in (NatureCNN, ChannelsLastNatureCNN):
+            torch.manual_seed(0)
+            policies[cls] = ActorCriticCnnPolicy(
+                observations, actions, lambda _: 3e-4, features_extractor_class=cls
+            )
+        times: dict[type, list[float]] = {cls: [] for cls in policies}
+        for _ in range(repeats):
+            for cls, policy in policies.items():
+                start = time.perf_counter()
+                for _ in range(10):
+                    values, log_prob, _ = policy.evaluate_actions(x, a)
+                    loss = values.pow(2).mean() - log_prob.mean()
+                    policy.optimizer.zero_grad()
+                    loss.backward()
+                    policy.optimizer.step()
+                times[cls].append((time.perf_counter() - start) * 100)
+        old, new = (float(np.median(times[cls])) for cls in policies)
+        print(f"{n:7d} {old:13.1f} {new:17.1f} {new / old:6.2f}", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -328,7 +368,15 @@ def main() -> None:
         metavar="KEY=VALUE",
         help="with --recipe-ratio: a change to the recipe (e.g. env.episodes_per_room=4)",
     )
+    parser.add_argument(
+        "--layout",
+        action="store_true",
+        help="only the thesis update's minibatch, NatureCNN against its channels-last form",
+    )
     args = parser.parse_args()
+    if args.layout:
+        layout_update()
+        return
     if args.recipe_ratio:
         recipe_ratio(args.steps, args.override)
         return

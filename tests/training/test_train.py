@@ -248,6 +248,35 @@ def test_cifar_cnn_takes_16x16_hashes_that_nature_cnn_cannot():
         policy_kwargs("vit", space)
 
 
+@pytest.mark.parametrize("channels", [1, 2, 3])
+def test_the_nature_features_are_sb3s_nature_cnn_in_channels_last_memory(channels: int):
+    from stable_baselines3.common.torch_layers import NatureCNN
+
+    from privnav.training.policies import ChannelsLastNatureCNN
+
+    space = spaces.Box(0, 255, (channels, 64, 64), dtype=np.uint8)
+    assert policy_kwargs("nature", space)["features_extractor_class"] is ChannelsLastNatureCNN
+    torch.manual_seed(0)
+    reference = NatureCNN(space)
+    net = ChannelsLastNatureCNN(space)
+    net.load_state_dict(reference.state_dict())
+    first = net.cnn[0].weight
+    optimiser = torch.optim.Adam(net.parameters())
+    x = torch.rand(5, channels, 64, 64)
+    out, expected = net(x), reference(x)
+    assert net.cnn[0].weight is first  # moved in place: the optimiser still holds it
+    # channels innermost, even where one channel makes the default layout channels-last too
+    assert all(w.stride()[1] == 1 for w in net.cnn.parameters() if w.dim() == 4)
+    torch.testing.assert_close(out, expected, rtol=1e-5, atol=1e-6)
+    (out**2).sum().backward()
+    (expected**2).sum().backward()
+    for (name, a), b in zip(net.named_parameters(), reference.parameters(), strict=True):
+        torch.testing.assert_close(a.grad, b.grad, rtol=1e-4, atol=1e-6, msg=name)
+    optimiser.step()
+    # and a state dict goes back into SB3's class
+    NatureCNN(space).load_state_dict(net.state_dict())
+
+
 def test_the_cell_grid_cnn_reads_each_cell_on_its_own_and_every_cell_the_same_way():
     from privnav.hashes.symmetry import cell_layout
     from privnav.training.policies import CellGridCNN

@@ -1,6 +1,8 @@
 """CNN feature extractors for SB3 policies, by name.
 
-* ``nature``: SB3's NatureCNN (Mnih et al. 2015); needs inputs of at least 36×36.
+* ``nature``: SB3's NatureCNN (Mnih et al. 2015), its convolutions in channels-last memory
+  (:class:`ChannelsLastNatureCNN`: the same network, faster on CPU); needs inputs of at least
+  36×36.
 * ``cifar``: the thesis's network, the PyTorch CIFAR-10 tutorial CNN (conv 5×5 ×6, pool, conv
   5×5 ×16, pool, fc 120, fc 84), adapted to any channel count and any size down to 4×4: inputs
   under 16 pixels a side get "same" padding, so 16×16 hashes (bin 16) and smaller still fit.
@@ -34,6 +36,45 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, NatureC
 from torch import nn
 
 NATURE_MIN_SIZE = 36
+
+
+class ChannelsLastNatureCNN(NatureCNN):
+    """SB3's :class:`NatureCNN`, the same layers, initial weights and outputs, its convolutions
+    run in channels-last memory.
+
+    oneDNN, PyTorch's CPU convolution library, is slow at NatureCNN's first layer (8×8 stride 4
+    over one or two input channels) in the default layout: on a minibatch of 64 one-channel
+    64×64 hashes that layer's forward and backward took 24 ms, and 6.5 ms channels-last; the
+    whole network 66 and 48 ms (one thread; ``benchmarks/train.py`` gives the training's rate).
+    Outputs and gradients equal NatureCNN's to float rounding (tested), and a state dict loads
+    into either class.
+
+    The first forward moves the convolution weights to channels-last in place (the same
+    ``Parameter`` objects, so an optimiser made before still holds them): SB3 initialises the
+    weights after building the extractor, and its orthogonal init needs the default layout.
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Box,
+        features_dim: int = 512,
+        normalized_image: bool = False,
+    ) -> None:
+        super().__init__(observation_space, features_dim, normalized_image)
+        self._weights_channels_last = False
+
+    def _move_weights(self) -> None:
+        with torch.inference_mode(False), torch.no_grad():
+            for param in self.cnn.parameters():
+                if param.dim() == 4:  # `to`, not `contiguous`: a one-channel weight is both
+                    # layouts at once, and only `to` gives it the strides that pick oneDNN's path
+                    param.data = param.data.to(memory_format=torch.channels_last)
+        self._weights_channels_last = True
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        if not self._weights_channels_last:
+            self._move_weights()
+        return self.linear(self.cnn(observations.contiguous(memory_format=torch.channels_last)))
 
 
 class CifarCNN(BaseFeaturesExtractor):
@@ -219,7 +260,7 @@ class CellGridCNN(BaseFeaturesExtractor):
 
 
 FEATURE_EXTRACTORS: dict[str, type[BaseFeaturesExtractor]] = {
-    "nature": NatureCNN,
+    "nature": ChannelsLastNatureCNN,
     "cifar": CifarCNN,
     "hist": HistogramCNN,
     "cells": CellGridCNN,
