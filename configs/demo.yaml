@@ -1,18 +1,21 @@
-# `make demo`'s thesis run: a short horizontal-line-hash training on the default room (SB3's PPO
-# defaults), its validation from 8 starts and the report. 2.4 min at 300-340 steps/s on the 2
-# cores' fast days, 8-10 min on their slow ones; fewer steps lap fewer starts (docs/benchmarks.md).
+# `make demo`'s thesis run: the start of the thesis's smallest experiment, a horizontal-line-hash
+# PPO training in the default room (SB3's PPO defaults), its validation from 8 starts and the
+# report. 8,192 steps take 1.5-2 min on the 2 cores, so that the demo stays within 5 min; at this
+# length PPO drives a part of the loop, not a lap. A lap takes 32,000-40,960 steps on some seeds
+# (docs/benchmarks.md): `privnav demo --steps 40960`, or configs/thesis.yaml for the full study.
 # Results: runs/demo/report.md.
 name: thesis
-steps: 40000
+steps: 8192
 seeds: [0]
 parallel: 1
 n_starts: 8
-eval_max_steps: 1500
+# 60 s of driving from each start: the slowest recorded lap of the default room took 35 s
+eval_max_steps: 900
 train:
   n_envs: 2
   vec_env: dummy
   torch_threads: 2
   features: nature
-  checkpoint_every: 10000
+  checkpoint_every: 4096
 runs:
   - {name: hline, hash: "hline:segment=16,bin=4"}

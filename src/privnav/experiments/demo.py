@@ -138,6 +138,20 @@ def _navigation_section(
     return lines
 
 
+LAP_STEPS = 40960
+"""Training steps at which the thesis run laps every start on some seeds (docs/benchmarks.md)."""
+
+
+def _thesis_intro(steps: int) -> str:
+    if steps >= LAP_STEPS:
+        return f"PPO trained for {steps:,} steps, then driven from each start for one lap."
+    return (
+        f"PPO trained for {steps:,} steps, a start of the training: at this length it drives a "
+        f"part of the loop, not a lap. A lap of every start takes about {LAP_STEPS:,} steps, on "
+        f"some seeds: `privnav demo --steps {LAP_STEPS}`, or `configs/thesis.yaml` for the study."
+    )
+
+
 def run_demo(
     out: str | Path = "runs/demo",
     config: str | Path = DEMO_CONFIG,
@@ -173,7 +187,10 @@ def run_demo(
     written += track_pictures(pictures / "track", hashes=("hline",))
     report(f"wrote {len(written)} pictures of hashes and the room under {pictures}")
     experiment = load_experiment(checkout_path(config), [f"steps={steps}"] if steps else [])
-    report(f"the thesis run: PPO on {experiment.runs[0].hash} in the default room")
+    report(
+        f"the thesis run: PPO on {experiment.runs[0].hash} in the default room, "
+        f"{experiment.steps:,} steps"
+    )
     root = run_experiment(experiment, out, report)
     thesis = (root / "report.md").read_text().partition("\n")[2]  # less its title
     # its links are relative to its own folder, its headings a level down
@@ -181,7 +198,13 @@ def run_demo(
     thesis = re.sub(r"^(#+) ", r"#\1 ", thesis, flags=re.M)
     lines = ["# privnav demo", ""]
     lines += _navigation_section(results, driver, route, "navigation")
-    lines += ["", "## The thesis's smallest experiment", thesis]
+    lines += [
+        "",
+        "## The thesis's smallest experiment",
+        "",
+        _thesis_intro(experiment.steps),
+        thesis,
+    ]
     lines += ["", "Pictures of the hashes and the room: `pictures/`."]
     (out / "report.md").write_text("\n".join(lines) + "\n")
     return out
