@@ -1,5 +1,6 @@
 """The README's main job: the shipped driver maps a room it never saw and drives to two named
-places from hashes; then the thesis's smallest experiment (PPO on line hashes) end to end.
+places from hashes; beside it, in a process of its own, the start of the thesis's smallest
+experiment (PPO on line hashes) end to end.
 
 Everything goes into one report, ``OUT/report.md``. Running it again skips what is done: the
 map, the routes and the PPO run are kept and reused.
@@ -7,6 +8,7 @@ map, the routes and the PPO run are kept and reused.
 
 from __future__ import annotations
 
+import concurrent.futures
 import json
 import re
 import time
@@ -160,7 +162,8 @@ def run_demo(
     driver: str | Path | None = None,
     route: DemoRoute = DemoRoute(),
 ) -> Path:
-    """The shipped driver's drives, the hash pictures, then the thesis run; one report.
+    """The shipped driver's drives and the hash pictures while the thesis run trains beside
+    them; one report.
 
     Args:
         out: the demo's folder: ``navigation/``, ``pictures/``, ``thesis/`` and ``report.md``.
@@ -179,19 +182,28 @@ def run_demo(
 
     out = Path(out)
     driver = driver if driver is not None else shipped_driver()
-    results = navigation_demo(out / "navigation", driver, route, report)
-    pictures = out / "pictures"
-    sample = sample_image_path()
-    written = hash_pictures(sample, "hvline:regions=2", pictures / "sample_hvline.png", (1, 4, 16))
-    written += hash_pictures(sample, "random-lines", pictures / "sample_random_lines.png")
-    written += track_pictures(pictures / "track", hashes=("hline",))
-    report(f"wrote {len(written)} pictures of hashes and the room under {pictures}")
     experiment = load_experiment(checkout_path(config), [f"steps={steps}"] if steps else [])
     report(
-        f"the thesis run: PPO on {experiment.runs[0].hash} in the default room, "
-        f"{experiment.steps:,} steps"
+        f"the thesis run trains in the background: PPO on {experiment.runs[0].hash} in the "
+        f"default room, {experiment.steps:,} steps"
     )
-    root = run_experiment(experiment, out, report)
+    # the training runs in a process of its own, so it overlaps the drives (one core's work)
+    with concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="thesis") as pool:
+        thesis_run = pool.submit(
+            run_experiment, experiment, out, lambda line: report(f"thesis run | {line}")
+        )
+        results = navigation_demo(out / "navigation", driver, route, report)
+        pictures = out / "pictures"
+        sample = sample_image_path()
+        written = hash_pictures(
+            sample, "hvline:regions=2", pictures / "sample_hvline.png", (1, 4, 16)
+        )
+        written += hash_pictures(sample, "random-lines", pictures / "sample_random_lines.png")
+        written += track_pictures(pictures / "track", hashes=("hline",))
+        report(f"wrote {len(written)} pictures of hashes and the room under {pictures}")
+        if not thesis_run.done():
+            report("waiting for the thesis run")
+        root = thesis_run.result()
     thesis = (root / "report.md").read_text().partition("\n")[2]  # less its title
     # its links are relative to its own folder, its headings a level down
     thesis = re.sub(r"\]\((?!https?:)", f"]({root.relative_to(out)}/", thesis)
