@@ -70,6 +70,10 @@ def test_the_demo_drives_to_each_place_in_turn_and_writes_one_report(run, tmp_pa
     assert second["start"] == first["ended_on"]
     assert (out / "navigation" / "1-to-table.png").stat().st_size > 10_000
     assert any(line.startswith("  navigator [") for line in lines), lines
+    # the thesis run trains beside the drives: each of its lines says whose it is
+    thesis_lines = [part for line in lines if "thesis run |" in line for part in line.split("\n")]
+    assert any("hline-s0" in part for part in thesis_lines), lines
+    assert all(part.startswith("thesis run | ") for part in thesis_lines), thesis_lines
     assert first["said"] and all("m: " in said for said in first["said"])
     report = (out / "report.md").read_text()
     assert "## Navigation: the shipped driver in a room it never saw" in report

@@ -74,7 +74,8 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
     p = sub.add_parser(
         "demo",
         help="the README's main job: the shipped driver maps a room it never saw and drives to "
-        "two named places; then a short PPO hline training, its validation; one report",
+        "two named places; beside it, the start of a PPO hline training, its validation; one "
+        "report",
     )
     p.add_argument("--out", default="runs/demo", help="output folder (default: %(default)s)")
     p.add_argument(
@@ -87,5 +88,11 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         default=None,
         help="the driver that navigates (default: the shipped one, models/colour-grid)",
     )
-    p.add_argument("--steps", type=int, default=None, help="training steps (default: the config's)")
+    p.add_argument(
+        "--steps",
+        type=int,
+        default=None,
+        help="the thesis run's training steps (default: the config's; it laps from about 40960, "
+        "on some seeds)",
+    )
     p.set_defaults(func=cmd_demo)

@@ -154,6 +154,11 @@ def _thesis_intro(steps: int) -> str:
     )
 
 
+def _prefixed(prefix: str, text: str) -> str:
+    """Every line of ``text`` after ``prefix``."""
+    return "\n".join(prefix + line for line in text.splitlines())
+
+
 def run_demo(
     out: str | Path = "runs/demo",
     config: str | Path = DEMO_CONFIG,
@@ -190,7 +195,7 @@ def run_demo(
     # the training runs in a process of its own, so it overlaps the drives (one core's work)
     with concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="thesis") as pool:
         thesis_run = pool.submit(
-            run_experiment, experiment, out, lambda line: report(f"thesis run | {line}")
+            run_experiment, experiment, out, lambda text: report(_prefixed("thesis run | ", text))
         )
         results = navigation_demo(out / "navigation", driver, route, report)
         pictures = out / "pictures"
