@@ -314,7 +314,7 @@ def layout_update(repeats: int = 8, threads: tuple[int, ...] = (1, 2)) -> None:
     from stable_baselines3.common.policies import ActorCriticCnnPolicy
     from stable_baselines3.common.torch_layers import NatureCNN
 
-    from privnav.training.policies import ChannelsLastNatureCNN
+    from privnav.training.extractors import ChannelsLastNatureCNN
 
     observations = spaces.Box(0, 255, (1, 64, 64), np.uint8)
     actions = spaces.Box(np.array([-1, 0], np.float32), np.array([1, 1], np.float32))

@@ -133,13 +133,13 @@ def probe(
     seed: int,
     epochs: int,
 ) -> dict[str, Any]:
-    """The policies' CNN (:class:`~privnav.training.policies.CifarCNN`) and a linear head, trained on
+    """The policies' CNN (:class:`~privnav.training.extractors.CifarCNN`) and a linear head, trained on
     rows ``fit`` to predict the lane's targets, the epoch best on ``hold`` kept; R^2 on ``val``
     with a 95 % bootstrap interval over the validation rooms."""
     import torch
     from gymnasium import spaces
 
-    from privnav.training.policies import CifarCNN
+    from privnav.training.extractors import CifarCNN
 
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)

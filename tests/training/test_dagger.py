@@ -240,7 +240,7 @@ def test_dagger_logs_its_error_in_training_and_validation_rooms_every_round(tmp_
 def test_the_histogram_cnn_takes_any_side_from_4_to_64_and_many_channels():
     from gymnasium import spaces
 
-    from privnav.training.policies import HistogramCNN
+    from privnav.training.extractors import HistogramCNN
 
     for shape in [(1, 64, 64), (24, 32, 32), (8, 4, 4), (24, 16, 16)]:
         net = HistogramCNN(spaces.Box(0, 255, shape, dtype=np.uint8))
@@ -362,7 +362,8 @@ def test_the_update_reads_a_sparse_hash_as_the_dense_rows_give_it(command, monke
     from privnav.training.dagger import _sparse_action_mean, _tensor
     from privnav.training.dagger_data import Dataset
     from privnav.training.expert import action_mean
-    from privnav.training.policies import CellGridCNN, CommandCNN
+    from privnav.training.extractors import CellGridCNN
+    from privnav.training.policies import CommandCNN
 
     layout, shape = (2, 2, 3, 2), (24, 8, 8)
     box = spaces.Box(0, 255, shape, np.uint8)

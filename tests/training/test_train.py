@@ -19,7 +19,7 @@ from privnav.config import ConfigError, from_mapping
 from privnav.envs import RoomLoopConfig
 from privnav.evaluation.evaluate import evaluate_policy
 from privnav.evaluation.policies import expert_policy
-from privnav.training.policies import CifarCNN, policy_kwargs
+from privnav.training.extractors import CifarCNN, policy_kwargs
 from privnav.training.run_env import observation_shape
 from privnav.training.runs import latest_checkpoint, load_model, load_run_config
 from privnav.training.train import PPOConfig, RunExistsError, TrainConfig, train
@@ -252,7 +252,7 @@ def test_cifar_cnn_takes_16x16_hashes_that_nature_cnn_cannot():
 def test_the_nature_features_are_sb3s_nature_cnn_in_channels_last_memory(channels: int):
     from stable_baselines3.common.torch_layers import NatureCNN
 
-    from privnav.training.policies import ChannelsLastNatureCNN
+    from privnav.training.extractors import ChannelsLastNatureCNN
 
     space = spaces.Box(0, 255, (channels, 64, 64), dtype=np.uint8)
     assert policy_kwargs("nature", space)["features_extractor_class"] is ChannelsLastNatureCNN
@@ -275,11 +275,18 @@ def test_the_nature_features_are_sb3s_nature_cnn_in_channels_last_memory(channel
     optimiser.step()
     # and a state dict goes back into SB3's class
     NatureCNN(space).load_state_dict(net.state_dict())
+    # runs saved before the extractors had a module of their own name them in policies
+    from privnav.training import extractors, policies
+
+    assert all(
+        getattr(policies, name) is getattr(extractors, name)
+        for name in ("CifarCNN", "HistogramCNN", "CellGridCNN", "ChannelsLastNatureCNN")
+    )
 
 
 def test_the_cell_grid_cnn_reads_each_cell_on_its_own_and_every_cell_the_same_way():
     from privnav.hashes.symmetry import cell_layout
-    from privnav.training.policies import CellGridCNN
+    from privnav.training.extractors import CellGridCNN
 
     spec = "hvline:bin=8,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1,segment=4"
     layout = cell_layout(spec)

@@ -40,12 +40,12 @@ def commanded_branch(extractor: Any) -> Any:
 
 def sparse_cells(features: Any) -> Any:
     """For a policy that reads a grid hash cell by cell
-    (:class:`~privnav.training.policies.CellGridCNN`, also inside a command network): its CNN as
+    (:class:`~privnav.training.extractors.CellGridCNN`, also inside a command network): its CNN as
     a graph module that sums the cells' first layer over the hash's non-zero bins alone
     (``NonZero``, which the car's pilot feeds from numpy instead,
     :func:`~privnav.deploy.pilot.session_reading_bins`; ``Gather`` and a one-hot ``MatMul``;
     onnxruntime's ``ScatterElements`` with a sum was 5x slower), as training's
-    :meth:`~privnav.training.policies.CellGridCNN.forward_sparse` does. That layer, a 1x1
+    :meth:`~privnav.training.extractors.CellGridCNN.forward_sparse` does. That layer, a 1x1
     convolution over ~6,000 channels a cell that are ~99 % zeros, is nearly all of a dense
     pass's multiplies. None for any other network (it exports as it is).
 
@@ -58,7 +58,8 @@ def sparse_cells(features: Any) -> Any:
     import torch
     from torch import nn
 
-    from privnav.training.policies import CellGridCNN, CommandCNN
+    from privnav.training.extractors import CellGridCNN
+    from privnav.training.policies import CommandCNN
 
     cnn = features.cnn if isinstance(features, CommandCNN) else features
     if not isinstance(cnn, CellGridCNN):

@@ -186,13 +186,14 @@ class _Drives:
 
 def _sparse_action_mean(policy: Any, data: Dataset) -> Any:
     """``mean(batch)``: the action mean of the dataset's rows at ``batch``, the hash read from
-    its stored non-zero bins (:meth:`~privnav.training.policies.CellGridCNN.forward_sparse`:
+    its stored non-zero bins (:meth:`~privnav.training.extractors.CellGridCNN.forward_sparse`:
     the same numbers as densifying the rows, 5-6x faster for the colour grid hash); None where
     the policy's features or the dataset's storage do not allow it."""
     import torch
     from stable_baselines3.common.preprocessing import is_image_space
 
-    from privnav.training.policies import CellGridCNN, CommandCNN
+    from privnav.training.extractors import CellGridCNN
+    from privnav.training.policies import CommandCNN
 
     extractor = policy.pi_features_extractor
     obs = data.obs

@@ -47,7 +47,7 @@ def policy_kwargs_for(config: TrainConfig) -> dict[str, Any]:
     """
     from gymnasium import spaces
 
-    from privnav.training.policies import policy_kwargs
+    from privnav.training.extractors import policy_kwargs
 
     space = spaces.Box(0, 255, observation_shape(config), dtype=np.uint8)
     try:
