@@ -1,9 +1,10 @@
 # `make demo`'s thesis run: the start of the thesis's smallest experiment, a horizontal-line-hash
 # PPO training in the default room (SB3's PPO defaults), its validation from 8 starts and the
-# report. 8,192 steps take 1.5-2 min on the 2 cores, so that the demo stays within 5 min; at this
-# length PPO drives a part of the loop, not a lap. A lap takes 32,000-40,960 steps on some seeds
-# (docs/benchmarks.md): `privnav demo --steps 40960`, or configs/thesis.yaml for the full study.
-# Results: runs/demo/report.md.
+# report. 8,192 steps take 1.5-2.5 min on the 2 cores, beside the demo's drives, so that the demo
+# stays within 5 min; at this length PPO drives a tenth of the loop, not a lap. SB3's defaults
+# lapped every start at a checkpoint between 24,000 and 32,000 steps on two of three seeds, and at
+# none up to 40,960 on the third (docs/benchmarks.md); configs/thesis.yaml trains the thesis's
+# runs to the lap. Results: runs/demo/report.md.
 name: thesis
 steps: 8192
 seeds: [0]

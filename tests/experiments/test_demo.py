@@ -4,6 +4,7 @@ reproduce protocol, on tiny runs."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -79,7 +80,7 @@ def test_the_demo_drives_to_each_place_in_turn_and_writes_one_report(run, tmp_pa
     assert "## Navigation: the shipped driver in a room it never saw" in report
     assert "![to desk](navigation/2-to-desk.png)" in report
     assert "## The thesis's smallest experiment" in report
-    assert "PPO trained for 128 steps, a start of the training" in report
+    assert re.search(r"PPO trained for 128 steps lapped [01] of 1 starts \(mean coverage", report)
     assert (
         "](thesis/figures/rewards.png)" in report and (out / "thesis/figures/rewards.png").is_file()
     )

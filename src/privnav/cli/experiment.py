@@ -92,7 +92,6 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
         "--steps",
         type=int,
         default=None,
-        help="the thesis run's training steps (default: the config's; it laps from about 40960, "
-        "on some seeds)",
+        help="the thesis run's training steps (default: the config's)",
     )
     p.set_defaults(func=cmd_demo)

@@ -140,17 +140,20 @@ def _navigation_section(
     return lines
 
 
-LAP_STEPS = 40960
-"""Training steps at which the thesis run laps every start on some seeds (docs/benchmarks.md)."""
-
-
-def _thesis_intro(steps: int) -> str:
-    if steps >= LAP_STEPS:
-        return f"PPO trained for {steps:,} steps, then driven from each start for one lap."
+def _thesis_intro(steps: int, evaluation: Mapping[str, Any]) -> str:
+    """What the thesis run reached, from its ``eval.json``."""
+    laps, starts = evaluation["laps_completed"], evaluation["n_starts"]
+    reached = (
+        f"PPO trained for {steps:,} steps lapped {laps} of {starts} starts (mean coverage "
+        f"{evaluation['mean_coverage']:.2f} of the loop)."
+    )
+    if laps == starts:
+        return reached
     return (
-        f"PPO trained for {steps:,} steps, a start of the training: at this length it drives a "
-        f"part of the loop, not a lap. A lap of every start takes about {LAP_STEPS:,} steps, on "
-        f"some seeds: `privnav demo --steps {LAP_STEPS}`, or `configs/thesis.yaml` for the study."
+        f"{reached} With SB3's PPO defaults the run lapped every start at a checkpoint between "
+        "24,000 and 32,000 steps on two of three seeds, and at none up to 40,960 on the third "
+        "(docs/benchmarks.md); `privnav experiment configs/thesis.yaml` trains the thesis's runs "
+        "to the lap."
     )
 
 
@@ -184,6 +187,7 @@ def run_demo(
     from privnav.driver import checkout_path, shipped_driver
     from privnav.experiments.experiment import load_experiment, run_experiment
     from privnav.figures.pictures import hash_pictures, sample_image_path, track_pictures
+    from privnav.training.runs import read_json
 
     out = Path(out)
     driver = driver if driver is not None else shipped_driver()
@@ -219,7 +223,10 @@ def run_demo(
         "",
         "## The thesis's smallest experiment",
         "",
-        _thesis_intro(experiment.steps),
+        _thesis_intro(
+            experiment.steps,
+            read_json(root / f"{experiment.runs[0].name}-s{experiment.seeds[0]}", "eval.json"),
+        ),
         thesis,
     ]
     lines += ["", "Pictures of the hashes and the room: `pictures/`."]
