@@ -42,6 +42,16 @@ def run(tmp_path_factory) -> Path:
     return small_run(tmp_path_factory.mktemp("deploy") / "run", steps=256)
 
 
+@pytest.fixture(scope="module")
+def moving_run(tmp_path_factory) -> Path:
+    """A tiny run whose policy drives: the symmetric throttle starts at half, where the thesis's
+    clipped one starts at a standstill, so how far a 256-step policy drives is not left to how
+    its floats came out."""
+    return small_run(
+        tmp_path_factory.mktemp("deploy") / "moving", steps=256, ppo={**PPO, "action": "symmetric"}
+    )
+
+
 def _recorded(
     n: int = 40, hash: str = HASH, **env: object
 ) -> tuple[list[np.ndarray], list[np.ndarray]]:
@@ -218,7 +228,7 @@ def test_the_pilot_drives_a_real_donkeycar_vehicle_loop_without_torch_or_mujoco(
 
 
 def test_a_donkeycar_vehicle_drives_a_car_in_the_sim_server_of_another_process(
-    run: Path, tmp_path: Path
+    moving_run: Path, tmp_path: Path
 ):
     """The car side in donkeycar's environment, the room in privnav's, a socket between them:
     the pilot's outputs drive the car whose next frame the camera hashes."""
@@ -230,7 +240,7 @@ def test_a_donkeycar_vehicle_drives_a_car_in_the_sim_server_of_another_process(
     python = os.environ.get("PRIVNAV_DONKEY_PYTHON")
     if not python:
         pytest.skip("needs donkeycar's own environment: run `make test` (it builds .venv-donkey)")
-    policy = export_onnx(run, tmp_path / "policy.onnx")
+    policy = export_onnx(moving_run, tmp_path / "policy.onnx")
     server = subprocess.Popen(
         [sys.executable, "-m", "privnav.cli", "sim-server", "--port", "0", "--camera", "48x64"],
         stdout=subprocess.PIPE,
