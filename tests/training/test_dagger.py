@@ -432,6 +432,39 @@ def test_the_update_reads_a_sparse_hash_as_the_dense_rows_give_it(command, monke
     )
 
 
+def test_driving_reads_the_first_layer_as_it_is_after_each_update_and_load():
+    """Without gradients the cells' first layer is read from a contiguous copy of its weight:
+    an optimiser step and a loaded state dict must reach it, as the dense forward sees them."""
+    from gymnasium import spaces
+
+    from privnav.training.extractors import CellGridCNN
+
+    torch.manual_seed(0)
+    layout, shape = (2, 2, 3, 2), (24, 8, 8)
+    net = CellGridCNN(spaces.Box(0, 255, shape, np.uint8), layout)
+    other = CellGridCNN(spaces.Box(0, 255, shape, np.uint8), layout)
+    rng = np.random.default_rng(2)
+    rows = ((rng.random((2, *shape)) < 0.05) * rng.random((2, *shape))).astype(np.float32)
+    flat = np.flatnonzero(rows)
+    counts = np.bincount(flat // rows[0].size, minlength=2)
+    values = torch.as_tensor(rows.reshape(-1)[flat])
+
+    def agree() -> torch.Tensor:
+        with torch.no_grad():
+            sparse = net.forward_sparse(counts, flat % rows[0].size, values)
+            torch.testing.assert_close(sparse, net(torch.as_tensor(rows)), rtol=1e-5, atol=1e-6)
+        return sparse
+
+    before = agree()
+    optimiser = torch.optim.SGD(net.parameters(), lr=0.5)
+    net(torch.as_tensor(rows)).square().sum().backward()
+    optimiser.step()
+    after_step = agree()
+    net.load_state_dict(other.state_dict())
+    after_load = agree()
+    assert not torch.allclose(before, after_step) and not torch.allclose(after_step, after_load)
+
+
 def test_a_sparse_dataset_matches_a_dense_one_and_resumes_from_either(tmp_path):
     from privnav.training.dagger_data import Dataset
 

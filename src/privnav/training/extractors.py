@@ -226,7 +226,7 @@ class CellGridCNN(BaseFeaturesExtractor):
         ``counts[b]`` of them, each a flat index into ``(C, L, L)`` and a value (``values``,
         as :meth:`forward`'s input would hold it). The cells' first layer, a 1x1 convolution
         over ~6,000 channels that are ~99 % zeros in a hash, becomes a sum of the weights of
-        the non-zero ones (``embedding_bag``): the same result (to float rounding) and the same
+        the non-zero ones (:class:`_BagSum`): the same result (to float rounding) and the same
         gradients, without making the dense rows."""
         _, rows, cols, _ = self.layout
         _, height, width = self._observation_space.shape  # type: ignore[misc]
@@ -234,23 +234,90 @@ class CellGridCNN(BaseFeaturesExtractor):
         flat = np.asarray(flat, np.int64)
         n_cells = rows * cols
         bags = np.repeat(np.arange(len(counts)) * n_cells, counts) + cell_of[flat]
-        order = np.argsort(bags, kind="stable")
-        offsets = np.concatenate(
-            [[0], np.cumsum(np.bincount(bags, minlength=len(counts) * n_cells))[:-1]]
-        )
+        order = _stable_order(bags, len(counts) * n_cells)
         first: nn.Conv2d = self.cell[0]  # type: ignore[assignment]
-        weight = first.weight.view(first.out_channels, -1).t()
-        summed = nn.functional.embedding_bag(
+        summed = _BagSum.apply(
+            self._first_table(first.weight),
             torch.as_tensor(channel_of[flat][order]),
-            weight,
-            torch.as_tensor(offsets),
-            mode="sum",
-            per_sample_weights=values[torch.as_tensor(order)],
+            torch.as_tensor(bags[order]),
+            len(counts) * n_cells,
+            values[torch.as_tensor(order)],
         )
         if first.bias is not None:
             summed = summed + first.bias
         hidden = summed.view(len(counts), rows, cols, -1).permute(0, 3, 1, 2)
         return self.head(self.grid(self.cell[1:](hidden)))
+
+    def _first_table(self, weight: torch.Tensor) -> torch.Tensor:
+        """The cells' first-layer weight as a ``(channels, out)`` table: a view of the weight
+        while gradients flow; without them (driving) a contiguous copy, kept until the weight
+        changes (its version counter moves with every optimiser step and load), since looking up
+        rows of the transposed view strides through memory (0.95 against ~0.1 ms for the
+        recipe's two hashes)."""
+        if torch.is_grad_enabled() and weight.requires_grad:
+            return weight.view(weight.shape[0], -1).t()
+        key = (weight.data_ptr(), weight._version)
+        if getattr(self, "_table_key", None) != key:
+            self._table = weight.detach().view(weight.shape[0], -1).t().contiguous()
+            self._table_key = key
+        return self._table
+
+
+def _stable_order(keys: NDArray[np.int64], bound: int) -> NDArray[np.int64]:
+    """``np.argsort(keys, kind="stable")`` for keys in ``[0, bound)``: as 16-bit keys where they
+    fit, which numpy sorts by radix (~10x faster than its int64 merge sort for a minibatch)."""
+    if bound <= np.iinfo(np.int16).max:
+        return np.argsort(keys.astype(np.int16), kind="stable")
+    return np.argsort(keys, kind="stable")
+
+
+def _bag_offsets(bag_of: NDArray[np.int64], n_bags: int) -> NDArray[np.int64]:
+    """Where each of ``n_bags`` bags starts in entries sorted by bag."""
+    counts = np.bincount(bag_of, minlength=n_bags)
+    return np.cumsum(counts) - counts
+
+
+class _BagSum(torch.autograd.Function):
+    """``out[b] = sum of weights[e] * table[index[e]]`` over the entries ``e`` of bag ``b``
+    (entries sorted by bag), differentiable in ``table``: the first layer of
+    :class:`CellGridCNN` on a hash's non-zero bins.
+
+    ``nn.functional.embedding_bag`` computes it, but on the first layer's weight as it lies (a
+    transposed view, every looked-up row strided) it took 66 ms for a minibatch of 256
+    colour-grid hashes, and its backward about as long again; so the table is made contiguous
+    once there are more entries than half its rows (4.4 ms in all, the copy included), and the
+    backward is the same sum transposed: the output's gradient rows summed into the table's
+    rows, by ``embedding_bag`` again (one thread, 2026-12-24)."""
+
+    @staticmethod
+    def forward(
+        ctx: Any,
+        table: torch.Tensor,
+        index: torch.Tensor,
+        bag_of: torch.Tensor,
+        n_bags: int,
+        weights: torch.Tensor,
+    ) -> torch.Tensor:
+        if len(index) > table.shape[0] // 2:
+            table = table.contiguous()
+        offsets = torch.as_tensor(_bag_offsets(bag_of.numpy(), n_bags))
+        ctx.save_for_backward(index, bag_of, weights)
+        ctx.n_rows = table.shape[0]
+        return nn.functional.embedding_bag(
+            index, table, offsets, mode="sum", per_sample_weights=weights
+        )
+
+    @staticmethod
+    def backward(ctx: Any, grad: torch.Tensor) -> tuple[torch.Tensor | None, ...]:
+        if not ctx.needs_input_grad[0]:
+            return None, None, None, None, None
+        index, bag_of, weights = ctx.saved_tensors
+        order = torch.as_tensor(_stable_order(index.numpy(), ctx.n_rows))
+        offsets = torch.as_tensor(_bag_offsets(index.numpy(), ctx.n_rows))
+        grad_table = nn.functional.embedding_bag(
+            bag_of[order], grad.contiguous(), offsets, mode="sum", per_sample_weights=weights[order]
+        )
+        return grad_table, None, None, None, None
 
 
 FEATURE_EXTRACTORS: dict[str, type[BaseFeaturesExtractor]] = {
