@@ -6,6 +6,8 @@ blamed for its weak hash results), 1 gives planks, wallpaper, posters and noise.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -29,14 +31,27 @@ def value_noise(
     c0 = np.minimum(cols.astype(int), cells - 1)
     fr = (rows - r0)[:, None]
     fc = (cols - c0)[None, :]
-    # each grid row interpolated along the columns once, then the rows between them
+    # each grid row interpolated along the columns once, then the rows between them (in
+    # place: the same products and sums as ``a * (1 - fr) + b * fr``)
     across = grid[:, c0] * (1 - fc) + grid[:, c0 + 1] * fc
-    return across[r0] * (1 - fr) + across[r0 + 1] * fr
+    out = across[r0]
+    out *= 1 - fr
+    below = across[r0 + 1]
+    below *= fr
+    out += below
+    return out
 
 
-def _shade(base: tuple[int, int, int], factor: NDArray[np.float32]) -> RGB:
-    out = np.asarray(base, np.float32)[None, None, :] * factor[..., None]
-    return np.clip(out, 0, 255, out=out).astype(np.uint8)
+def _shade(base: tuple[int, int, int], factor: NDArray[np.floating[Any]]) -> RGB:
+    """``base`` scaled by ``factor`` (rows, cols), clipped to bytes: a channel at a time, the
+    same floats as scaling the three at once (a third of the memory)."""
+    out = np.empty((*factor.shape, 3), np.uint8)
+    channel = np.empty(factor.shape, np.result_type(factor.dtype, np.float32))
+    for c, value in enumerate(np.asarray(base, np.float32)):
+        np.multiply(factor, value, out=channel)
+        np.clip(channel, 0, 255, out=channel)
+        out[..., c] = channel
+    return out
 
 
 def floor_texture(
@@ -62,10 +77,11 @@ def floor_texture(
         offsets = rng.random(plank.max() + 1)
         plank_tone = 0.85 + 0.3 * rng.random(plank.max() + 1)
         grain = value_noise(rng, (rows, cols), 64)
-        seam = (np.arange(rows) % plank_px == 0)[:, None] | (
-            ((np.arange(cols)[None, :] / px_per_m + offsets[plank] * 1.2) % 1.2) < 0.008
-        )
-        pattern = plank_tone[plank] * (0.85 + 0.3 * grain) * np.where(seam, 0.55, 1.0)
+        # a plank's end seams fall in the same columns on all its rows: found once a plank
+        ends = ((np.arange(cols)[None, :] / px_per_m + offsets[:, None] * 1.2) % 1.2) < 0.008
+        seam = (np.arange(rows) % plank_px == 0)[:, None] | ends[plank[:, 0]]
+        pattern = plank_tone[plank] * (0.85 + 0.3 * grain)
+        np.multiply(pattern, 0.55, out=pattern, where=seam)  # darker seams
         shade = (1 - richness) + richness * pattern.astype(np.float32)
     image = _shade(base, shade)
     half = track.half_width_m
