@@ -8,6 +8,10 @@ DAgger (2048-step rounds, 10 epochs of batch 256) into a temporary folder throug
 labels, and the update. The
 ``x2 concurrent`` rows run two such trainings at once (as ``privnav experiment`` does on 2 cores)
 and report their summed throughput. Also splits one run's time into rollout and update.
+
+One part alone: ``--phases`` (the navigation recipe phase by phase, timed without a profiler),
+``--recipe-ratio`` (its DAgger rate over its bare env's), ``--profile recipe|thesis|sac``
+(cProfile shares), ``--layout`` (NatureCNN's update in both memory layouts).
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 FAST_PPO = {"batch_size": 256, "n_epochs": 4}
 """A cheaper PPO update: 32 minibatch steps per 2048-step rollout instead of the thesis's 320."""
@@ -265,17 +270,33 @@ def profile_split(kind: str, steps: int) -> None:
 
 def recipe_ratio(steps: int, overrides: list[str]) -> None:
     """The recipe's DAgger env steps/s against its bare env's (the same hash and rooms, the
-    car driven straight at the expert's throttle, resets left out of the clock), one after the
-    other in this run."""
-    import gymnasium as gym
-    import numpy as np
-
-    from privnav.config import apply_overrides, from_mapping, load_yaml, to_mapping
-    from privnav.envs import RANDOM_NETWORKS_ID
+    car driven straight at the expert's throttle, resets left out of the clock), in this run:
+    the bare env is timed before the training and again after it, and the ratio is to their
+    mean (the machine's speed drifts by as much as 30 % between minutes)."""
+    from privnav.config import apply_overrides, from_mapping, load_yaml
     from privnav.training.train import TrainConfig
 
     fields = apply_overrides(load_yaml(PROFILES["recipe"]), overrides)
     config = from_mapping(TrainConfig, {**fields, "total_steps": steps, "checkpoint_every": 10**9})
+    before = _bare_env_rate(config)
+    trained = run_case(json.loads(json.dumps(fields)), 1, steps)
+    after = _bare_env_rate(config)
+    bare = (before + after) / 2
+    print(
+        f"\nrecipe: bare env {before:.0f} and {after:.0f} steps/s before and after (resets "
+        f"left out); DAgger {trained:.1f} steps/s ({steps} steps, resets, labels, updates); "
+        f"ratio {trained / bare:.2f}"
+    )
+
+
+def _bare_env_rate(config: Any, n_steps: int = 2000) -> float:
+    """Env steps/s of the recipe's env stepped alone, resets left out of the clock."""
+    import gymnasium as gym
+    import numpy as np
+
+    from privnav.config import to_mapping
+    from privnav.envs import RANDOM_NETWORKS_ID
+
     env = gym.make(
         RANDOM_NETWORKS_ID,
         hash=config.hash,
@@ -286,7 +307,7 @@ def recipe_ratio(steps: int, overrides: list[str]) -> None:
     env.reset(seed=0)
     action = np.array([0.0, 0.6], np.float32)
     stepping, done = 0.0, 0
-    while done < 2000:
+    while done < n_steps:
         start = time.perf_counter()
         _, _, terminated, truncated, _ = env.step(action)
         stepping += time.perf_counter() - start
@@ -294,13 +315,81 @@ def recipe_ratio(steps: int, overrides: list[str]) -> None:
         if terminated or truncated:
             env.reset()
     env.close()
-    bare = done / stepping
-    fields_json = json.dumps({k: v for k, v in fields.items()})
-    trained = run_case(json.loads(fields_json), 1, steps)
+    return done / stepping
+
+
+PHASE_TIMERS = [
+    # (label, module, attribute path of the function timed)
+    ("env step (physics, render, hash, reward)", "privnav.envs.room_loop", "RoomLoopEnv.step"),
+    ("  of which render", "privnav.sim.world", "RoomSim.render_camera"),
+    ("env reset (a new room)", "privnav.envs.road_network", "_NetworkTask.reset"),
+    ("the student's actions", "privnav.training.dagger", "_student_actions"),
+    ("expert labels", "privnav.training.dagger", "_Drives.labels"),
+    ("dataset append (with mirrors)", "privnav.training.dagger", "add_rows"),
+    ("counterfactual rows", "privnav.training.dagger", "add_alternatives"),
+    ("update", "privnav.training.dagger", "_update"),
+]
+"""What ``--phases`` times (render is timed inside the steps and the resets)."""
+
+PHASES_CODE = """
+import collections, functools, importlib, json, sys, time
+from privnav.config import from_mapping, load_yaml
+from privnav.training.train import TrainConfig, train
+seconds = collections.defaultdict(float)
+for label, module, path in json.loads(sys.argv[2]):
+    owner = importlib.import_module(module)
+    *classes, name = path.split(".")
+    for part in classes:
+        owner = getattr(owner, part)
+    def timed(function, label=label):
+        @functools.wraps(function)
+        def call(*args, **kwargs):
+            start = time.perf_counter()
+            try:
+                return function(*args, **kwargs)
+            finally:
+                seconds[label] += time.perf_counter() - start
+        return call
+    setattr(owner, name, timed(getattr(owner, name)))
+fields = load_yaml({config!r})
+fields.update(total_steps={steps}, checkpoint_every=10**9)
+start = time.time()
+train(from_mapping(TrainConfig, fields), sys.argv[1])
+print(json.dumps({{"wall": time.time() - start, **seconds}}))
+"""
+
+
+def recipe_phases(steps: int) -> None:
+    """The recipe's DAgger phase by phase, each function timed with ``perf_counter`` around its
+    calls (no profiler: real seconds), and the rounds' collection and update from
+    ``dagger.csv``."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = subprocess.run(
+            [
+                sys.executable,
+                "-c",
+                PHASES_CODE.format(config=PROFILES["recipe"], steps=steps),
+                str(Path(tmp) / "run"),
+                json.dumps(PHASE_TIMERS),
+            ],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        seconds = json.loads(out.stdout.strip().splitlines()[-1])
+        rounds = (Path(tmp) / "run" / "dagger.csv").read_text().splitlines()[1:]
+    wall = seconds.pop("wall")
+    print(f"\nrecipe: {steps} env steps in {wall:.1f} s ({steps / wall:.1f} steps/s), no profiler")
+    print(f"{'phase':44s} {'s':>7s} {'share':>6s}")
+    for label, _, _ in PHASE_TIMERS:
+        print(f"{label:44s} {seconds.get(label, 0.0):7.1f} {seconds.get(label, 0.0) / wall:6.0%}")
+    timed = sum(v for k, v in seconds.items() if not k.startswith("  "))
     print(
-        f"\nrecipe: bare env {bare:.0f} steps/s (resets left out); DAgger {trained:.1f} steps/s "
-        f"({steps} steps, resets, labels, updates); ratio {trained / bare:.2f}"
+        f"{'the rest (start, envs, model, saves)':44s} {wall - timed:7.1f} {1 - timed / wall:6.0%}"
     )
+    for row in rounds:
+        fields = row.split(",")
+        print(f"round {fields[0]}: collect {fields[-2]} s, update {fields[-1]} s")
 
 
 def layout_update(repeats: int = 8, threads: tuple[int, ...] = (1, 2)) -> None:
@@ -369,6 +458,11 @@ def main() -> None:
         help="with --recipe-ratio: a change to the recipe (e.g. env.episodes_per_room=4)",
     )
     parser.add_argument(
+        "--phases",
+        action="store_true",
+        help="only the recipe's DAgger phase by phase, timed without the profiler",
+    )
+    parser.add_argument(
         "--layout",
         action="store_true",
         help="only the thesis update's minibatch, NatureCNN against its channels-last form",
@@ -379,6 +473,9 @@ def main() -> None:
         return
     if args.recipe_ratio:
         recipe_ratio(args.steps, args.override)
+        return
+    if args.phases:
+        recipe_phases(args.steps)
         return
     if args.profile:
         for kind in args.profile:
