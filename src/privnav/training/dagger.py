@@ -301,6 +301,7 @@ def train_dagger(
     optimiser = torch.optim.Adam(policy.parameters(), lr=dagger.learning_rate)
     rng = np.random.default_rng([config.seed, done_before])
     drives = _Drives(envs, config, done_before)
+    sparse = config.is_private  # parsing the hash spec costs ~1 ms: not once a step
     probes = {}
     if dagger.probe_steps and config.task == "loop":
         for split in ("train", "val"):  # seeds of their own: the training envs' are untouched
@@ -320,7 +321,7 @@ def train_dagger(
             labels = drives.labels()
             actions = labels
             if beta < 1.0:
-                student = _student_actions(model, obs_batch, sparse=config.is_private)
+                student = _student_actions(model, obs_batch, sparse=sparse)
                 actions = np.where((rng.random(n_envs) < beta)[:, None], labels, student)
             add_rows(data, obs_batch, labels, mirror)
             if dagger.counterfactual:

@@ -9,7 +9,6 @@ observation shape of a run is :func:`privnav.training.run_env.observation_shape`
 from __future__ import annotations
 
 import dataclasses
-import functools
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Literal
@@ -188,19 +187,12 @@ class TrainConfig:
     @property
     def is_private(self) -> bool:
         """False for the raw-frame baseline."""
-        return _is_private(self.hash)
+        return make_hash(self.hash).is_private
 
     @property
     def is_room_loop(self) -> bool:
         """True for privnav's own room (laps, cte, the suite); False for a third-party env."""
         return self.env_id == ROOM_LOOP_ID
-
-
-@functools.lru_cache(maxsize=64)
-def _is_private(spec: str | None) -> bool:
-    """Whether hash ``spec`` hides the frame (cached: parsing a spec checks a config, ~1 ms, and
-    DAgger asks once a step)."""
-    return make_hash(spec).is_private
 
 
 def load_train_config(
