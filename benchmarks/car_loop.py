@@ -30,6 +30,23 @@ import numpy as np  # noqa: E402  (after the thread settings it must not start b
 REPO = Path(__file__).resolve().parents[1]
 
 
+def host() -> str:
+    """The CPU's model and last-level cache (the pilot's 14 MB of weights fit some, not
+    others), as Linux reports them; what it cannot read it leaves out."""
+    cpuinfo = Path("/proc/cpuinfo")
+    lines = cpuinfo.read_text().splitlines() if cpuinfo.is_file() else []
+    model = next(
+        (line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")),
+        "an unknown CPU",
+    )
+    caches = sorted(Path("/sys/devices/system/cpu/cpu0/cache").glob("index*/size"))
+    if not caches:
+        return model
+    last = caches[-1]
+    level = (last.parent / "level").read_text().strip()
+    return f"{model}, L{level} cache {last.read_text().strip()}"
+
+
 def expert_frames(hash: str, room: dict[str, int], frames: int) -> list[np.ndarray]:
     """RGB camera frames of the route expert driving ``room``'s edges, one after another."""
     from privnav.navigation.mapping import make_network_env, reset_options
@@ -109,7 +126,7 @@ def main() -> None:
         f"car loop, {args.frames} frames of room {args.room}, one core: {hash_spec} on "
         f"{frames[0].shape[0]}x{frames[0].shape[1]} RGB; {len(driver.members)} policies"
         f"{mirrored} a frame; "
-        f"map of {len(navigator.map.hashes)} frames, goal {goal!r}"
+        f"map of {len(navigator.map.hashes)} frames, goal {goal!r}; on {host()}"
     )
     print("| part | median ms | p95 ms |")
     print("|---|---:|---:|")

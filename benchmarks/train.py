@@ -184,12 +184,12 @@ PHASES = [
 ]
 
 
-def _profile_code(kind: str, steps: int) -> str:
-    fields: dict[str, object]
+def _profile_fields(kind: str) -> dict[str, object]:
+    """The TrainConfig fields a ``--profile`` or ``--phases`` kind trains."""
     if kind == "recipe":
-        fields = {"__config__": PROFILES["recipe"]}
-    elif kind == "thesis":
-        fields = {
+        return {"__config__": PROFILES["recipe"]}
+    if kind == "thesis":
+        return {
             "hash": "hline",
             "n_envs": 1,
             "vec_env": "dummy",
@@ -204,15 +204,18 @@ def _profile_code(kind: str, steps: int) -> str:
             },
             "env": {"max_cte_m": 0.15},
         }
-    else:
-        fields = {
-            "hash": "hline",
-            "algo": "sac",
-            "n_envs": 1,
-            "vec_env": "dummy",
-            "torch_threads": 1,
-            "features": "nature",
-        }
+    return {
+        "hash": "hline",
+        "algo": "sac",
+        "n_envs": 1,
+        "vec_env": "dummy",
+        "torch_threads": 1,
+        "features": "nature",
+    }
+
+
+def _profile_code(kind: str, steps: int) -> str:
+    fields = _profile_fields(kind)
     return f"""
 import cProfile, json, sys, time
 from privnav.config import from_mapping, load_yaml
@@ -318,18 +321,32 @@ def _bare_env_rate(config: Any, n_steps: int = 2000) -> float:
     return done / stepping
 
 
-PHASE_TIMERS = [
-    # (label, module, attribute path of the function timed)
-    ("env step (physics, render, hash, reward)", "privnav.envs.room_loop", "RoomLoopEnv.step"),
-    ("  of which render", "privnav.sim.world", "RoomSim.render_camera"),
-    ("env reset (a new room)", "privnav.envs.road_network", "_NetworkTask.reset"),
-    ("the student's actions", "privnav.training.dagger", "_student_actions"),
-    ("expert labels", "privnav.training.dagger", "_Drives.labels"),
-    ("dataset append (with mirrors)", "privnav.training.dagger", "add_rows"),
-    ("counterfactual rows", "privnav.training.dagger", "add_alternatives"),
-    ("update", "privnav.training.dagger", "_update"),
-]
-"""What ``--phases`` times (render is timed inside the steps and the resets)."""
+PHASE_TIMERS = {
+    # kind: [(label, module, attribute path of the function timed)]
+    "recipe": [
+        ("env step (physics, render, hash, reward)", "privnav.envs.room_loop", "RoomLoopEnv.step"),
+        ("  of which render", "privnav.sim.world", "RoomSim.render_camera"),
+        ("env reset (a new room)", "privnav.envs.road_network", "_NetworkTask.reset"),
+        ("the student's actions", "privnav.training.dagger", "_student_actions"),
+        ("expert labels", "privnav.training.dagger", "_Drives.labels"),
+        ("dataset append (with mirrors)", "privnav.training.dagger", "add_rows"),
+        ("counterfactual rows", "privnav.training.dagger", "add_alternatives"),
+        ("update", "privnav.training.dagger", "_update"),
+    ],
+    "thesis": [
+        ("env step (physics, render, hash, reward)", "privnav.envs.room_loop", "RoomLoopEnv.step"),
+        ("  of which render", "privnav.sim.world", "RoomSim.render_camera"),
+        ("env reset", "privnav.envs.room_loop", "RoomLoopEnv.reset"),
+        (
+            "policy inference while collecting",
+            "stable_baselines3.common.policies",
+            "ActorCriticPolicy.forward",
+        ),
+        ("update (10 epochs of 64-sample minibatches)", "stable_baselines3.ppo.ppo", "PPO.train"),
+        ("  of which Adam's steps", "torch.optim.adam", "Adam.step"),
+    ],
+}
+"""What ``--phases`` times (nested phases, indented, are timed inside the one above)."""
 
 PHASES_CODE = """
 import collections, functools, importlib, json, sys, time
@@ -351,7 +368,9 @@ for label, module, path in json.loads(sys.argv[2]):
                 seconds[label] += time.perf_counter() - start
         return call
     setattr(owner, name, timed(getattr(owner, name)))
-fields = load_yaml({config!r})
+fields = json.loads(sys.argv[3])
+if "__config__" in fields:
+    fields = load_yaml(fields["__config__"])
 fields.update(total_steps={steps}, checkpoint_every=10**9)
 start = time.time()
 train(from_mapping(TrainConfig, fields), sys.argv[1])
@@ -359,29 +378,32 @@ print(json.dumps({{"wall": time.time() - start, **seconds}}))
 """
 
 
-def recipe_phases(steps: int) -> None:
-    """The recipe's DAgger phase by phase, each function timed with ``perf_counter`` around its
-    calls (no profiler: real seconds), and the rounds' collection and update from
-    ``dagger.csv``."""
+def training_phases(kind: str, steps: int) -> None:
+    """One training phase by phase (the recipe's DAgger or the thesis PPO run), each function
+    timed with ``perf_counter`` around its calls (no profiler: real seconds); for the recipe
+    also the rounds' collection and update from ``dagger.csv``."""
+    timers = PHASE_TIMERS[kind]
     with tempfile.TemporaryDirectory() as tmp:
         out = subprocess.run(
             [
                 sys.executable,
                 "-c",
-                PHASES_CODE.format(config=PROFILES["recipe"], steps=steps),
+                PHASES_CODE.format(steps=steps),
                 str(Path(tmp) / "run"),
-                json.dumps(PHASE_TIMERS),
+                json.dumps(timers),
+                json.dumps(_profile_fields(kind)),
             ],
             capture_output=True,
             text=True,
             check=True,
         )
         seconds = json.loads(out.stdout.strip().splitlines()[-1])
-        rounds = (Path(tmp) / "run" / "dagger.csv").read_text().splitlines()[1:]
+        rounds_file = Path(tmp) / "run" / "dagger.csv"
+        rounds = rounds_file.read_text().splitlines()[1:] if rounds_file.is_file() else []
     wall = seconds.pop("wall")
-    print(f"\nrecipe: {steps} env steps in {wall:.1f} s ({steps / wall:.1f} steps/s), no profiler")
+    print(f"\n{kind}: {steps} env steps in {wall:.1f} s ({steps / wall:.1f} steps/s), no profiler")
     print(f"{'phase':44s} {'s':>7s} {'share':>6s}")
-    for label, _, _ in PHASE_TIMERS:
+    for label, _, _ in timers:
         print(f"{label:44s} {seconds.get(label, 0.0):7.1f} {seconds.get(label, 0.0) / wall:6.0%}")
     timed = sum(v for k, v in seconds.items() if not k.startswith("  "))
     print(
@@ -394,9 +416,10 @@ def recipe_phases(steps: int) -> None:
 
 def layout_update(repeats: int = 8, threads: tuple[int, ...] = (1, 2)) -> None:
     """The thesis update's minibatch (64 one-channel 64x64 hashes through SB3's CNN policy:
-    forward, loss, backward, Adam) with SB3's NatureCNN and with privnav's channels-last one,
-    interleaved in one process, ``repeats`` blocks of 10 minibatches each; median ms a
-    minibatch and their ratio, per torch thread count."""
+    forward, loss, backward, Adam) with SB3's NatureCNN and Adam, with privnav's channels-last
+    NatureCNN, and with that and the fused Adam privnav trains with, interleaved in one process,
+    ``repeats`` blocks of 10 minibatches each; median ms a minibatch and the ratio to SB3's,
+    per torch thread count."""
     import numpy as np
     import torch
     from gymnasium import spaces
@@ -404,22 +427,32 @@ def layout_update(repeats: int = 8, threads: tuple[int, ...] = (1, 2)) -> None:
     from stable_baselines3.common.torch_layers import NatureCNN
 
     from privnav.training.extractors import ChannelsLastNatureCNN
+    from privnav.training.model import FUSED_ADAM
 
     observations = spaces.Box(0, 255, (1, 64, 64), np.uint8)
     actions = spaces.Box(np.array([-1, 0], np.float32), np.array([1, 1], np.float32))
     x, a = torch.rand(64, 1, 64, 64) * 255, torch.rand(64, 2)
-    print(f"{'threads':>7s} {'NatureCNN ms':>13s} {'channels-last ms':>17s} {'ratio':>6s}")
+    variants = {
+        "NatureCNN": (NatureCNN, None),
+        "channels-last": (ChannelsLastNatureCNN, None),
+        "+ fused Adam": (ChannelsLastNatureCNN, {"eps": 1e-5, **FUSED_ADAM}),
+    }
+    print(f"{'threads':>7s} " + " ".join(f"{name + ' ms':>17s}" for name in variants) + "  ratios")
     for n in threads:
         torch.set_num_threads(n)
         policies = {}
-        for cls in (NatureCNN, ChannelsLastNatureCNN):
+        for name, (cls, optimizer_kwargs) in variants.items():
             torch.manual_seed(0)
-            policies[cls] = ActorCriticCnnPolicy(
-                observations, actions, lambda _: 3e-4, features_extractor_class=cls
+            policies[name] = ActorCriticCnnPolicy(
+                observations,
+                actions,
+                lambda _: 3e-4,
+                features_extractor_class=cls,
+                optimizer_kwargs=optimizer_kwargs,
             )
-        times: dict[type, list[float]] = {cls: [] for cls in policies}
+        times: dict[str, list[float]] = {name: [] for name in policies}
         for _ in range(repeats):
-            for cls, policy in policies.items():
+            for name, policy in policies.items():
                 start = time.perf_counter()
                 for _ in range(10):
                     values, log_prob, _ = policy.evaluate_actions(x, a)
@@ -427,9 +460,10 @@ def layout_update(repeats: int = 8, threads: tuple[int, ...] = (1, 2)) -> None:
                     policy.optimizer.zero_grad()
                     loss.backward()
                     policy.optimizer.step()
-                times[cls].append((time.perf_counter() - start) * 100)
-        old, new = (float(np.median(times[cls])) for cls in policies)
-        print(f"{n:7d} {old:13.1f} {new:17.1f} {new / old:6.2f}", flush=True)
+                times[name].append((time.perf_counter() - start) * 100)
+        medians = [float(np.median(times[name])) for name in policies]
+        ratios = " ".join(f"{m / medians[0]:.2f}" for m in medians[1:])
+        print(f"{n:7d} " + " ".join(f"{m:17.1f}" for m in medians) + f"  {ratios}", flush=True)
 
 
 def main() -> None:
@@ -459,13 +493,16 @@ def main() -> None:
     )
     parser.add_argument(
         "--phases",
-        action="store_true",
-        help="only the recipe's DAgger phase by phase, timed without the profiler",
+        nargs="?",
+        const="recipe",
+        choices=sorted(PHASE_TIMERS),
+        help="only one training phase by phase, timed without the profiler: the recipe's "
+        "DAgger (the default) or the thesis PPO run",
     )
     parser.add_argument(
         "--layout",
         action="store_true",
-        help="only the thesis update's minibatch, NatureCNN against its channels-last form",
+        help="only the thesis update's minibatch: SB3's NatureCNN and Adam, channels-last, fused Adam",
     )
     args = parser.parse_args()
     if args.layout:
@@ -475,7 +512,7 @@ def main() -> None:
         recipe_ratio(args.steps, args.override)
         return
     if args.phases:
-        recipe_phases(args.steps)
+        training_phases(args.phases, args.steps)
         return
     if args.profile:
         for kind in args.profile:
