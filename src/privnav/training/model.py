@@ -16,7 +16,7 @@ from privnav.training.train_config import PPOConfig, TrainConfig
 
 logger = logging.getLogger(__name__)
 
-FUSED_ADAM = {"fused": True}
+FUSED_ADAM: dict[str, Any] = {"fused": True}
 """Adam's update of all the parameters in one kernel (PyTorch's fused CPU Adam): the same
 algorithm, equal to the loop of per-tensor operations to float rounding, and a quarter of its
 time (0.4 against 1.7 ms a step for NatureCNN's 0.6 M parameters, one thread;
