@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import subprocess
 import tempfile
 import time
 from pathlib import Path
@@ -31,20 +32,15 @@ REPO = Path(__file__).resolve().parents[1]
 
 
 def host() -> str:
-    """The CPU's model and last-level cache (the pilot's 14 MB of weights fit some, not
-    others), as Linux reports them; what it cannot read it leaves out."""
-    cpuinfo = Path("/proc/cpuinfo")
-    lines = cpuinfo.read_text().splitlines() if cpuinfo.is_file() else []
-    model = next(
-        (line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")),
-        "an unknown CPU",
-    )
-    caches = sorted(Path("/sys/devices/system/cpu/cpu0/cache").glob("index*/size"))
-    if not caches:
-        return model
-    last = caches[-1]
-    level = (last.parent / "level").read_text().strip()
-    return f"{model}, L{level} cache {last.read_text().strip()}"
+    """The CPU's model and caches as ``lscpu`` names them (the pilot's 14 MB of weights fit
+    some last-level caches, not others); "an unknown CPU" where it cannot tell."""
+    try:
+        lines = subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return "an unknown CPU"
+    fields = dict(line.split(":", 1) for line in lines.splitlines() if ":" in line)
+    named = [f"{key} {fields[key].strip()}" for key in ("L2 cache", "L3 cache") if key in fields]
+    return ", ".join([fields.get("Model name", "an unknown CPU").strip(), *named])
 
 
 def expert_frames(hash: str, room: dict[str, int], frames: int) -> list[np.ndarray]:
