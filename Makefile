@@ -15,15 +15,23 @@ setup: $(STAMP)
 
 # torch first, pinned: an unpinned resolve would pull a multi-GB CUDA build. The demo and the
 # reproduction need privnav alone; the tests add the extras (export, Ray, Optuna, baselines).
+# pip compiles every installed file to bytecode on one core; compileall does it on all of them
+# (about 25 s less for the test environment on 2 cores). It exits 1 when a package ships a file
+# that is not Python 3 (pip ignores those too); imports are only slower without the bytecode.
+PURELIB = $$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
+COMPILE = $(BIN)/python -m compileall -q -j 0 "$(PURELIB)" > /dev/null || true
+
 $(CORE): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet "torch==2.13.0"
-	$(BIN)/python -m pip install --quiet -e .
+	$(BIN)/python -m pip install --quiet --no-compile "torch==2.13.0"
+	$(BIN)/python -m pip install --quiet --no-compile -e .
+	$(COMPILE)
 	touch $(CORE)
 
 $(STAMP): $(CORE)
-	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	$(BIN)/python -m pip install --quiet --no-compile -e ".[dev]"
+	$(COMPILE)
 	touch $(STAMP)
 
 demo: $(CORE)
