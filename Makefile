@@ -16,8 +16,8 @@ setup: $(STAMP)
 # torch first, pinned: an unpinned resolve would pull a multi-GB CUDA build. The demo and the
 # reproduction need privnav alone; the tests add the extras (export, Ray, Optuna, baselines).
 # pip compiles every installed file to bytecode on one core; compileall does it on all of them
-# (about 25 s less for the test environment on 2 cores). It exits 1 when a package ships a file
-# that is not Python 3 (pip ignores those too); imports are only slower without the bytecode.
+# (the test environment in 90-94 s against 110-114 s, 2 cores, idle). It exits 1 when a package
+# ships a file that is not Python 3 (pip ignores those too); imports only slow down without it.
 PURELIB = $$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
 COMPILE = $(BIN)/python -m compileall -q -j 0 "$(PURELIB)" > /dev/null || true
 
