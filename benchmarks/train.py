@@ -417,7 +417,8 @@ def training_phases(kind: str, steps: int) -> None:
 def layout_update(repeats: int = 8, threads: tuple[int, ...] = (1, 2)) -> None:
     """The thesis update's minibatch (64 one-channel 64x64 hashes through SB3's CNN policy:
     forward, loss, backward, Adam) with SB3's NatureCNN and Adam, with privnav's channels-last
-    NatureCNN, and with that and the fused Adam privnav trains with, interleaved in one process,
+    NatureCNN, and with that and PyTorch's fused Adam (not used in training: it does not move the
+    parameters' version counters), interleaved in one process,
     ``repeats`` blocks of 10 minibatches each; median ms a minibatch and the ratio to SB3's,
     per torch thread count."""
     import numpy as np
@@ -427,7 +428,6 @@ def layout_update(repeats: int = 8, threads: tuple[int, ...] = (1, 2)) -> None:
     from stable_baselines3.common.torch_layers import NatureCNN
 
     from privnav.training.extractors import ChannelsLastNatureCNN
-    from privnav.training.model import FUSED_ADAM
 
     observations = spaces.Box(0, 255, (1, 64, 64), np.uint8)
     actions = spaces.Box(np.array([-1, 0], np.float32), np.array([1, 1], np.float32))
@@ -435,7 +435,7 @@ def layout_update(repeats: int = 8, threads: tuple[int, ...] = (1, 2)) -> None:
     variants = {
         "NatureCNN": (NatureCNN, None),
         "channels-last": (ChannelsLastNatureCNN, None),
-        "+ fused Adam": (ChannelsLastNatureCNN, {"eps": 1e-5, **FUSED_ADAM}),
+        "+ fused Adam": (ChannelsLastNatureCNN, {"eps": 1e-5, "fused": True}),
     }
     print(f"{'threads':>7s} " + " ".join(f"{name + ' ms':>17s}" for name in variants) + "  ratios")
     for n in threads:

@@ -432,9 +432,19 @@ def test_the_update_reads_a_sparse_hash_as_the_dense_rows_give_it(command, monke
     )
 
 
-def test_driving_reads_the_first_layer_as_it_is_after_each_update_and_load():
+@pytest.mark.parametrize(
+    "make_optimiser",
+    [
+        lambda params: torch.optim.SGD(params, lr=0.5),
+        lambda params: torch.optim.Adam(params, lr=0.05),  # as DAgger and SB3 build theirs
+    ],
+    ids=["sgd", "adam"],
+)
+def test_driving_reads_the_first_layer_as_it_is_after_each_update_and_load(make_optimiser):
     """Without gradients the cells' first layer is read from a contiguous copy of its weight:
-    an optimiser step and a loaded state dict must reach it, as the dense forward sees them."""
+    an optimiser step and a loaded state dict must reach it, as the dense forward sees them.
+    (PyTorch's fused Adam updates the weight without moving its version counter, so the copy
+    would go stale: privnav's trainers do not use it.)"""
     from gymnasium import spaces
 
     from privnav.training.extractors import CellGridCNN
@@ -456,7 +466,7 @@ def test_driving_reads_the_first_layer_as_it_is_after_each_update_and_load():
         return sparse
 
     before = agree()
-    optimiser = torch.optim.SGD(net.parameters(), lr=0.5)
+    optimiser = make_optimiser(net.parameters())
     net(torch.as_tensor(rows)).square().sum().backward()
     optimiser.step()
     after_step = agree()

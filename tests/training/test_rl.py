@@ -80,8 +80,6 @@ def test_the_levers_reach_sb3(tmp_path: Path):
     assert policy.vf_features_extractor is not policy.pi_features_extractor
     assert model.lr_schedule(0.5) == pytest.approx(1.5e-4)  # 3e-4 falling linearly to 0
     assert model.clip_range(0.25) == pytest.approx(0.05)
-    # Adam fused, with SB3's own eps for PPO, and so after save and load
-    assert policy.optimizer.defaults["fused"] and policy.optimizer.defaults["eps"] == 1e-5
     assert model.predict(OBS, deterministic=True)[0][1] == pytest.approx(0.5, abs=0.1)
     for field, value in [("action", "tanh"), ("schedule", "cosine"), ("value_warmup_steps", -1)]:
         with pytest.raises(ConfigError, match=field):
@@ -153,7 +151,6 @@ def test_sac_trains_saves_resumes_and_keeps_only_hashes_in_its_replay_buffer(
     assert json.loads((run / "training.json").read_text())["resumed_from"] == 64
     model = load_model(run)
     assert type(model).__name__ == "SAC" and model.num_timesteps == 128
-    assert model.actor.optimizer.defaults["fused"] and model.critic.optimizer.defaults["fused"]
     action = model.predict(OBS, deterministic=True)[0]
     assert -1 <= action[0] <= 1 and 0 <= action[1] <= 1
     with pytest.raises(ConfigError, match="init_from"):

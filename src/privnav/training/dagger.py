@@ -36,7 +36,6 @@ from privnav.training.dagger_data import (
     stack,
 )
 from privnav.training.expert import action_mean, expert, expert_states, probe_loss
-from privnav.training.model import FUSED_ADAM
 from privnav.training.runs import append_rows, checkpoint_path, save_model
 from privnav.training.train_config import TrainConfig
 
@@ -299,7 +298,7 @@ def train_dagger(
     data, round_index = _new_dataset(config, envs[0], run_dir, done_before)
     (run_dir / "dagger").mkdir(exist_ok=True)
     policy = model.policy
-    optimiser = torch.optim.Adam(policy.parameters(), lr=dagger.learning_rate, **FUSED_ADAM)
+    optimiser = torch.optim.Adam(policy.parameters(), lr=dagger.learning_rate)
     rng = np.random.default_rng([config.seed, done_before])
     drives = _Drives(envs, config, done_before)
     sparse = config.is_private  # parsing the hash spec costs ~1 ms: not once a step

@@ -16,13 +16,6 @@ from privnav.training.train_config import PPOConfig, TrainConfig
 
 logger = logging.getLogger(__name__)
 
-FUSED_ADAM: dict[str, Any] = {"fused": True}
-"""Adam's update of all the parameters in one kernel (PyTorch's fused CPU Adam): the same
-algorithm, equal to the loop of per-tensor operations to float rounding, and a quarter of its
-time (0.4 against 1.7 ms a step for NatureCNN's 0.6 M parameters, one thread;
-``benchmarks/train.py --layout``). SB3's policies take it as ``optimizer_kwargs``; PPO's keep
-SB3's own ``eps=1e-5`` beside it."""
-
 
 def channels_first(venv: Any) -> Any:
     """``venv`` marked as channel-first for Stable-Baselines3, which it always is here.
@@ -120,7 +113,6 @@ def new_model(config: TrainConfig, venv: Any, run_dir: Path) -> Any:
             policy_kwargs={
                 **policy_kwargs_for(config),
                 "share_features_extractor": sac.share_features,
-                "optimizer_kwargs": dict(FUSED_ADAM),
             },
             tensorboard_log=str(run_dir / "tb"),
             seed=config.seed,
@@ -151,7 +143,6 @@ def new_model(config: TrainConfig, venv: Any, run_dir: Path) -> Any:
             **policy_kwargs_for(config),
             "log_std_init": ppo.log_std_init,
             "share_features_extractor": ppo.share_features,
-            "optimizer_kwargs": {"eps": 1e-5, **FUSED_ADAM},  # SB3's eps for PPO's Adam
         },
         tensorboard_log=str(run_dir / "tb"),
         seed=config.seed,
@@ -175,7 +166,7 @@ def warm_up_value(model: Any, steps: int, callbacks: list[Any]) -> dict[str, flo
 
     policy = model.policy
     head = policy.value_net.parameters()
-    optimizer = torch.optim.Adam(head, lr=model.lr_schedule(1.0), **FUSED_ADAM)
+    optimizer = torch.optim.Adam(head, lr=model.lr_schedule(1.0))
     total, callback = model._setup_learn(steps, callbacks, False, "warmup", False)
     callback.on_training_start(locals(), globals())
     first: float | None = None
@@ -248,7 +239,6 @@ def load_init_weights(model: Any, config: TrainConfig) -> None:
 
 
 __all__ = [
-    "FUSED_ADAM",
     "channels_first",
     "check_init_from",
     "load_init_weights",
