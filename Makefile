@@ -19,7 +19,7 @@ setup: $(STAMP)
 # (the test environment in 90-94 s against 110-114 s, 2 cores, idle). It exits 1 when a package
 # ships a file that is not Python 3 (pip ignores those too); imports only slow down without it.
 PURELIB = $$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
-COMPILE = $(BIN)/python -m compileall -q -j 0 "$(PURELIB)" > /dev/null || true
+COMPILE = $(BIN)/python -m compileall -qq -j 0 "$(PURELIB)" || true
 
 $(CORE): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
