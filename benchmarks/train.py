@@ -9,7 +9,7 @@ labels, and the update. The
 ``x2 concurrent`` rows run two such trainings at once (as ``privnav experiment`` does on 2 cores)
 and report their summed throughput. Also splits one run's time into rollout and update.
 
-One part alone: ``--phases`` (the navigation recipe phase by phase, timed without a profiler),
+One part alone: ``--phases [recipe|thesis]`` (one training phase by phase, no profiler),
 ``--recipe-ratio`` (its DAgger rate over its bare env's), ``--profile recipe|thesis|sac``
 (cProfile shares), ``--layout`` (NatureCNN's update in both memory layouts).
 """

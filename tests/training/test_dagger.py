@@ -437,14 +437,15 @@ def test_the_update_reads_a_sparse_hash_as_the_dense_rows_give_it(command, monke
     [
         lambda params: torch.optim.SGD(params, lr=0.5),
         lambda params: torch.optim.Adam(params, lr=0.05),  # as DAgger and SB3 build theirs
+        lambda params: torch.optim.Adam(params, lr=0.05, fused=True),  # its version stays put
     ],
-    ids=["sgd", "adam"],
+    ids=["sgd", "adam", "fused-adam"],
 )
 def test_driving_reads_the_first_layer_as_it_is_after_each_update_and_load(make_optimiser):
     """Without gradients the cells' first layer is read from a contiguous copy of its weight:
-    an optimiser step and a loaded state dict must reach it, as the dense forward sees them.
-    (PyTorch's fused Adam updates the weight without moving its version counter, so the copy
-    would go stale: privnav's trainers do not use it.)"""
+    an optimiser step and a loaded state dict must reach it, as the dense forward sees them,
+    also from PyTorch's fused Adam, which updates the weight without moving its version
+    counter."""
     from gymnasium import spaces
 
     from privnav.training.extractors import CellGridCNN

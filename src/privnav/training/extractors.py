@@ -28,8 +28,21 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, NatureCNN
 from torch import nn
+from torch.optim.optimizer import register_optimizer_step_post_hook
 
 NATURE_MIN_SIZE = 36
+
+_optimiser_steps = [0]
+"""Every torch optimiser's steps in this process, counted by a step hook. Some optimisers
+(PyTorch's fused Adam) update a weight without moving its version counter, so the cells'
+cached first-layer table is keyed on both."""
+
+
+def _count_step(optimiser: Any, args: Any, kwargs: Any) -> None:
+    _optimiser_steps[0] += 1
+
+
+register_optimizer_step_post_hook(_count_step)
 
 
 class ChannelsLastNatureCNN(NatureCNN):
@@ -251,12 +264,13 @@ class CellGridCNN(BaseFeaturesExtractor):
     def _first_table(self, weight: torch.Tensor) -> torch.Tensor:
         """The cells' first-layer weight as a ``(channels, out)`` table: a view of the weight
         while gradients flow; without them (driving) a contiguous copy, kept until the weight
-        changes (its version counter moves with every optimiser step and load), since looking up
+        changes (its version counter moves with a load or an in-place edit, the optimisers' step
+        count with every step, fused or not), since looking up
         rows of the transposed view strides through memory (0.95 against ~0.1 ms for the
         recipe's two hashes)."""
         if torch.is_grad_enabled() and weight.requires_grad:
             return weight.view(weight.shape[0], -1).t()
-        key = (weight.data_ptr(), weight._version)
+        key = (weight.data_ptr(), weight._version, _optimiser_steps[0])
         if getattr(self, "_table_key", None) != key:
             self._table = weight.detach().view(weight.shape[0], -1).t().contiguous()
             self._table_key = key
