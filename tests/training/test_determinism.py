@@ -52,4 +52,4 @@ def test_a_seed_reproduces_its_episodes_whatever_the_length_or_the_runner(tmp_pa
         )
     )
     root = run_experiment(load_experiment(experiment), tmp_path / "runs", report=lambda _: None)
-    assert episodes(root / "hline-s0", 768) == reference  # a spawned worker of the runner
+    assert episodes(root / "hline-s0", 768) == reference  # a forked worker of the runner

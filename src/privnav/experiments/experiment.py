@@ -40,6 +40,9 @@ from privnav.training.runs import read_json, write_json
 logger = logging.getLogger(__name__)
 
 
+WORKER_PRELOAD = ("torch", "stable_baselines3", "mujoco", "privnav.experiments.experiment_plan")
+"""Modules the local backend's fork server imports before it forks a worker for each run."""
+
 BACKENDS = ("local", "ray")
 """Where the runs of an experiment execute: this machine's process pool, or Ray Tune."""
 
@@ -56,10 +59,13 @@ def _execute_local(
     logs = root / "logs"
     logs.mkdir(exist_ok=True)
     report(f"running {len(plan)} run(s), {workers} at a time; logs in {logs}")
-    # a fresh interpreter per run, as a CLI call: spawned, and never reused for a second run (a
-    # reused worker kept what its earlier runs had allocated -- compiled rooms, renderers, the
-    # DAgger data -- and two of them reached 7-8 GB each until the OOM killer ended one)
-    context = multiprocessing.get_context("spawn")
+    # a fresh process per run, never reused for a second run (a reused worker kept what its
+    # earlier runs had allocated -- compiled rooms, renderers, the DAgger data -- and two of them
+    # reached 7-8 GB each until the OOM killer ended one). Each is forked from a server that has
+    # imported the heavy libraries once and done nothing else, so a run does not spend seconds
+    # importing torch again.
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(list(WORKER_PRELOAD))
     start = time.time()
     with concurrent.futures.ProcessPoolExecutor(
         workers, mp_context=context, max_tasks_per_child=1
