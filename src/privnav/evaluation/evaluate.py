@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from privnav.config import to_mapping
 from privnav.envs import ROOM_LOOP_ID, RoomLoopConfig
-from privnav.evaluation.policies import Policy, model_policy
+from privnav.evaluation.policies import Policy, model_policy, one_thread
 from privnav.hashes import ImageHash
 
 logger = logging.getLogger(__name__)
@@ -326,6 +326,7 @@ def evaluate_run(
 
     run_dir = Path(run_dir)
     config = load_run_config(run_dir)
+    one_thread()
     suffix, title = "", run_dir.name
     if checkpoint is None:
         model = load_model(run_dir)

@@ -20,6 +20,16 @@ Policy = Callable[[NDArray[np.uint8], dict[str, Any]], NDArray[np.float32]]
 """(observation, info) -> action."""
 
 
+def one_thread() -> None:
+    """Drive on one torch thread: a policy acts on one observation at a time, too little work
+    to share, and two threads on a machine whose cores are busy wait on each other (the CIFAR
+    CNN on a 16x16 hash: 0.5-0.7 ms a frame on one thread, 15-17 ms on two, with three trainings
+    beside it on the 2 cores)."""
+    import torch
+
+    torch.set_num_threads(1)
+
+
 def model_policy(model: Any) -> Policy:
     """A deterministic policy from an SB3 model: it sees only the observation."""
 
@@ -63,4 +73,4 @@ def expert_policy(env_config: RoomLoopConfig, **kwargs: Any) -> Policy:
     return ExpertPolicy(env_config, **kwargs)
 
 
-__all__ = ["ExpertPolicy", "Policy", "expert_policy", "model_policy"]
+__all__ = ["ExpertPolicy", "Policy", "expert_policy", "model_policy", "one_thread"]

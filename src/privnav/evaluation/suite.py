@@ -249,7 +249,7 @@ def evaluate_suite(
     run_dir: str | Path, suite: str = "heldout", max_steps: int = MAX_STEPS
 ) -> dict[str, Any]:
     """Run a suite on a trained run; writes ``suite_<suite>.json`` and ``.png`` into its folder."""
-    from privnav.evaluation.policies import model_policy
+    from privnav.evaluation.policies import model_policy, one_thread
     from privnav.figures.plots import suite_figure
     from privnav.training.runs import load_model, load_run_config, write_json
 
@@ -262,6 +262,7 @@ def evaluate_suite(
                 f"{config.val_rooms} validation rooms; suite {suite!r} drives validation rooms "
                 f"from room {condition.skip_rooms} on, so it would score rooms the run chose on"
             )
+    one_thread()
     result = evaluate_suite_policy(
         model_policy(load_model(run_dir)), config.hash, config.env, suite, max_steps
     )
