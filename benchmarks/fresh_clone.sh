@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # benchmarks/fresh_clone.sh LOG COMMAND...: time COMMAND in a fresh clone of this checkout's HEAD
-# (nothing installed: the README's commands set up .venv from nothing), its output to LOG, then
-# delete the clone whatever happened. A clone with its two environments is ~3 GB: kept clones
-# filled this machine's disk once, and the next CI run failed installing.
+# (nothing installed: the README's commands set up .venv from nothing), its output to LOG (each
+# line after the seconds since the start), then delete the clone whatever happened. A clone with
+# its two environments is ~3 GB: kept clones filled this machine's disk once, and the next CI run
+# failed installing.
 #   benchmarks/fresh_clone.sh ci.log env CI=true bash .ci/run
 #   benchmarks/fresh_clone.sh demo.log make demo
 set -uo pipefail
@@ -16,7 +17,10 @@ cd "$clone"
 export MUJOCO_GL=${MUJOCO_GL:-egl}
 echo "$(git rev-parse --short HEAD) in $clone: $*" > "$log"
 start=$(date +%s)
-"$@" >> "$log" 2>&1
-status=$?
+# each output line after the seconds since the start, so the log shows where the time went
+"$@" 2>&1 | while IFS= read -r line; do
+  printf '%4d %s\n' "$(( $(date +%s) - start ))" "$line"
+done >> "$log"
+status=${PIPESTATUS[0]}
 echo "exit $status after $(( $(date +%s) - start )) s" | tee -a "$log"
 exit $status
