@@ -3,7 +3,9 @@
 The navigation recipe is more than a policy: three seeds driven as one (their actions averaged
 each frame), each averaged with its own mirror image, the steering scaled, the map's steering
 blended in, on maps with side passes. A driver folder keeps all of it, so that
-``privnav navmap DRIVER`` and ``privnav navigate DRIVER`` need no recipe flag::
+``privnav navmap DRIVER`` and ``privnav navigate DRIVER`` need no recipe flag. The lane recipe
+(``task: loop``, no map) is a driver too: its seeds as one, mirror-averaged, driven through the
+held-out suite by ``privnav evaluate DRIVER --suite heldout``::
 
     DRIVER/
       driver.json      format, hash, camera size, settings, members, checksums, provenance
@@ -93,7 +95,15 @@ class DriverSettings:
 
 
 RECIPE = DriverSettings()
-"""The navigation recipe's settings (a plain run folder drives by them too)."""
+"""The navigation recipe's settings (a plain run folder of ``task: network`` drives by them)."""
+LANE_RECIPE = DriverSettings(symmetric=True, steer_gain=1.0, map_steer=0.0, map_side_m=0.0)
+"""The lane recipe's settings (``task: loop``: no map), chosen on the loop's validation rooms
+(docs/rooms.md): its seeds' ensemble, mirror-averaged, the steering as it is."""
+
+
+def recipe_for(task: str) -> DriverSettings:
+    """The settings a driver of runs trained on ``task`` drives by unless told otherwise."""
+    return LANE_RECIPE if task == "loop" else RECIPE
 
 
 @dataclass(frozen=True)
@@ -153,13 +163,6 @@ def _camera(run: Path) -> tuple[int, int]:
 def _check_members(runs: Sequence[Path]) -> None:
     from privnav.training.run_env import observation_shape
 
-    first = load_run_config(runs[0])
-    if first.task != "network":
-        raise ValueError(
-            f"runs: a driver is made of command-conditioned runs (task: network); {runs[0]} "
-            f"was trained on task {first.task!r}"
-        )
-
     def sees(run: Path) -> tuple[Any, ...]:
         c = load_run_config(run)
         return (
@@ -212,7 +215,7 @@ def _write_model(source: Path, target: Path, half_precision: bool) -> None:
 def make_driver(
     runs: Sequence[str | Path],
     out: str | Path,
-    settings: DriverSettings = RECIPE,
+    settings: DriverSettings | None = None,
     provenance: Mapping[str, Any] | None = None,
     model_card: str | None = None,
     half_precision: bool = False,
@@ -220,9 +223,11 @@ def make_driver(
     """Bundle trained runs and their settings into a driver folder.
 
     Args:
-        runs: finished run folders trained with ``task: network``, of one hash and camera.
+        runs: finished run folders of one task, hash and camera: ``task: network`` (a
+            navigation driver: ``privnav navmap`` and ``privnav navigate``) or ``task: loop``
+            (a lane driver: ``privnav evaluate DRIVER --suite heldout``).
         out: the driver folder to write (it must not exist; it appears whole or not at all).
-        settings: how the members drive.
+        settings: how the members drive; None: :func:`recipe_for` their task.
         provenance: what the settings were chosen on, the config and commit, figures: stored
             as given in ``driver.json``, beside each member's own ``versions.txt``.
         model_card: Markdown written as ``MODEL_CARD.md``.
@@ -234,7 +239,7 @@ def make_driver(
         ``out``.
 
     Raises:
-        ValueError: no runs, a run twice, runs that see differently, or not network runs.
+        ValueError: no runs, a run twice, or runs that see differently.
         FileNotFoundError: a run without a finished model.
         FileExistsError: ``out`` exists.
 
@@ -254,6 +259,8 @@ def make_driver(
         if not (run / "model.zip").is_file():
             raise FileNotFoundError(f"runs: {run} has no model.zip: train it to the end first")
     _check_members(paths)
+    if settings is None:
+        settings = recipe_for(load_run_config(paths[0]).task)
     out = Path(out)
     if out.exists():
         raise FileExistsError(f"{out} exists; a driver is never overwritten: choose another --out")
@@ -303,7 +310,7 @@ def _member_names(runs: Sequence[Path]) -> list[str]:
 
 def load_driver(path: str | Path, verify: bool = True) -> Driver:
     """A driver folder (its checksums verified), or a plain run folder as a driver of one
-    member with the recipe's settings.
+    member with its task's recipe settings (:func:`recipe_for`).
 
     Raises:
         FileNotFoundError: neither a driver nor a run folder, or a member file missing.
@@ -316,7 +323,8 @@ def load_driver(path: str | Path, verify: bool = True) -> Driver:
                 f"{path} is neither a driver (no {DRIVER_FILE}) nor a run folder (no config.yaml)"
             )
         height, width = _camera(path)
-        return Driver(path, (path,), RECIPE, str(load_run_config(path).hash), height, width)
+        config = load_run_config(path)
+        return Driver(path, (path,), recipe_for(config.task), str(config.hash), height, width)
     manifest = json.loads((path / DRIVER_FILE).read_text())
     if manifest.get("format") != DRIVER_FORMAT:
         raise ValueError(

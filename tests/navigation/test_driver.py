@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from privnav.driver import RECIPE, DriverSettings, is_driver, load_driver, make_driver
@@ -164,3 +165,79 @@ def test_half_precision_weights_drive_within_a_thousandth_at_less_than_half_the_
     halved, _ = b.predict(obs, deterministic=True)
     assert np.array_equal(exact, load_model(runs[0]).predict(obs, deterministic=True)[0])
     assert 0 < np.abs(exact - halved).max() < 5e-3
+
+
+class _Fixed:
+    """A model stand-in with a fixed deterministic action that keeps what it was given; like
+    SB3's ``predict``, one action for one (channels, bins) observation, a row each for a batch."""
+
+    def __init__(self, action):
+        self.action = np.asarray(action, np.float32)
+        self.batches = []
+
+    def predict(self, obs, deterministic=True):
+        self.batches.append(np.asarray(obs).copy())
+        if np.ndim(obs) == 2:
+            return self.action, None
+        return np.repeat(self.action[None], len(obs), axis=0), None
+
+
+class _Swap:
+    """A mirror that swaps the two channels of an observation and negates the steering."""
+
+    def obs(self, batch):
+        return batch[:, ::-1]
+
+    @staticmethod
+    def actions(actions):
+        out = np.array(actions, np.float32, copy=True)
+        out[:, 0] *= -1
+        return out
+
+
+def test_a_lane_drivers_policy_averages_its_members_and_their_mirror_images() -> None:
+    from privnav.navigation import driver_policy
+
+    left, straight = _Fixed([0.6, 0.5]), _Fixed([0.2, 0.7])
+    obs = np.array([[1, 2], [3, 4]], np.uint8)  # (channels, bins) of a lane hash
+    plain = driver_policy([left, straight])(obs, {})
+    np.testing.assert_allclose(plain, [0.4, 0.6], rtol=1e-6)
+    # mirrored: each model also sees the swapped channels, and its steering comes back negated
+    # (these models steer the same either way, so the mirror average steers straight)
+    symmetric = driver_policy([left, straight], _Swap(), steer_gain=2.0)(obs, {})
+    np.testing.assert_allclose(symmetric, [0.0, 0.6], atol=1e-6)
+    assert [b.tolist() for b in left.batches[-1:]] == [[obs.tolist(), obs[::-1].tolist()]]
+    gained = driver_policy([left], None, steer_gain=2.0)(obs, {})
+    np.testing.assert_allclose(gained, [1.0, 0.5])  # 1.2 clipped to the steering's range
+
+
+def test_a_lane_driver_drives_its_members_through_a_suite(tmp_path) -> None:
+    from privnav.driver import LANE_RECIPE
+    from privnav.evaluation.suite import evaluate_suite
+    from privnav.training.train import train
+    from privnav.training.train_config import load_train_config
+
+    config = load_train_config(
+        None,
+        hash="hvline:bin=8,segment=8,regions=2",
+        features="cifar",
+        algo="dagger",
+        total_steps=128,
+        n_envs=1,
+        vec_env="dummy",
+        checkpoint_every=128,
+        env={"scene": SMALL},
+        dagger={"steps_per_round": 128, "mirror": True},
+    )
+    run = train(config, tmp_path / "lane-s0")
+    driver = make_driver([run], tmp_path / "lane-driver")
+    assert load_driver(driver).settings == LANE_RECIPE  # a loop run's driver: the lane recipe
+    result = evaluate_suite(driver, "quick", max_steps=20)
+    assert result["driver"] == {"members": ["lane-s0"], "symmetric": True, "steer_gain": 1.0}
+    assert [c["n_attempts"] for c in result["conditions"]][:2] == [2, 4]
+    assert (driver / "suite_quick.json").is_file() and load_driver(driver).is_bundle
+    # the navigator's commands need a command-conditioned driver: refused by name
+    with pytest.raises(SystemExit, match="is a driver; a lane driver is measured with --suite"):
+        from privnav.cli import main
+
+        main(["evaluate", str(driver)])

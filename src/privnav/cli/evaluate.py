@@ -7,8 +7,14 @@ from pathlib import Path
 
 
 def cmd_evaluate(args: argparse.Namespace) -> None:
+    from privnav.driver import is_driver
     from privnav.evaluation.evaluate import evaluate_run
 
+    if is_driver(args.run) and not args.suite:
+        raise SystemExit(
+            f"privnav evaluate: {args.run} is a driver; a lane driver is measured with --suite "
+            "(heldout, validation or quick)"
+        )
     if args.suite:
         from privnav.evaluation.suite import evaluate_suite
 
@@ -108,7 +114,9 @@ def add_parsers(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> Non
     from privnav.evaluation.suite import SUITES
 
     p = sub.add_parser("evaluate", help="validate a run: one lap from K evenly spaced starts")
-    p.add_argument("run", help="run folder with model.zip")
+    p.add_argument(
+        "run", help="run folder with model.zip, or a lane driver (privnav driver; with --suite)"
+    )
     p.add_argument(
         "--starts", type=int, default=N_STARTS, help="number of starts (default: %(default)s)"
     )

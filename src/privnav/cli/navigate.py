@@ -20,9 +20,12 @@ def _room(args: argparse.Namespace, env_fields: dict[str, Any]) -> dict[str, Any
 
 
 def cmd_driver(args: argparse.Namespace) -> None:
-    from privnav.driver import RECIPE, load_driver, make_driver
+    from privnav.driver import load_driver, make_driver, recipe_for
+    from privnav.training.runs import holds_run, load_run_config
 
-    settings = RECIPE.override(
+    first = args.runs[0]
+    task = load_run_config(first).task if holds_run(first) else "network"
+    settings = recipe_for(task).override(
         symmetric=args.symmetric,
         steer_gain=args.steer_gain,
         map_steer=args.map_steer,
@@ -158,41 +161,47 @@ def cmd_navigate(args: argparse.Namespace) -> None:
 
 def _driver_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """``privnav driver``."""
-    from privnav.driver import RECIPE
+    from privnav.driver import LANE_RECIPE, RECIPE
 
     p = sub.add_parser(
         "driver",
-        help="bundle trained network runs and the settings they drive by into one driver folder",
+        help="bundle trained runs and the settings they drive by into one driver folder",
     )
     p.add_argument(
-        "runs", nargs="+", metavar="RUN", help="finished runs trained with task: network"
+        "runs",
+        nargs="+",
+        metavar="RUN",
+        help="finished runs of one task: network (for navmap and navigate) or loop (a lane "
+        "driver, for evaluate --suite)",
     )
     p.add_argument("--out", required=True, help="the driver folder (never overwritten)")
     p.add_argument(
         "--symmetric",
         action=argparse.BooleanOptionalAction,
         default=None,
-        help=f"each policy averaged with its mirror image (default: {RECIPE.symmetric})",
+        help=f"each policy averaged with its mirror image (default: {RECIPE.symmetric}; "
+        f"lane: {LANE_RECIPE.symmetric})",
     )
     p.add_argument(
         "--steer-gain",
         type=float,
         default=None,
-        help=f"steering gain (default: {RECIPE.steer_gain})",
+        help=f"steering gain (default: {RECIPE.steer_gain}; lane: {LANE_RECIPE.steer_gain})",
     )
     p.add_argument(
         "--map-steer",
         type=float,
         default=None,
         metavar="W",
-        help=f"weight of the map's steering (default: {RECIPE.map_steer})",
+        help=f"weight of the map's steering (default: {RECIPE.map_steer}; lane: no map)",
     )
     p.add_argument(
         "--side-m",
         type=float,
         default=None,
         metavar="M",
-        help=f"side passes of the maps it drives on, m (default: {RECIPE.map_side_m})",
+        help=f"side passes of the maps it drives on, m (default: {RECIPE.map_side_m}; lane: no "
+        "map)",
     )
     p.add_argument("--card", default=None, help="a Markdown model card to ship with it")
     p.add_argument(

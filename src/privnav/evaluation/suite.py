@@ -248,25 +248,55 @@ def evaluate_suite_policy(
 def evaluate_suite(
     run_dir: str | Path, suite: str = "heldout", max_steps: int = MAX_STEPS
 ) -> dict[str, Any]:
-    """Run a suite on a trained run; writes ``suite_<suite>.json`` and ``.png`` into its folder."""
+    """Run a suite on a trained run, or on a lane driver (``privnav driver`` of ``task: loop``
+    runs: its members driven as one, by its settings); writes ``suite_<suite>.json`` and
+    ``.png`` into its folder."""
+    from privnav.driver import is_driver, load_driver
     from privnav.evaluation.policies import model_policy, one_thread
     from privnav.figures.plots import suite_figure
     from privnav.training.runs import load_model, load_run_config, write_json
 
     run_dir = Path(run_dir)
-    config = load_run_config(run_dir)
-    for condition in SUITES.get(suite, ()):
-        if condition.rooms == "val" and config.val_rooms > condition.skip_rooms:
+    driver = load_driver(run_dir) if is_driver(run_dir) else None
+    members = driver.members if driver is not None else (run_dir,)
+    config = load_run_config(members[0])
+    if driver is not None and config.task != "loop":
+        raise ValueError(
+            f"evaluate_suite: {run_dir} is a driver of task {config.task!r} runs; the suites "
+            "drive the loop, so they take lane drivers (task: loop): navigation drivers are "
+            "measured on routes (benchmarks/navigation.py)"
+        )
+    for member, condition in ((m, c) for m in members for c in SUITES.get(suite, ())):
+        chose_on = load_run_config(member).val_rooms
+        if condition.rooms == "val" and chose_on > condition.skip_rooms:
             raise ValueError(
-                f"evaluate_suite: {run_dir.name} selected its model on val_rooms="
-                f"{config.val_rooms} validation rooms; suite {suite!r} drives validation rooms "
-                f"from room {condition.skip_rooms} on, so it would score rooms the run chose on"
+                f"evaluate_suite: {member.name} selected its model on val_rooms={chose_on} "
+                f"validation rooms; suite {suite!r} drives validation rooms from room "
+                f"{condition.skip_rooms} on, so it would score rooms the run chose on"
             )
     one_thread()
-    result = evaluate_suite_policy(
-        model_policy(load_model(run_dir)), config.hash, config.env, suite, max_steps
-    )
-    result = {"run": run_dir.name, **result}
+    extra: dict[str, Any] = {}
+    if driver is None:
+        policy = model_policy(load_model(run_dir))
+    else:
+        from privnav.navigation.drivers import driver_policy
+        from privnav.training.dagger_data import Mirror
+
+        settings = driver.settings
+        policy = driver_policy(
+            [load_model(m) for m in members],
+            Mirror(config) if settings.symmetric else None,
+            settings.steer_gain,
+        )
+        extra = {
+            "driver": {
+                "members": [m.name for m in members],
+                "symmetric": settings.symmetric,
+                "steer_gain": settings.steer_gain,
+            }
+        }
+    result = evaluate_suite_policy(policy, config.hash, config.env, suite, max_steps)
+    result = {"run": run_dir.name, **extra, **result}
     write_json(run_dir / f"suite_{suite}.json", result)
     suite_figure(result).savefig(run_dir / f"suite_{suite}.png", dpi=110)
     return result

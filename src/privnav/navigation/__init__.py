@@ -27,6 +27,7 @@ from privnav.navigation.drive import drive_to, navigate
 from privnav.navigation.drivers import (
     DriveOptions,
     command_expert,
+    driver_policy,
     ensemble_predict,
     mirror_averaged,
     with_steer_gain,
@@ -82,6 +83,7 @@ __all__ = [
     "command_expert",
     "draw_route",
     "drive_to",
+    "driver_policy",
     "ensemble_predict",
     "load_network_map",
     "make_network_env",

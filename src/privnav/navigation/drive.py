@@ -10,13 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from privnav.navigation.drivers import (
-    DriveOptions,
-    ensemble_predict,
-    mirror_averaged,
-    with_steer_gain,
-    with_throttle_scale,
-)
+from privnav.navigation.drivers import DriveOptions, driver_policy
 from privnav.navigation.map import GOAL_M, NetworkMap, Place
 from privnav.navigation.mapping import make_network_env, reset_options
 from privnav.navigation.navigator import Navigator
@@ -107,16 +101,14 @@ def navigate(
     )
     torch.set_num_threads(1)
 
-    predict = ensemble_predict(models)
-    act: Any = lambda obs, info: predict(obs)  # noqa: E731
-    if options.symmetric:
-        from privnav.training.dagger_data import Mirror
+    from privnav.training.dagger_data import Mirror
 
-        act = mirror_averaged(predict, Mirror(config))
-    if options.steer_gain != 1.0:
-        act = with_steer_gain(act, options.steer_gain)
-    if options.throttle_scale != 1.0:
-        act = with_throttle_scale(act, options.throttle_scale)
+    act = driver_policy(
+        models,
+        Mirror(config) if options.symmetric else None,
+        options.steer_gain,
+        options.throttle_scale,
+    )
     try:
         return drive_to(env, room, network_map, goal, act, start, seed, options, on_decision)
     finally:

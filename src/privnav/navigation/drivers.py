@@ -61,7 +61,7 @@ def ensemble_predict(models: Sequence[Any]) -> Any:
     """``predict(obs) -> actions``: the mean of the models' deterministic actions (one model:
     its own). ``obs`` may be a batch."""
 
-    def predict(obs: dict[str, Any]) -> NDArray[np.float32]:
+    def predict(obs: Any) -> NDArray[np.float32]:
         actions = [m.predict(obs, deterministic=True)[0] for m in models]
         return np.mean(actions, axis=0, dtype=np.float32)
 
@@ -77,13 +77,39 @@ def mirror_averaged(predict: Any, mirror: Any) -> Any:
     leans to a side leans half as much. The camera computes no mirrored hash: it is the same
     hash's channels permuted, on the car."""
 
-    def act(obs: dict[str, Any], info: dict[str, Any]) -> NDArray[np.float32]:
-        one = {key: np.asarray(value)[None] for key, value in obs.items()}
-        flipped = mirror.obs(one)
-        batch = {key: np.concatenate([one[key], flipped[key]]) for key in one}
+    def act(obs: Any, info: dict[str, Any]) -> NDArray[np.float32]:
+        batch: Any
+        if isinstance(obs, Mapping):  # a command-conditioned policy's hash and command
+            one = {key: np.asarray(value)[None] for key, value in obs.items()}
+            flipped = mirror.obs(one)
+            batch = {key: np.concatenate([one[key], flipped[key]]) for key in one}
+        else:  # a lane policy's hash (or frame)
+            image = np.asarray(obs)[None]
+            batch = np.concatenate([image, mirror.obs(image)])
         actions = np.asarray(predict(batch), np.float32)
         return ((actions[0] + mirror.actions(actions[1:])[0]) / 2.0).astype(np.float32)
 
+    return act
+
+
+def driver_policy(
+    models: Sequence[Any],
+    mirror: Any = None,
+    steer_gain: float = 1.0,
+    throttle_scale: float = 1.0,
+) -> Any:
+    """``act(obs, info)``: ``models`` driven as one (:func:`ensemble_predict`), averaged with
+    their mirror image when ``mirror`` is given (:func:`mirror_averaged`), the steering scaled
+    by ``steer_gain`` and the throttle by ``throttle_scale``. The navigator and the lane
+    driver (``privnav evaluate DRIVER --suite ...``) drive by it."""
+    predict = ensemble_predict(models)
+    act: Any = lambda obs, info: predict(obs)  # noqa: E731
+    if mirror is not None:
+        act = mirror_averaged(predict, mirror)
+    if steer_gain != 1.0:
+        act = with_steer_gain(act, steer_gain)
+    if throttle_scale != 1.0:
+        act = with_throttle_scale(act, throttle_scale)
     return act
 
 
