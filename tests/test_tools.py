@@ -57,3 +57,25 @@ def test_run_at_keeps_the_model_a_shorter_run_would_have_kept(tmp_path: Path):
     assert not (tmp_path / "odd").exists()  # nothing half-written
     with pytest.raises(ValueError, match="no validation at or before 2048"):
         run_at(run, 2048, tmp_path / "early")
+
+
+def test_compare_suites_pairs_attempts_by_room_and_start_and_refuses_other_suites():
+    spec = importlib.util.spec_from_file_location(
+        "compare_suites", TOOLS.parent / "benchmarks" / "compare_suites.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+
+    def suite(outcomes):
+        attempts = [{"room": r, "start": s, "success": ok} for (r, s), ok in outcomes.items()]
+        return {"conditions": [{"name": "test rooms", "attempts": attempts}]}
+
+    new = suite({(1, 0.0): True, (1, 0.5): True, (2, 0.0): True, (2, 0.5): False})
+    old = suite({(2, 0.5): False, (2, 0.0): False, (1, 0.5): True, (1, 0.0): False})
+    (row,) = module.paired(new, old)
+    assert (row["new_successes"], row["old_successes"], row["attempts"]) == (3, 1, 4)
+    assert row["difference"]["estimate"] == 0.5
+    assert row["won"] == [[1, 0.0], [2, 0.0]] and row["lost"] == []
+    with pytest.raises(ValueError, match="not the same suite"):
+        module.paired(new, suite({(1, 0.0): True}))
