@@ -1,19 +1,23 @@
 # The lane recipe: follow the tape round a loop in rooms no training used, with no map. The
 # navigation recipe (configs/navigate.yaml) applied to the loops (privnav/RandomRooms-v0): DAgger
-# from the expert in 256 training rooms, the colour grid hash read cell by cell (`features:
-# cells`), mirrored samples, 4 passes a round and 300-step training episodes. Raw 64x64 frames go
-# beside it by the same recipe (their network is the CIFAR CNN: raw frames have no cells). 3 seeds,
-# the best checkpoint on 4 validation rooms x 2 starts, then the held-out suite (20 test rooms x 4
-# starts; plain, mirrored, dim, bright, people). Chosen on validation rooms only; the test rooms are
-# first driven by the suite. Results: docs/results/lane-recipe/.
+# from the expert in 256 training rooms for 81,920 steps, the colour grid hash read cell by cell
+# (`features: cells`), mirrored samples, 4 passes a round and 300-step training episodes. Raw
+# 64x64 frames go beside it by the same recipe (their network is the CIFAR CNN: raw frames have
+# no cells). 3 seeds, each the best checkpoint on 4 validation rooms x 2 starts, each driven
+# through 16 other validation rooms (the `validation` suite: what the recipe was chosen on). The
+# seeds then drive as one (`privnav driver`: their actions averaged, each with its mirror image),
+# and the held-out suite measures that driver (20 test rooms x 4 starts; plain, mirrored, dim,
+# bright, people); the test rooms are first driven by it. Results: docs/results/lane-recipe/.
 #   privnav experiment configs/lane.yaml
+#   privnav driver runs/lane-recipe/colour-s0 runs/lane-recipe/colour-s1 runs/lane-recipe/colour-s2 --out runs/lane-driver
+#   privnav evaluate runs/lane-driver --suite heldout
 name: lane-recipe
-steps: 40960
+steps: 81920
 seeds: [0, 1, 2]
-parallel: 2
+parallel: 3
 n_starts: 8
 eval_max_steps: 1500
-suite: heldout
+suite: validation
 train:
   algo: dagger
   rooms: 256

@@ -1,5 +1,5 @@
 hash: hvline:bin=8,regions=1,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1,segment=4
-total_steps: 40960
+total_steps: 81920
 seed: 0
 n_envs: 2
 vec_env: dummy

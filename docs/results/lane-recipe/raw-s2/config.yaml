@@ -1,5 +1,5 @@
 hash: none:height=64,width=64
-total_steps: 40960
+total_steps: 81920
 seed: 2
 n_envs: 2
 vec_env: dummy

@@ -1,0 +1,83 @@
+hash: hvline:bin=8,regions=1,agc=1,grid_rows=3,grid_cols=7,band_top_pct=40,colour=1,segment=4
+total_steps: 40960
+seed: 2
+n_envs: 2
+vec_env: dummy
+features: cells
+torch_threads: 1
+checkpoint_every: 8192
+position_log_every: 5
+env:
+  preset: default
+  scene: null
+  max_cte_m: 0.4
+  reward: donkey
+  max_steps: 300
+  start_heading_noise_deg: 5.0
+  start_lateral_noise_m: 0.05
+  trail_length: 450
+  frame_stack: 1
+  junction_starts: 0.0
+  merge_starts: 0.0
+  off_loop_share: null
+  untaped_share: 0.0
+  bend_starts: 0.0
+  episodes_per_room: 1
+  announce_m: 1.5
+env_id: privnav/RoomLoop-v0
+env_kwargs: {}
+task: loop
+command_head: input
+ppo:
+  n_steps: 2048
+  batch_size: 64
+  n_epochs: 10
+  learning_rate: 0.0003
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  target_kl: null
+  log_std_init: 0.0
+  action: clip
+  use_sde: false
+  sde_sample_freq: -1
+  schedule: constant
+  normalize_reward: false
+  share_features: true
+  value_warmup_steps: 0
+algo: dagger
+dagger:
+  steps_per_round: 2048
+  beta: 0.5
+  epochs: 4.0
+  batch_size: 256
+  learning_rate: 0.001
+  log_std: -1.0
+  expert_lookahead_m: 0.35
+  expert_throttle: 0.6
+  command_weight: 1.0
+  steer_weight: 0.0
+  counterfactual: false
+  mirror: true
+  probe_steps: 512
+  probe_rooms: 4
+sac:
+  learning_rate: 0.0003
+  buffer_size: 100000
+  learning_starts: 1000
+  batch_size: 64
+  tau: 0.02
+  gamma: 0.99
+  train_freq: 4
+  gradient_steps: 1
+  ent_coef: auto
+  share_features: true
+rooms: 256
+room_distribution: {}
+val_rooms: 4
+val_every: 8192
+val_starts: 2
+init_from: null
