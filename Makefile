@@ -15,23 +15,22 @@ setup: $(STAMP)
 
 # torch first, pinned: an unpinned resolve would pull a multi-GB CUDA build. The demo and the
 # reproduction need privnav alone; the tests add the extras (export, Ray, Optuna, baselines).
-# pip compiles every installed file to bytecode on one core; compileall does it on all of them
-# (the test environment in 90-94 s against 110-114 s, 2 cores, idle). It exits 1 when a package
-# ships a file that is not Python 3 (pip ignores those too); imports only slow down without it.
-PURELIB = $$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
-COMPILE = $(BIN)/python -m compileall -qq -j 0 "$(PURELIB)" || true
+# pip would compile every installed file to bytecode on one core (18,089 files); instead the
+# commands below run with bytecode writing on, so the first import of a module compiles it once
+# for every later process, and the many files nothing imports are never compiled. (With
+# PYTHONDONTWRITEBYTECODE set and no bytecode, torch took 4.4-5.4 s to import instead of 2.5 s,
+# every time.)
+unexport PYTHONDONTWRITEBYTECODE
 
 $(CORE): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet --no-compile "torch==2.13.0"
 	$(BIN)/python -m pip install --quiet --no-compile -e .
-	$(COMPILE)
 	touch $(CORE)
 
 $(STAMP): $(CORE)
 	$(BIN)/python -m pip install --quiet --no-compile -e ".[dev]"
-	$(COMPILE)
 	touch $(STAMP)
 
 demo: $(CORE)
