@@ -17,13 +17,10 @@ setup: $(STAMP)
 # reproduction need privnav alone; the tests add the extras (export, Ray, Optuna, baselines).
 # pip would compile every installed file to bytecode on one core (18,089 files); instead the
 # commands below run with bytecode writing on, so the first import of a module compiles it once
-# for every later process (with PYTHONDONTWRITEBYTECODE set and no bytecode, torch took 4.4-5.4 s
-# to import instead of 2.5 s, every time). The demo's environment compiles nothing more (its
-# setup 24 s against 54 s); the test environment compiles everything once on every core, so
-# that the two test workers do not compile the same modules side by side at their first imports.
+# for every later process, and the many files nothing imports are never compiled. (With
+# PYTHONDONTWRITEBYTECODE set and no bytecode, torch took 4.4-5.4 s to import instead of 2.5 s,
+# every time.)
 unexport PYTHONDONTWRITEBYTECODE
-PURELIB = $$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
-COMPILE = $(BIN)/python -m compileall -qq -j 0 "$(PURELIB)" || true
 
 $(CORE): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -34,7 +31,6 @@ $(CORE): pyproject.toml
 
 $(STAMP): $(CORE)
 	$(BIN)/python -m pip install --quiet --no-compile -e ".[dev]"
-	$(COMPILE)
 	touch $(STAMP)
 
 demo: $(CORE)
