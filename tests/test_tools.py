@@ -10,8 +10,8 @@ import yaml
 TOOLS = Path(__file__).resolve().parents[1] / "tools"
 
 
-def _tool(name: str):
-    spec = importlib.util.spec_from_file_location(name, TOOLS / f"{name}.py")
+def _tool(name: str, folder: Path = TOOLS):
+    spec = importlib.util.spec_from_file_location(name, folder / f"{name}.py")
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
@@ -60,12 +60,7 @@ def test_run_at_keeps_the_model_a_shorter_run_would_have_kept(tmp_path: Path):
 
 
 def test_compare_suites_pairs_attempts_by_room_and_start_and_refuses_other_suites():
-    spec = importlib.util.spec_from_file_location(
-        "compare_suites", TOOLS.parent / "benchmarks" / "compare_suites.py"
-    )
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = _tool("compare_suites", TOOLS.parent / "benchmarks")
 
     def suite(outcomes):
         attempts = [{"room": r, "start": s, "success": ok} for (r, s), ok in outcomes.items()]

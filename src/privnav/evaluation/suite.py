@@ -266,14 +266,15 @@ def evaluate_suite(
             "drive the loop, so they take lane drivers (task: loop): navigation drivers are "
             "measured on routes (benchmarks/navigation.py)"
         )
-    for member, condition in ((m, c) for m in members for c in SUITES.get(suite, ())):
+    for member in members:
         chose_on = load_run_config(member).val_rooms
-        if condition.rooms == "val" and chose_on > condition.skip_rooms:
-            raise ValueError(
-                f"evaluate_suite: {member.name} selected its model on val_rooms={chose_on} "
-                f"validation rooms; suite {suite!r} drives validation rooms from room "
-                f"{condition.skip_rooms} on, so it would score rooms the run chose on"
-            )
+        for condition in SUITES.get(suite, ()):
+            if condition.rooms == "val" and chose_on > condition.skip_rooms:
+                raise ValueError(
+                    f"evaluate_suite: {member.name} selected its model on val_rooms={chose_on} "
+                    f"validation rooms; suite {suite!r} drives validation rooms from room "
+                    f"{condition.skip_rooms} on, so it would score rooms the run chose on"
+                )
     one_thread()
     extra: dict[str, Any] = {}
     if driver is None:

@@ -77,8 +77,6 @@ def navigate(
     intended route, the lane criterion (0.2 m) on every edge, no collision), the intended and
     driven edges, junction decisions, localisation errors, steps and the trail.
     """
-    import torch
-
     from privnav.training.runs import load_model
 
     options = options or DriveOptions()
@@ -99,9 +97,10 @@ def navigate(
         announce_m=config.env.announce_m,
         frame_stack=config.env.frame_stack,
     )
-    torch.set_num_threads(1)
-
+    from privnav.evaluation.policies import one_thread
     from privnav.training.dagger_data import Mirror
+
+    one_thread()
 
     act = driver_policy(
         models,
