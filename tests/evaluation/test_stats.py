@@ -32,3 +32,17 @@ def test_iqm_is_the_mean_of_the_middle_half():
     assert iqm_ci([1.0, 1.0, 1.0]).low == 1.0
     with pytest.raises(ValueError):
         iqm([])
+
+
+@pytest.mark.parametrize("n", [1, 3, 8, 21])
+def test_iqm_ci_is_the_percentile_bootstrap_of_the_iqm_over_seeds(n: int):
+    """The interval's ends are the percentiles of the IQMs of resampled seeds, as drawn one
+    resample at a time from the same generator (equal up to rounding in the sums)."""
+    x = np.random.default_rng(n).random(n)
+    rng = np.random.default_rng(7)
+    boots = [iqm(x[rng.integers(n, size=n)]) for _ in range(500)]
+    interval = iqm_ci(x, n_boot=500, seed=7)
+    assert interval.estimate == iqm(x)
+    low, high = np.percentile(boots, [2.5, 97.5])
+    assert (interval.low, interval.high) == (pytest.approx(low), pytest.approx(high))
+    assert interval.low <= interval.estimate <= interval.high

@@ -134,7 +134,11 @@ def iqm_ci(
     if not len(x):
         raise ValueError("iqm_ci: no values")
     rng = np.random.default_rng(seed)
-    boots = [iqm(x[rng.integers(len(x), size=len(x))]) for _ in range(n_boot)]
+    # every resample at once, a row each: the draws of one resample at a time, and their IQMs
+    # up to rounding, in 1.7 ms instead of 140 ms (a report's 28 intervals took 4 s)
+    resamples = np.sort(x[rng.integers(len(x), size=(n_boot, len(x)))], axis=1)
+    cut = int(0.25 * len(x))
+    boots = resamples[:, cut : len(x) - cut].mean(axis=1)
     tail = 100 * (1 - confidence) / 2
     low, high = np.percentile(boots, [tail, 100 - tail])
     return Interval(iqm(x), float(low), float(high))
