@@ -94,6 +94,7 @@ def test_smoke_experiment_runs_the_whole_path_and_skips_finished_runs(
     stamps = {r: (root / r / "model.zip").stat().st_mtime_ns for r in runs}
     again = subprocess.run(command, capture_output=True, text=True, timeout=600)
     assert again.returncode == 0, again.stderr[-3000:]
+    assert "raw-s0: coverage" in again.stdout and "running" not in again.stdout  # no worker
     assert stamps == {r: (root / r / "model.zip").stat().st_mtime_ns for r in runs}
 
 

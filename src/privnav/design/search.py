@@ -22,6 +22,17 @@ from privnav.hashes import make_hash
 
 logger = logging.getLogger(__name__)
 
+WORKER_PRELOAD = (
+    "torch",
+    "torch._dynamo",
+    "stable_baselines3",
+    "mujoco",
+    "optuna",
+    "privnav.design.scoring",
+)
+"""Modules the search's fork server imports once, before it forks the worker processes (a
+spawned worker spent 4-5 s importing them)."""
+
 
 def _study(root: Path, config: DesignConfig, worker: int) -> Any:
     """The design's Optuna study in ``study.db``, with worker ``worker``'s sampler."""
@@ -144,7 +155,8 @@ def run_design(
         for spec in config.enqueue:
             study.enqueue_trial(params_of(spec, config.space))
     start = time.time()
-    context = multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(list(WORKER_PRELOAD))
     with concurrent.futures.ProcessPoolExecutor(config.parallel, mp_context=context) as pool:
         _references(root, config, data, pool, report)
         futures = [

@@ -30,6 +30,7 @@ from privnav.experiments.experiment_plan import (
     PlannedRun,
     Reporter,
     failure,
+    is_done,
     load_experiment,
     progress_report,
     result_line,
@@ -40,8 +41,15 @@ from privnav.training.runs import read_json, write_json
 logger = logging.getLogger(__name__)
 
 
-WORKER_PRELOAD = ("torch", "stable_baselines3", "mujoco", "privnav.experiments.experiment_plan")
-"""Modules the local backend's fork server imports before it forks a worker for each run."""
+WORKER_PRELOAD = (
+    "torch",
+    "torch._dynamo",
+    "stable_baselines3",
+    "mujoco",
+    "privnav.experiments.experiment_plan",
+)
+"""Modules the local backend's fork server imports before it forks a worker for each run
+(``torch._dynamo``: a torch optimiser's first step imports it, 1.4 s a run)."""
 
 BACKENDS = ("local", "ray")
 """Where the runs of an experiment execute: this machine's process pool, or Ray Tune."""
@@ -54,7 +62,14 @@ def _execute_local(
     report: Reporter,
     report_every_s: float = 30.0,
 ) -> None:
-    """Run ``plan`` in worker processes, reporting one progress line per active run."""
+    """Run ``plan`` in worker processes, reporting one progress line per active run; a run
+    that is already done reports its result from its files, with no process started for it."""
+    done = [is_done(p, config.suite, config.eval_checkpoints) for p in plan]
+    for planned in (p for p, d in zip(plan, done, strict=True) if d):
+        report(result_line(planned, read_json(planned.folder, "eval.json")))
+    plan = [p for p, d in zip(plan, done, strict=True) if not d]
+    if not plan:
+        return
     workers = max(1, min(config.parallel or os.cpu_count() or 1, len(plan)))
     logs = root / "logs"
     logs.mkdir(exist_ok=True)
