@@ -182,6 +182,28 @@ def test_floor_texture_is_aligned_with_the_track_geometry(sim):
     assert tape > floor + 150
 
 
+def test_the_floor_is_the_same_in_bands_and_its_tape_a_disc_at_every_point(monkeypatch):
+    from privnav.sim import textures
+
+    scene = random_scene(3)
+    track = Track(scene.track)
+    args = (track, (scene.room_x_m, scene.room_y_m), 50.0, scene.texture_richness)
+    banded = textures.floor_texture(np.random.default_rng(0), *args)
+    monkeypatch.setattr(textures, "FLOOR_BAND_ROWS", 10**6)  # the whole floor at once
+    assert np.array_equal(banded, textures.floor_texture(np.random.default_rng(0), *args))
+
+    # an arc, one point every 0.25 px, partly off the image: each point stamps a disc
+    angle = np.linspace(0.0, 3.0, 1200)
+    arc = np.stack([1.2 * np.cos(angle) - 0.9, 1.2 * np.sin(angle) - 0.4], axis=1)
+    painted = np.zeros((60, 80, 3), np.uint8)
+    textures._paint_curve(painted, arc, (1.6, 1.2), 50.0, 2.5, (9, 9, 9), closed=False)
+    expected = np.zeros((60, 80), bool)
+    rows, cols = np.mgrid[0:60, 0:80]
+    for row, col in np.rint(textures.floor_pixel(arc, (1.6, 1.2), 50.0)):
+        expected |= (rows - row) ** 2 + (cols - col) ** 2 <= 2.5**2 + 0.25
+    assert 0 < expected.sum() < expected.size and np.array_equal(painted[..., 0] == 9, expected)
+
+
 def test_camera_sees_the_tape_ahead(sim):
     # on the straightest metre of the loop, both edge tapes and the centre line are in view
     window = np.convolve(np.abs(sim.track.curvature), np.ones(100), mode="same")

@@ -24,34 +24,53 @@ def value_noise(
     rng: np.random.Generator, shape: tuple[int, int], cells: int
 ) -> NDArray[np.float32]:
     """Smooth noise in [0, 1]: a random ``cells × cells`` grid, bilinearly interpolated."""
-    grid = rng.random((cells + 1, cells + 1)).astype(np.float32)
-    rows = np.linspace(0, cells, shape[0], dtype=np.float32)
-    cols = np.linspace(0, cells, shape[1], dtype=np.float32)
-    r0 = np.minimum(rows.astype(int), cells - 1)
-    c0 = np.minimum(cols.astype(int), cells - 1)
-    fr = (rows - r0)[:, None]
-    fc = (cols - c0)[None, :]
-    # each grid row interpolated along the columns once, then the rows between them (in
-    # place: the same products and sums as ``a * (1 - fr) + b * fr``)
-    across = grid[:, c0] * (1 - fc) + grid[:, c0 + 1] * fc
-    out = across[r0]
-    out *= 1 - fr
-    below = across[r0 + 1]
-    below *= fr
-    out += below
-    return out
+    return _NoiseRows(rng, shape, cells).rows(0, shape[0])
 
 
-def _shade(base: tuple[int, int, int], factor: NDArray[np.floating[Any]]) -> RGB:
-    """``base`` scaled by ``factor`` (rows, cols), clipped to bytes: a channel at a time, the
-    same floats as scaling the three at once (a third of the memory)."""
-    out = np.empty((*factor.shape, 3), np.uint8)
+class _NoiseRows:
+    """:func:`value_noise` a band of rows at a time (the grid drawn and interpolated along the
+    columns once): the same floats as the whole image at once."""
+
+    def __init__(self, rng: np.random.Generator, shape: tuple[int, int], cells: int) -> None:
+        grid = rng.random((cells + 1, cells + 1)).astype(np.float32)
+        rows = np.linspace(0, cells, shape[0], dtype=np.float32)
+        cols = np.linspace(0, cells, shape[1], dtype=np.float32)
+        self.r0 = np.minimum(rows.astype(int), cells - 1)
+        c0 = np.minimum(cols.astype(int), cells - 1)
+        self.fr = (rows - self.r0)[:, None]
+        fc = (cols - c0)[None, :]
+        # each grid row interpolated along the columns once, then the rows between them (in
+        # place: the same products and sums as ``a * (1 - fr) + b * fr``)
+        self.across = grid[:, c0] * (1 - fc) + grid[:, c0 + 1] * fc
+
+    def rows(self, start: int, stop: int) -> NDArray[np.float32]:
+        r0, fr = self.r0[start:stop], self.fr[start:stop]
+        out = self.across[r0]
+        out *= 1 - fr
+        below = self.across[r0 + 1]
+        below *= fr
+        out += below
+        return out
+
+
+def _shade(
+    base: tuple[int, int, int], factor: NDArray[np.floating[Any]], out: RGB | None = None
+) -> RGB:
+    """``base`` scaled by ``factor`` (rows, cols), clipped to bytes (into ``out`` if given): a
+    channel at a time, the same floats as scaling the three at once (a third of the memory)."""
+    if out is None:
+        out = np.empty((*factor.shape, 3), np.uint8)
     channel = np.empty(factor.shape, np.result_type(factor.dtype, np.float32))
     for c, value in enumerate(np.asarray(base, np.float32)):
         np.multiply(factor, value, out=channel)
         np.clip(channel, 0, 255, out=channel)
         out[..., c] = channel
     return out
+
+
+FLOOR_BAND_ROWS = 64
+"""Rows of the floor shaded at a time: a band's floats stay in the cache (measured: the
+1320 × 1680 floor's shading took 28 ms at once, 15 ms in bands of 16-64 rows, 18 ms of 256)."""
 
 
 def floor_texture(
@@ -70,20 +89,26 @@ def floor_texture(
     edge (as seen from above, north up); :func:`floor_pixel` maps metres to pixels.
     """
     cols, rows = round(size_m[0] * px_per_m), round(size_m[1] * px_per_m)
-    shade = np.ones((rows, cols), np.float32)
+    image = np.empty((rows, cols, 3), np.uint8)
     if richness > 0:
         plank_px = max(2, round(0.18 * px_per_m))
         plank = (np.arange(rows) // plank_px)[:, None]
         offsets = rng.random(plank.max() + 1)
         plank_tone = 0.85 + 0.3 * rng.random(plank.max() + 1)
-        grain = value_noise(rng, (rows, cols), 64)
+        grain = _NoiseRows(rng, (rows, cols), 64)
         # a plank's end seams fall in the same columns on all its rows: found once a plank
         ends = ((np.arange(cols)[None, :] / px_per_m + offsets[:, None] * 1.2) % 1.2) < 0.008
-        seam = (np.arange(rows) % plank_px == 0)[:, None] | ends[plank[:, 0]]
-        pattern = plank_tone[plank] * (0.85 + 0.3 * grain)
-        np.multiply(pattern, 0.55, out=pattern, where=seam)  # darker seams
-        shade = (1 - richness) + richness * pattern.astype(np.float32)
-    image = _shade(base, shade)
+        for start in range(0, rows, FLOOR_BAND_ROWS):
+            band = slice(start, min(start + FLOOR_BAND_ROWS, rows))
+            seam = (np.arange(band.start, band.stop) % plank_px == 0)[:, None] | ends[
+                plank[band, 0]
+            ]
+            pattern = plank_tone[plank[band]] * (0.85 + 0.3 * grain.rows(band.start, band.stop))
+            np.multiply(pattern, 0.55, out=pattern, where=seam)  # darker seams
+            shade = (1 - richness) + richness * pattern.astype(np.float32)
+            _shade(base, shade, out=image[band])
+    else:
+        _shade(base, np.ones((rows, cols), np.float32), out=image)
     half = track.half_width_m
     tape_px = track.config.tape_width_m * px_per_m / 2
     if track.config.network != "loop":  # every edge taped, open where it meets another
@@ -133,12 +158,18 @@ def _paint_curve(
     for k in range(1, n_sub):
         t = k / n_sub
         samples.append((ends[:-1] * (1 - t) + ends[1:] * t)[keep])
-    pixels = floor_pixel(np.vstack(samples), size_m, px_per_m)
+    centres = np.rint(floor_pixel(np.vstack(samples), size_m, px_per_m)).astype(int)
     r = int(np.ceil(radius_px))
+    # each pixel stamped once (half-pixel samples name most pixels twice or more), leaving out
+    # the centres too far outside for their disc to reach the image
+    height, width = image.shape[0] + 2 * r, image.shape[1] + 2 * r
+    centres += r
+    near = np.all((centres >= 0) & (centres < (height, width)), axis=1)
+    key = np.unique(centres[near, 0] * width + centres[near, 1])
     dr, dc = np.mgrid[-r : r + 1, -r : r + 1]
     disc = dr**2 + dc**2 <= radius_px**2 + 0.25
-    rows = (np.rint(pixels[:, 0])[:, None] + dr[disc][None, :]).astype(int).ravel()
-    cols = (np.rint(pixels[:, 1])[:, None] + dc[disc][None, :]).astype(int).ravel()
+    rows = (key // width - r)[:, None] + dr[disc][None, :]
+    cols = (key % width - r)[:, None] + dc[disc][None, :]
     inside = (rows >= 0) & (rows < image.shape[0]) & (cols >= 0) & (cols < image.shape[1])
     image[rows[inside], cols[inside]] = rgb
 
