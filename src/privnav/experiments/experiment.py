@@ -64,10 +64,10 @@ def _execute_local(
 ) -> None:
     """Run ``plan`` in worker processes, reporting one progress line per active run; a run
     that is already done reports its result from its files, with no process started for it."""
-    done = [is_done(p, config.suite, config.eval_checkpoints) for p in plan]
-    for planned in (p for p, d in zip(plan, done, strict=True) if d):
+    finished = [is_done(p, config.suite, config.eval_checkpoints) for p in plan]
+    for planned in (p for p, f in zip(plan, finished, strict=True) if f):
         report(result_line(planned, read_json(planned.folder, "eval.json")))
-    plan = [p for p, d in zip(plan, done, strict=True) if not d]
+    plan = [p for p, f in zip(plan, finished, strict=True) if not f]
     if not plan:
         return
     workers = max(1, min(config.parallel or os.cpu_count() or 1, len(plan)))
