@@ -13,8 +13,11 @@ export MUJOCO_GL ?= egl
 
 setup: $(STAMP)
 
-# torch first, pinned: an unpinned resolve would pull a multi-GB CUDA build. The demo and the
-# reproduction need privnav alone; the tests add the extras (export, Ray, Optuna, baselines).
+# torch pinned in the same resolve as privnav: an unpinned resolve would pull a multi-GB CUDA
+# build. The demo and the reproduction need privnav alone; the tests add the extras (export,
+# Ray, Optuna, baselines) in one resolve of their own, with or without the demo's before it
+# (privnav's editable wheel is built once per pip call: two calls built it twice). pip is
+# upgraded first: the venv's own (23.2) took 49 s over the tests' install, the newest 26 s.
 # pip would compile every installed file to bytecode on one core (18,089 files); instead the
 # commands below run with bytecode writing on, so the first import of a module compiles it once
 # for every later process, and the many files nothing imports are never compiled. (With
@@ -25,13 +28,14 @@ unexport PYTHONDONTWRITEBYTECODE
 $(CORE): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet --no-compile "torch==2.13.0"
-	$(BIN)/python -m pip install --quiet --no-compile -e .
+	$(BIN)/python -m pip install --quiet --no-compile "torch==2.13.0" -e .
 	touch $(CORE)
 
-$(STAMP): $(CORE)
-	$(BIN)/python -m pip install --quiet --no-compile -e ".[dev]"
-	touch $(STAMP)
+$(STAMP): pyproject.toml
+	[ -x $(BIN)/python ] || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet --no-compile "torch==2.13.0" -e ".[dev]"
+	touch $(CORE) $(STAMP)
 
 demo: $(CORE)
 	$(BIN)/privnav demo
