@@ -109,7 +109,9 @@ def test_navigate_drives_a_driver_by_its_own_settings_with_no_flag(
     driver = make_driver(runs, tmp_path / "driver", settings)
     save_network_map(chord_map, tmp_path / "map.npz")
     place = chord_map.places[0].name
-    argv = ["navigate", str(driver), "--map", str(tmp_path / "map.npz"), "--to", place]
+    # a metre before the place: a short drive (an untrained policy wandered 1,250 steps)
+    near = ["--from-edge", chord_map.places[0].edge, "--from-s", f"{chord_map.places[0].s_m - 1:.2f}"]
+    argv = ["navigate", str(driver), "--map", str(tmp_path / "map.npz"), "--to", place, *near]
     assert main([*argv, "--out", str(tmp_path / "a")]) == 0
     assert "2 policies averaged, each with its mirror image, steering x 1.3, map steering 0.4" in (
         capsys.readouterr().out
@@ -117,12 +119,12 @@ def test_navigate_drives_a_driver_by_its_own_settings_with_no_flag(
     by_driver = json.loads((tmp_path / "a" / f"to-{place}-seed0.json").read_text())
     # the same runs with the same settings given as flags: the same drive, frame for frame
     flags = [str(runs[0]), "--ensemble", str(runs[1]), "--steer-gain", "1.3", "--map-steer", "0.4"]
-    by_flags = ["navigate", *flags, "--map", str(tmp_path / "map.npz"), "--to", place]
+    by_flags = ["navigate", *flags, "--map", str(tmp_path / "map.npz"), "--to", place, *near]
     assert main([*by_flags, "--out", str(tmp_path / "b")]) == 0
     flagged = json.loads(
         (tmp_path / "b" / f"to-{place}-seed0-ensemble2-gain1.3-mapsteer0.4.json").read_text()
     )
-    assert flagged["trail"] == by_driver["trail"]
+    assert flagged["trail"] == by_driver["trail"] and len(by_driver["trail"]) > 5
     # navmap makes the driver's maps: here its centreline alone
     assert main(["navmap", str(driver), "--out", str(tmp_path / "m.npz")]) == 0
     from privnav.navigation import load_network_map
