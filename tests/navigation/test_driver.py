@@ -110,7 +110,12 @@ def test_navigate_drives_a_driver_by_its_own_settings_with_no_flag(
     save_network_map(chord_map, tmp_path / "map.npz")
     place = chord_map.places[0].name
     # a metre before the place: a short drive (an untrained policy wandered 1,250 steps)
-    near = ["--from-edge", chord_map.places[0].edge, "--from-s", f"{chord_map.places[0].s_m - 1:.2f}"]
+    near = [
+        "--from-edge",
+        chord_map.places[0].edge,
+        "--from-s",
+        f"{chord_map.places[0].s_m - 1:.2f}",
+    ]
     argv = ["navigate", str(driver), "--map", str(tmp_path / "map.npz"), "--to", place, *near]
     assert main([*argv, "--out", str(tmp_path / "a")]) == 0
     assert "2 policies averaged, each with its mirror image, steering x 1.3, map steering 0.4" in (
