@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import colorsys
 import dataclasses
+import functools
 import math
 from typing import Literal
 
@@ -190,6 +191,13 @@ def random_scene(
     """
     base = base or SceneConfig()
     dist = dist or RoomDistribution()
+    try:  # drawn once per process: the loop's draws take ~30 ms, and suites ask for a room often
+        return _cached_scene(int(room_id), base, dist)
+    except TypeError:  # a config holding a list cannot be a key: drawn anew
+        return _draw_scene(int(room_id), base, dist)
+
+
+def _draw_scene(room_id: int, base: SceneConfig, dist: RoomDistribution) -> SceneConfig:
     rng = np.random.default_rng([room_id, 77])
     camera = base.camera
     drawn = {
@@ -220,6 +228,9 @@ def random_scene(
         for key in ("tape_edge_rgb", "tape_centre_rgb"):
             drawn[key] = _any_colour(tape_rng, dist)
     return replace_checked(base, drawn, f"random_scene(room {room_id})")
+
+
+_cached_scene = functools.lru_cache(maxsize=1024)(_draw_scene)
 
 
 __all__ = [
