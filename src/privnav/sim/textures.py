@@ -160,8 +160,8 @@ def _paint_curve(
         samples.append((ends[:-1] * (1 - t) + ends[1:] * t)[keep])
     centres = np.rint(floor_pixel(np.vstack(samples), size_m, px_per_m)).astype(int)
     r = int(np.ceil(radius_px))
-    # each pixel stamped once (half-pixel samples name most pixels twice or more), leaving out
-    # the centres too far outside for their disc to reach the image
+    # a disc stamped once at each centre pixel (half-pixel samples name most of them twice or
+    # more), leaving out the centres too far outside for their disc to reach the image
     height, width = image.shape[0] + 2 * r, image.shape[1] + 2 * r
     centres += r
     near = np.all((centres >= 0) & (centres < (height, width)), axis=1)
