@@ -259,15 +259,16 @@ def evaluate_suite(
     run_dir = Path(run_dir)
     driver = load_driver(run_dir) if is_driver(run_dir) else None
     members = driver.members if driver is not None else (run_dir,)
-    config = load_run_config(members[0])
+    configs = [load_run_config(member) for member in members]
+    config = configs[0]
     if driver is not None and config.task != "loop":
         raise ValueError(
             f"evaluate_suite: {run_dir} is a driver of task {config.task!r} runs; the suites "
             "drive the loop, so they take lane drivers (task: loop): navigation drivers are "
             "measured on routes (benchmarks/navigation.py)"
         )
-    for member in members:
-        chose_on = load_run_config(member).val_rooms
+    for member, member_config in zip(members, configs, strict=True):
+        chose_on = member_config.val_rooms
         for condition in SUITES.get(suite, ()):
             if condition.rooms == "val" and chose_on > condition.skip_rooms:
                 raise ValueError(
